@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(jig VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(DEFINED ENV{CI})
+  set(_jig_werror_default ON)
+else()
+  set(_jig_werror_default OFF)
+endif()
+option(JIG_WERROR "Treat warnings as errors in the project's own targets" ${_jig_werror_default})
+option(JIG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(JIG_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+
+if(JIG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(JigTarget)
+
+# Where ../shared/datasets lives; tests skip with a message when it is absent.
+set(JIG_SHARED_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE PATH "Real public datasets (read in place)")
+set(JIG_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
+
+find_package(CGAL REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d highgui video)
+find_package(Boost REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+if(JIG_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR NAMES svm.h PATH_SUFFIXES libsvm REQUIRED)
+add_library(libsvm::svm UNKNOWN IMPORTED)
+set_target_properties(libsvm::svm PROPERTIES IMPORTED_LOCATION ${LIBSVM_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
+
+# Modules, bottom up: geometry <- grasp, calib, vision, arm <- app.
+foreach(module geometry grasp calib vision arm app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+enable_testing()
+add_subdirectory(tests)
+if(JIG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# The `jig` command. Each cmd_*.cpp registers one subcommand (command.hpp).
+file(GLOB JIG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(jig ${JIG_APP_SOURCES})
+jig_target(jig)
+target_link_libraries(jig PRIVATE jig::geometry CLI11::CLI11 fmt::fmt)
+foreach(module grasp calib vision arm)
+  if(TARGET jig::${module})
+    target_link_libraries(jig PRIVATE jig::${module})
+    target_compile_definitions(jig PRIVATE JIG_HAVE_${module})
+  endif()
+endforeach()
+target_compile_definitions(jig PRIVATE JIG_DATASETS="${JIG_DATASETS}")

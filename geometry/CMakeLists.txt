@@ -1,0 +1,7 @@
+# jig::geometry: exact CGAL geometry core and the scene/plan file formats.
+file(GLOB JIG_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(jig_geometry ${JIG_GEOMETRY_SOURCES})
+add_library(jig::geometry ALIAS jig_geometry)
+jig_target(jig_geometry)
+target_include_directories(jig_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(jig_geometry PUBLIC CGAL::CGAL nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,0 +1,55 @@
+#pragma once
+// The plan file `jig-plan/1` (spec planning-model.md section 7), as plain
+// double values: written by the planner, read by the checker and the arm.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jig/geometry/types.hpp"
+
+namespace jig {
+
+enum class MoveRole { support, insert, clear };
+const char* to_string(MoveRole role);
+
+struct PlanContact {
+  std::string body;  // id of the body touched at `to`
+  Vec2d point;       // [mm] table frame
+};
+
+struct Move {
+  std::string object;           // id of the moved object O
+  MoveRole role = MoveRole::support;
+  std::array<Vec2d, 2> fingers; // finger contact points at pick time [mm]
+  Pose2d from, pre, to;         // placements of O (transforms of its scene polygon)
+  Vec2d direction;              // unit slide direction
+  double distance = 0.0;        // [mm] slide length; pre = to - distance*direction
+  std::optional<PlanContact> contact;
+  std::optional<double> score;
+};
+
+struct PlanStats {
+  long long candidates = 0;
+  long long ranked = 0;
+  long long backtracks = 0;
+  double time_ms = 0.0;
+};
+
+struct Plan {
+  bool solved = false;              // "solved" or "infeasible"
+  std::vector<Move> moves;
+  std::map<std::string, Pose2d> final_poses;  // "final"
+  PlanStats stats;
+  std::optional<std::string> reason;  // required when infeasible
+};
+
+// Parses a plan; throws InputError naming file, field and value.
+Plan parse_plan(const std::string& text, const std::string& source,
+                std::vector<std::string>* warnings = nullptr);
+Plan read_plan(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+std::string plan_to_json(const Plan& plan);
+void write_plan(const std::filesystem::path& path, const Plan& plan);  // atomic
+
+}  // namespace jig

@@ -1,0 +1,57 @@
+#pragma once
+// Exact predicates between polygons (and finger disks). Include from .cpp only.
+// "Overlap" always means the open interiors intersect; touching boundaries
+// do not overlap.
+#include <optional>
+
+#include "jig/geometry/polygon.hpp"
+
+namespace jig {
+
+// Interiors intersect. Indexed (box intersection of edges): about
+// O((n+m) log(n+m) + k*(n+m)) for k boundary contacts.
+bool interiors_overlap(const Polygon& p, const Polygon& q);
+// Same answer by brute force over all edge pairs, O(n*m) (test reference).
+bool interiors_overlap_brute(const Polygon& p, const Polygon& q);
+// Same answer through CGAL Boolean set operations (independent reference,
+// used by the checker).
+bool interiors_overlap_boolean(const Polygon& p, const Polygon& q);
+// Exact area of the intersection of the two polygons [mm^2] (Boolean ops).
+FT intersection_area(const Polygon& p, const Polygon& q);
+
+// Boundaries meet and interiors are disjoint.
+bool touches(const Polygon& p, const Polygon& q);
+// Squared distance between the boundaries [mm^2] (0 when they meet or cross).
+FT boundary_squared_distance(const Polygon& p, const Polygon& q);
+
+enum class Side { inside, on_boundary, outside };
+Side locate(const Polygon& p, const Point& x);       // exact
+bool on_boundary(const Polygon& p, const Point& x);  // exact
+// Squared distance from x to the boundary [mm^2].
+FT squared_distance_to_boundary(const Polygon& p, const Point& x);
+
+// Where a boundary point is: the edge it lies on, or a vertex (within
+// `vertex_tol` [mm] of it, spec section 4).
+struct BoundaryLocation {
+  std::size_t edge = 0;       // edge index (from vertex `edge` to `edge+1`)
+  bool at_vertex = false;     // then `vertex` is the vertex index
+  std::size_t vertex = 0;
+};
+inline constexpr double kVertexTolerance = 1e-6;  // [mm], spec section 4
+// The nearest boundary location of x (x is expected on, or within a tolerance
+// of, the boundary).
+BoundaryLocation nearest_boundary_location(const Polygon& p, Vec2d x, double vertex_tol = kVertexTolerance);
+// Unit outward normal at a boundary point (spec section 4 rule for vertices).
+Vec2d outward_normal(const Polygon& p, Vec2d x);
+// Exact, unnormalised outward normal of edge i (length = edge length).
+Vector edge_outward_normal(const Polygon& p, std::size_t i);
+
+// A disk of radius r [mm] at c overlaps the polygon's interior (distance from c
+// to the polygon < r, or c inside).
+bool disk_overlaps(const Polygon& p, const Point& c, const FT& r);
+// A disk of radius r moving from c0 to c1 (its swept capsule) overlaps the interior.
+bool swept_disk_overlaps(const Polygon& p, const Point& c0, const Point& c1, const FT& r);
+// The polygon translated along v (from 0 to v) sweeps over q's interior.
+bool swept_polygon_overlaps(const Polygon& moving, const Vector& v, const Polygon& q);
+
+}  // namespace jig

@@ -1,0 +1,121 @@
+#include "jig/geometry/json_fields.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "jig/geometry/error.hpp"
+
+namespace jig::json {
+
+std::string brief(const Json& value) {
+  std::string s = value.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+std::string Field::where() const { return path_.empty() ? source_ : source_ + ": " + path_; }
+
+void Field::fail(const std::string& what) const { throw InputError(where() + ": " + what); }
+
+bool Field::has(const std::string& key) const { return value_->is_object() && value_->contains(key); }
+
+void Field::require_object() const {
+  if (!value_->is_object()) fail(fmt::format("expected an object, got {}", brief(*value_)));
+}
+
+Field Field::operator[](const std::string& key) const {
+  require_object();
+  const std::string child = path_.empty() ? key : path_ + "." + key;
+  auto it = value_->find(key);
+  if (it == value_->end()) throw InputError(fmt::format("{}: missing required field '{}'", source_, child));
+  return Field(*it, source_, child);
+}
+
+std::size_t Field::array_size() const {
+  if (!value_->is_array()) fail(fmt::format("expected an array, got {}", brief(*value_)));
+  return value_->size();
+}
+
+Field Field::operator[](std::size_t index) const {
+  if (index >= array_size()) fail(fmt::format("index {} out of range", index));
+  return Field((*value_)[index], source_, fmt::format("{}[{}]", path_, index));
+}
+
+double Field::number() const {
+  if (!value_->is_number()) fail(fmt::format("expected a number, got {}", brief(*value_)));
+  const double v = value_->get<double>();
+  if (!std::isfinite(v)) fail(fmt::format("expected a finite number, got {}", brief(*value_)));
+  return v;
+}
+
+double Field::positive_number() const {
+  const double v = number();
+  if (!(v > 0)) fail(fmt::format("expected a positive number, got {}", brief(*value_)));
+  return v;
+}
+
+double Field::nonnegative_number() const {
+  const double v = number();
+  if (!(v >= 0)) fail(fmt::format("expected a number >= 0, got {}", brief(*value_)));
+  return v;
+}
+
+std::string Field::string() const {
+  if (!value_->is_string()) fail(fmt::format("expected a string, got {}", brief(*value_)));
+  return value_->get<std::string>();
+}
+
+bool Field::boolean() const {
+  if (!value_->is_boolean()) fail(fmt::format("expected true or false, got {}", brief(*value_)));
+  return value_->get<bool>();
+}
+
+Vec2d Field::vec2() const {
+  if (!value_->is_array() || value_->size() != 2)
+    fail(fmt::format("expected a point [x, y], got {}", brief(*value_)));
+  return {(*this)[std::size_t{0}].number(), (*this)[std::size_t{1}].number()};
+}
+
+Pose2d Field::pose() const {
+  if (!value_->is_array() || value_->size() != 3)
+    fail(fmt::format("expected a transform [tx, ty, theta], got {}", brief(*value_)));
+  return {(*this)[std::size_t{0}].number(), (*this)[std::size_t{1}].number(),
+          (*this)[std::size_t{2}].number()};
+}
+
+std::vector<Vec2d> Field::points() const {
+  const std::size_t n = array_size();
+  std::vector<Vec2d> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back((*this)[i].vec2());
+  return out;
+}
+
+void Field::warn_unknown(const std::vector<std::string>& known, std::vector<std::string>& warnings) const {
+  if (!value_->is_object()) return;
+  for (auto it = value_->begin(); it != value_->end(); ++it) {
+    if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
+      const std::string child = path_.empty() ? it.key() : path_ + "." + it.key();
+      warnings.push_back(fmt::format("{}: {}: unknown field ignored", source_, child));
+    }
+  }
+}
+
+Json parse(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(source + ": empty file");
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // nlohmann's message starts with "[json.exception.parse_error.101] "; keep the rest.
+    std::string msg = e.what();
+    if (auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
+    throw InputError(fmt::format("{}: not JSON: {}", source, msg));
+  }
+}
+
+Json to_json(Vec2d p) { return Json::array({p.x, p.y}); }
+Json to_json(const Pose2d& p) { return Json::array({p.tx, p.ty, p.theta}); }
+
+}  // namespace jig::json

@@ -1,0 +1,99 @@
+#include "jig/geometry/transform.hpp"
+
+#include <boost/math/constants/constants.hpp>
+#include <cmath>
+#include <cstdint>
+#include <fmt/core.h>
+
+#include "jig/geometry/error.hpp"
+
+namespace jig {
+
+namespace {
+constexpr double kPi = boost::math::constants::pi<double>();
+
+// Best rational approximation p/q of x (|x| <= 1) with |x - p/q| <= eps, by
+// continued-fraction convergents. Denominators stay below ~1/sqrt(eps).
+std::pair<std::int64_t, std::int64_t> rational_approx(double x, double eps) {
+  std::int64_t p0 = 0, q0 = 1, p1 = 1, q1 = 0;  // convergents h_{-2}/k_{-2}, h_{-1}/k_{-1}
+  double r = x;
+  for (int iter = 0; iter < 64; ++iter) {
+    const double a = std::floor(r);
+    if (a > 1e12) break;  // the previous convergent is already far below eps
+    const auto ai = static_cast<std::int64_t>(a);
+    const std::int64_t p2 = ai * p1 + p0, q2 = ai * q1 + q0;
+    p0 = p1; q0 = q1; p1 = p2; q1 = q2;
+    if (std::abs(x - static_cast<double>(p1) / static_cast<double>(q1)) <= eps) break;
+    const double frac = r - a;
+    if (frac < 1e-300) break;
+    r = 1.0 / frac;
+  }
+  return {p1, q1};
+}
+}  // namespace
+
+std::pair<FT, FT> rational_rotation(double theta, double tol) {
+  if (!std::isfinite(theta)) throw InputError(fmt::format("rotation angle is not finite ({})", theta));
+  // Reduce to (-pi, pi], then split off a half turn so that |phi| <= pi/2.
+  double phi = std::remainder(theta, 2 * kPi);
+  bool half_turn = false;
+  if (phi > kPi / 2) { phi -= kPi; half_turn = true; }
+  else if (phi < -kPi / 2) { phi += kPi; half_turn = true; }
+  // Tangent half-angle substitution: q = tan(phi/2) in [-1, 1]; d(angle)/dq <= 2,
+  // so |q - tan(phi/2)| <= tol/4 keeps the angle within tol/2 (+ rounding of tan).
+  const auto [p, q] = rational_approx(std::tan(phi / 2), tol / 4);
+  const FT pp = FT(static_cast<double>(p)), qq = FT(static_cast<double>(q));
+  const FT den = qq * qq + pp * pp;
+  FT c = (qq * qq - pp * pp) / den, s = (2 * pp * qq) / den;
+  if (half_turn) { c = -c; s = -s; }
+  return {c, s};
+}
+
+Transform Transform::from_pose(const Pose2d& pose) {
+  if (!std::isfinite(pose.tx) || !std::isfinite(pose.ty) || !std::isfinite(pose.theta))
+    throw InputError(fmt::format("transform is not finite [{}, {}, {}]", pose.tx, pose.ty, pose.theta));
+  Transform t;
+  std::tie(t.c_, t.s_) = rational_rotation(pose.theta);
+  t.t_ = Vector(pose.tx, pose.ty);
+  t.theta_ = pose.theta;
+  return t;
+}
+
+Transform Transform::translation(const Vector& v) {
+  Transform t;
+  t.t_ = v;
+  return t;
+}
+
+Vector Transform::apply(const Vector& v) const { return Vector(c_ * v.x() - s_ * v.y(), s_ * v.x() + c_ * v.y()); }
+
+Point Transform::apply(const Point& p) const { return Point(c_ * p.x() - s_ * p.y() + t_.x(), s_ * p.x() + c_ * p.y() + t_.y()); }
+
+Polygon Transform::apply(const Polygon& poly) const {
+  std::vector<Point> v;
+  v.reserve(poly.size());
+  for (const Point& p : poly.vertices()) v.push_back(apply(p));
+  return Polygon(std::move(v));  // rigid (det = 1 exactly): still simple and CCW
+}
+
+Transform Transform::compose(const Transform& o) const {
+  Transform r;
+  r.c_ = c_ * o.c_ - s_ * o.s_;
+  r.s_ = s_ * o.c_ + c_ * o.s_;
+  r.t_ = apply(o.t_) + t_;
+  r.theta_ = theta_ + o.theta_;
+  return r;
+}
+
+Transform Transform::inverse() const {
+  Transform r;
+  r.c_ = c_;
+  r.s_ = -s_;
+  r.t_ = -r.apply(t_);
+  r.theta_ = -theta_;
+  return r;
+}
+
+Pose2d Transform::to_pose() const { return {CGAL::to_double(t_.x()), CGAL::to_double(t_.y()), theta_}; }
+
+}  // namespace jig
