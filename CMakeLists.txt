@@ -46,7 +46,8 @@ set_target_properties(libsvm::svm PROPERTIES IMPORTED_LOCATION ${LIBSVM_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
 
 # Modules, bottom up: geometry <- grasp, calib, vision, arm <- app.
-foreach(module geometry grasp calib vision arm app)
+set(JIG_MODULES "geometry;grasp;calib;vision;arm" CACHE STRING "Modules to build (for partial builds while developing)")
+foreach(module ${JIG_MODULES} app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

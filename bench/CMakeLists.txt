@@ -7,7 +7,7 @@ function(jig_bench name)
   target_compile_definitions(${name} PRIVATE JIG_SHARED_DATASETS="${JIG_SHARED_DATASETS}" JIG_DATASETS="${JIG_DATASETS}")
 endfunction()
 
-foreach(module geometry grasp calib vision arm)
+foreach(module ${JIG_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

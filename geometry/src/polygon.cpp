@@ -57,8 +57,9 @@ Polygon Polygon::from_exact(std::vector<Point> pts, const std::string& name) {
   while (v.size() > 1 && v.front() == v.back()) v.pop_back();
   if (v.size() < 3)
     throw InvalidPolygon(fmt::format("{}: fewer than 3 distinct vertices ({})", name, v.size()));
-  const FT area2 = CGAL::polygon_area_2(v.begin(), v.end(), Kernel());
-  if (area2 == 0) throw InvalidPolygon(fmt::format("{}: zero area (all {} vertices collinear or folded)", name, v.size()));
+  const bool all_collinear = std::all_of(v.begin() + 2, v.end(), [&](const Point& p) { return CGAL::collinear(v[0], v[1], p); });
+  if (all_collinear)
+    throw InvalidPolygon(fmt::format("{}: zero area (all {} vertices collinear)", name, v.size()));
   if (!CGAL::is_simple_2(v.begin(), v.end(), Kernel())) {
     const auto [i, j] = find_crossing_edges(v);
     const std::size_t n = v.size();
@@ -68,6 +69,8 @@ Polygon Polygon::from_exact(std::vector<Point> pts, const std::string& name) {
                                        fmt_point(v[(j + 1) % n])));
     throw InvalidPolygon(fmt::format("{}: not simple", name));
   }
+  const FT area2 = CGAL::polygon_area_2(v.begin(), v.end(), Kernel());
+  assert(area2 != 0);  // a simple polygon with a non-collinear vertex has area
   if (area2 < 0) std::reverse(v.begin(), v.end());
   return Polygon(std::move(v));
 }

@@ -1,0 +1,27 @@
+#pragma once
+// Readers for the real outline datasets in ../shared/datasets (see its README):
+// ESICUP nesting instances (JSON) and MPEG-7 CE-Shape-1 contours (x y lines).
+// Outlines come back as read (not validated, orientation as in the file).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "jig/geometry/types.hpp"
+
+namespace jig {
+
+struct Outline {
+  std::string name;           // "albano#3", "Bone-1"
+  std::vector<Vec2d> points;  // closing repeated point removed; file units scaled by `scale`
+};
+
+// items[].shape.data of an ESICUP instance. Throws InputError naming file and field.
+std::vector<Outline> read_esicup(const std::filesystem::path& file, double scale = 1.0);
+// One MPEG-7 contour (unit box), scaled by `scale` [mm per unit]. Throws InputError
+// naming the file and line on a malformed line.
+Outline read_mpeg7(const std::filesystem::path& file, double scale = 1.0);
+
+// The shared datasets folder given at build time if it exists, else empty.
+std::filesystem::path shared_datasets_dir(const std::string& compiled_default);
+
+}  // namespace jig

@@ -1,0 +1,201 @@
+// translate_until_contact: exact first contact of a translating polygon.
+//
+// Along the ray, whether the interiors overlap can only change at an *event*:
+// a time when a vertex of one polygon lies on an edge of the other. The events
+// are collected exactly (vertex ray against edge), sorted, and the open
+// intervals between them are probed in order at their midpoints; the first
+// interval that overlaps starts at the contact time. The indexed version finds
+// the vertex-edge pairs whose ray can meet by box intersection in a frame where
+// the direction is the x axis (an affine map: ray parameters are preserved);
+// the brute-force version tries every pair.
+#include "jig/geometry/contact.hpp"
+
+#include <CGAL/box_intersection_d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "jig/geometry/predicates.hpp"
+
+namespace jig {
+
+namespace {
+
+struct Event {
+  FT t;
+  ContactFeature feature;
+};
+
+// Times t >= 0 at which point v + t*d lies on segment [a, b] (one, or the two
+// ends of a collinear overlap).
+void ray_segment_times(const Point& v, const Vector& d, const Point& a, const Point& b, std::vector<FT>& out) {
+  const Vector ab = b - a;
+  const FT den = CGAL::determinant(d, ab);
+  const Vector av = a - v;
+  if (den != 0) {
+    const FT t = CGAL::determinant(av, ab) / den;
+    if (t < 0) return;
+    const FT s = CGAL::determinant(av, d) / den;
+    if (s < 0 || s > 1) return;
+    out.push_back(t);
+    return;
+  }
+  if (CGAL::determinant(av, d) != 0) return;  // parallel, not collinear
+  const FT dd = d * d;
+  for (const Point& x : {a, b}) {
+    const FT t = ((x - v) * d) / dd;
+    if (t >= 0) out.push_back(t);
+  }
+}
+
+using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT>;
+
+// Candidate (vertex of `from`, edge of `to`) pairs whose rays v + t*dir, t >= 0,
+// may meet the edge. In the frame u = A p with A d = (|d|^2, 0) the rays are
+// horizontal; boxes are computed in doubles and widened by `eps` so that no
+// pair is missed (the exact test decides).
+template <class Visit>
+void candidate_pairs(const Polygon& from, const Polygon& to, const Vector& dir, Visit&& visit) {
+  const double dx = CGAL::to_double(dir.x()), dy = CGAL::to_double(dir.y());
+  auto map = [&](const Point& p) {
+    const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y());
+    return Vec2d{dx * x + dy * y, -dy * x + dx * y};
+  };
+  double scale = 1.0;
+  std::vector<Vec2d> uf, ut;
+  uf.reserve(from.size());
+  ut.reserve(to.size());
+  for (const Point& p : from.vertices()) uf.push_back(map(p));
+  for (const Point& p : to.vertices()) ut.push_back(map(p));
+  for (const Vec2d& u : uf) scale = std::max({scale, std::abs(u.x), std::abs(u.y)});
+  for (const Vec2d& u : ut) scale = std::max({scale, std::abs(u.x), std::abs(u.y)});
+  const double eps = 1e-9 * scale;
+  double to_xmax = -std::numeric_limits<double>::infinity();
+  for (const Vec2d& u : ut) to_xmax = std::max(to_xmax, u.x);
+  std::vector<Box> rays, edges;
+  rays.reserve(from.size());
+  for (std::size_t i = 0; i < uf.size(); ++i) {
+    if (uf[i].x > to_xmax + eps) continue;  // the ray starts past the whole obstacle
+    rays.emplace_back(CGAL::Bbox_2(uf[i].x - eps, uf[i].y - eps, to_xmax + eps, uf[i].y + eps), i);
+  }
+  edges.reserve(to.size());
+  for (std::size_t j = 0; j < ut.size(); ++j) {
+    const Vec2d a = ut[j], b = ut[(j + 1) % ut.size()];
+    edges.emplace_back(CGAL::Bbox_2(std::min(a.x, b.x) - eps, std::min(a.y, b.y) - eps, std::max(a.x, b.x) + eps,
+                                    std::max(a.y, b.y) + eps),
+                       j);
+  }
+  CGAL::box_intersection_d(rays.begin(), rays.end(), edges.begin(), edges.end(),
+                           [&](const Box& r, const Box& e) { visit(r.handle(), e.handle()); });
+}
+
+template <bool Indexed>
+void collect_events(const Polygon& m, const Polygon& o, std::size_t k, const Vector& d, std::vector<Event>& events) {
+  std::vector<FT> ts;
+  auto moving_vertex = [&](std::size_t i, std::size_t j) {
+    ts.clear();
+    ray_segment_times(m.vertex(i), d, o.vertex(j), o.vertex(j + 1), ts);
+    for (const FT& t : ts) events.push_back({t, {k, true, i, j, m.vertex(i) + t * d}});
+  };
+  auto obstacle_vertex = [&](std::size_t j, std::size_t i) {
+    ts.clear();
+    ray_segment_times(o.vertex(j), -d, m.vertex(i), m.vertex(i + 1), ts);
+    for (const FT& t : ts) events.push_back({t, {k, false, j, i, o.vertex(j)}});
+  };
+  if constexpr (Indexed) {
+    candidate_pairs(m, o, d, moving_vertex);
+    candidate_pairs(o, m, -d, obstacle_vertex);
+  } else {
+    for (std::size_t i = 0; i < m.size(); ++i)
+      for (std::size_t j = 0; j < o.size(); ++j) {
+        moving_vertex(i, j);
+        obstacle_vertex(j, i);
+      }
+  }
+}
+
+template <bool Indexed>
+bool overlap(const Polygon& p, const Polygon& q) {
+  if constexpr (Indexed) return interiors_overlap(p, q);
+  else return interiors_overlap_brute(p, q);
+}
+
+// Contact with one obstacle: status and time.
+template <bool Indexed>
+ContactResult contact_with(const Polygon& m, const Polygon& o, std::size_t k, const Vector& d) {
+  ContactResult r;
+  if (overlap<Indexed>(m, o)) {
+    r.status = ContactStatus::overlap_at_start;
+    r.obstacle = k;
+    return r;
+  }
+  std::vector<Event> events;
+  collect_events<Indexed>(m, o, k, d, events);
+  std::vector<FT> times;
+  times.reserve(events.size() + 1);
+  times.push_back(FT(0));
+  for (const Event& e : events) times.push_back(e.t);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  std::optional<FT> hit;
+  for (std::size_t i = 0; i < times.size() && !hit; ++i) {
+    const FT probe = (i + 1 < times.size()) ? (times[i] + times[i + 1]) / 2 : times[i] + 1;
+    if (overlap<Indexed>(m.translated(probe * d), o)) hit = times[i];
+  }
+  if (!hit) return r;  // free
+  r.status = ContactStatus::contact;
+  r.t = *hit;
+  r.obstacle = k;
+  for (const Event& e : events)
+    if (e.t == *hit) r.features.push_back(e.feature);
+  return r;
+}
+
+template <bool Indexed>
+ContactResult translate(const Polygon& moving, std::span<const Polygon> obstacles, const Vector& direction) {
+  if (direction == CGAL::NULL_VECTOR) throw std::invalid_argument("translate_until_contact: zero direction");
+  ContactResult best;
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    if constexpr (Indexed) {
+      // An obstacle whose box the moving box never reaches cannot be hit: skip
+      // it when it lies entirely behind the start (cheap half-plane test).
+      const CGAL::Bbox_2 ob = obstacles[k].bbox();
+      const double dx = CGAL::to_double(direction.x()), dy = CGAL::to_double(direction.y());
+      const CGAL::Bbox_2 mb = moving.bbox();
+      const double ob_max = std::max(dx * ob.xmin(), dx * ob.xmax()) + std::max(dy * ob.ymin(), dy * ob.ymax());
+      const double mb_min = std::min(dx * mb.xmin(), dx * mb.xmax()) + std::min(dy * mb.ymin(), dy * mb.ymax());
+      const double slack = 1e-9 * (std::abs(ob_max) + std::abs(mb_min) + 1.0);
+      if (ob_max < mb_min - slack) continue;
+    }
+    ContactResult r = contact_with<Indexed>(moving, obstacles[k], k, direction);
+    if (r.status == ContactStatus::overlap_at_start) return r;
+    if (r.status != ContactStatus::contact) continue;
+    if (best.status != ContactStatus::contact || r.t < best.t) {
+      best = std::move(r);
+    } else if (r.t == best.t) {
+      best.features.insert(best.features.end(), r.features.begin(), r.features.end());
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+ContactResult translate_until_contact(const Polygon& moving, std::span<const Polygon> obstacles,
+                                      const Vector& direction) {
+  return translate<true>(moving, obstacles, direction);
+}
+
+ContactResult translate_until_contact_brute(const Polygon& moving, std::span<const Polygon> obstacles,
+                                            const Vector& direction) {
+  return translate<false>(moving, obstacles, direction);
+}
+
+bool swept_polygon_overlaps(const Polygon& moving, const Vector& v, const Polygon& q) {
+  if (v == CGAL::NULL_VECTOR) return interiors_overlap(moving, q);
+  const ContactResult r = translate_until_contact(moving, std::span<const Polygon>(&q, 1), v);
+  return r.status == ContactStatus::overlap_at_start || (r.status == ContactStatus::contact && r.t < 1);
+}
+
+}  // namespace jig

@@ -1,0 +1,280 @@
+// Exact predicates between polygons. Overlap = open interiors intersect.
+//
+// interiors_overlap: the boundaries are intersected edge against edge (CGAL
+// box_intersection_d filters the pairs). A transversal crossing, or a shared
+// collinear piece with both interiors on the same side, means overlap. Else the
+// boundary of each polygon is cut at the points where it meets the other's into
+// arcs; an arc lies wholly inside or wholly outside the other polygon (or on its
+// boundary), so one point-location per arc decides.
+#include "jig/geometry/predicates.hpp"
+
+#include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/box_intersection_d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace jig {
+
+namespace {
+
+using EdgeBox = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT>;
+
+std::vector<EdgeBox> edge_boxes(const Polygon& p) {
+  std::vector<EdgeBox> boxes;
+  boxes.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) boxes.emplace_back(p.edge(i).bbox(), i);
+  return boxes;
+}
+
+// Points where polygon `p`'s edges meet the other boundary, per edge.
+struct Splits {
+  std::vector<std::vector<Point>> on_edge;
+  bool any = false;
+  explicit Splits(std::size_t n) : on_edge(n) {}
+  void add(std::size_t e, const Point& x) {
+    on_edge[e].push_back(x);
+    any = true;
+  }
+};
+
+// Outcome of intersecting edge i of p with edge j of q. Returns true when it
+// proves that the interiors overlap; otherwise records the meeting points.
+bool meet_edges(const Polygon& p, std::size_t i, const Polygon& q, std::size_t j, Splits& sp, Splits& sq) {
+  const Segment a = p.edge(i), b = q.edge(j);
+  const auto o1 = CGAL::orientation(a.source(), a.target(), b.source());
+  const auto o2 = CGAL::orientation(a.source(), a.target(), b.target());
+  if (o1 != CGAL::COLLINEAR && o1 == o2) return false;  // b strictly on one side
+  const auto o3 = CGAL::orientation(b.source(), b.target(), a.source());
+  const auto o4 = CGAL::orientation(b.source(), b.target(), a.target());
+  if (o3 != CGAL::COLLINEAR && o3 == o4) return false;
+  if (o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR && o3 != CGAL::COLLINEAR && o4 != CGAL::COLLINEAR)
+    return true;  // proper transversal crossing
+  if (o1 == CGAL::COLLINEAR && o2 == CGAL::COLLINEAR) {
+    // Collinear edges: their common piece (if any) has both endpoints among the
+    // four endpoints. Same direction => both interiors on the same (left) side.
+    std::vector<Point> common;
+    for (const Point& x : {b.source(), b.target()})
+      if (a.has_on(x)) common.push_back(x);
+    for (const Point& x : {a.source(), a.target()})
+      if (b.has_on(x)) common.push_back(x);
+    if (common.empty()) return false;
+    const bool has_length = std::any_of(common.begin(), common.end(), [&](const Point& x) { return x != common[0]; });
+    if (has_length && (a.to_vector() * b.to_vector()) > 0) return true;
+    for (const Point& x : common) {
+      sp.add(i, x);
+      sq.add(j, x);
+    }
+    return false;
+  }
+  // Touching at a single point that is an endpoint of at least one edge.
+  const auto x = CGAL::intersection(a, b);
+  if (!x) return false;
+  const Point* pt = boost::get<Point>(&*x);
+  assert(pt != nullptr);
+  sp.add(i, *pt);
+  sq.add(j, *pt);
+  return false;
+}
+
+// Does some arc of p's boundary (cut at the split points) lie inside q?
+// The boundary is walked as a cyclic sequence of vertices and split points; an
+// arc starts at each split point, and its first straight piece (to the next
+// point of the sequence) decides where the whole arc lies.
+bool some_arc_inside(const Polygon& p, Splits& sp, const Polygon& q) {
+  const auto& qv = q.vertices();
+  const std::size_t n = p.size();
+  std::vector<Point> seq;
+  std::vector<char> is_split;
+  seq.reserve(n + 8);
+  std::vector<char> vertex_split(n, 0);
+  for (std::size_t e = 0; e < n; ++e)
+    for (const Point& x : sp.on_edge[e]) {
+      if (x == p.vertex(e)) vertex_split[e] = 1;
+      if (x == p.vertex(e + 1)) vertex_split[(e + 1) % n] = 1;
+    }
+  for (std::size_t e = 0; e < n; ++e) {
+    const Point s = p.vertex(e), t = p.vertex(e + 1);
+    seq.push_back(s);
+    is_split.push_back(vertex_split[e]);
+    auto& pts = sp.on_edge[e];
+    std::sort(pts.begin(), pts.end(), [&](const Point& u, const Point& w) {
+      return CGAL::compare_distance_to_point(s, u, w) == CGAL::SMALLER;
+    });
+    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    for (const Point& x : pts) {
+      if (x == s || x == t) continue;
+      seq.push_back(x);
+      is_split.push_back(1);
+    }
+  }
+  for (std::size_t k = 0; k < seq.size(); ++k) {
+    if (!is_split[k]) continue;
+    const Point mid = CGAL::midpoint(seq[k], seq[(k + 1) % seq.size()]);
+    if (CGAL::bounded_side_2(qv.begin(), qv.end(), mid, Kernel()) == CGAL::ON_BOUNDED_SIDE) return true;
+  }
+  return false;
+}
+
+template <class ForEachPair>
+bool overlap_from_pairs(const Polygon& p, const Polygon& q, ForEachPair&& for_each_pair) {
+  if (!CGAL::do_overlap(p.bbox(), q.bbox())) return false;
+  Splits sp(p.size()), sq(q.size());
+  bool crossing = false;
+  for_each_pair([&](std::size_t i, std::size_t j) {
+    if (!crossing && meet_edges(p, i, q, j, sp, sq)) crossing = true;
+  });
+  if (crossing) return true;
+  if (!sp.any) {
+    // Boundaries disjoint: overlap iff one contains the other.
+    const auto& pv = p.vertices();
+    const auto& qv = q.vertices();
+    return CGAL::bounded_side_2(qv.begin(), qv.end(), pv[0], Kernel()) == CGAL::ON_BOUNDED_SIDE ||
+           CGAL::bounded_side_2(pv.begin(), pv.end(), qv[0], Kernel()) == CGAL::ON_BOUNDED_SIDE;
+  }
+  return some_arc_inside(p, sp, q) || some_arc_inside(q, sq, p);
+}
+
+}  // namespace
+
+bool interiors_overlap(const Polygon& p, const Polygon& q) {
+  return overlap_from_pairs(p, q, [&](auto&& visit) {
+    std::vector<EdgeBox> bp = edge_boxes(p), bq = edge_boxes(q);
+    CGAL::box_intersection_d(bp.begin(), bp.end(), bq.begin(), bq.end(),
+                             [&](const EdgeBox& a, const EdgeBox& b) { visit(a.handle(), b.handle()); });
+  });
+}
+
+bool interiors_overlap_brute(const Polygon& p, const Polygon& q) {
+  return overlap_from_pairs(p, q, [&](auto&& visit) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = 0; j < q.size(); ++j) visit(i, j);
+  });
+}
+
+Side locate(const Polygon& p, const Point& x) {
+  switch (CGAL::bounded_side_2(p.vertices().begin(), p.vertices().end(), x, Kernel())) {
+    case CGAL::ON_BOUNDED_SIDE: return Side::inside;
+    case CGAL::ON_BOUNDARY: return Side::on_boundary;
+    default: return Side::outside;
+  }
+}
+
+bool on_boundary(const Polygon& p, const Point& x) { return locate(p, x) == Side::on_boundary; }
+
+FT squared_distance_to_boundary(const Polygon& p, const Point& x) {
+  // Double distances prune the exact ones: only edges whose approximate
+  // distance is within a relative margin of the best are evaluated exactly.
+  const Vec2d xd = to_double(x);
+  std::vector<std::pair<double, std::size_t>> approx;
+  approx.reserve(p.size());
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2d a = to_double(p.vertex(i)), b = to_double(p.vertex(i + 1));
+    const Vec2d ab = b - a;
+    const double len2 = ab.dot(ab);
+    double s = len2 > 0 ? (xd - a).dot(ab) / len2 : 0.0;
+    s = std::clamp(s, 0.0, 1.0);
+    const double d = (xd - (a + ab * s)).norm();
+    approx.emplace_back(d, i);
+    best = std::min(best, d);
+  }
+  const double margin = 1e-9 * (best + xd.norm() + 1.0) + 1e-9;
+  FT best_exact = -1;
+  for (const auto& [d, i] : approx) {
+    if (d > best + margin) continue;
+    const FT e = CGAL::squared_distance(x, p.edge(i));
+    if (best_exact < 0 || e < best_exact) best_exact = e;
+  }
+  return best_exact;
+}
+
+FT boundary_squared_distance(const Polygon& p, const Polygon& q) {
+  // Boundaries meet or cross => 0; else the minimum is attained at a vertex.
+  std::vector<EdgeBox> bp = edge_boxes(p), bq = edge_boxes(q);
+  bool meet = false;
+  CGAL::box_intersection_d(bp.begin(), bp.end(), bq.begin(), bq.end(), [&](const EdgeBox& a, const EdgeBox& b) {
+    if (!meet && CGAL::do_intersect(p.edge(a.handle()), q.edge(b.handle()))) meet = true;
+  });
+  if (meet) return 0;
+  FT best = -1;
+  for (const Point& v : p.vertices()) {
+    const FT d = squared_distance_to_boundary(q, v);
+    if (best < 0 || d < best) best = d;
+  }
+  for (const Point& v : q.vertices()) {
+    const FT d = squared_distance_to_boundary(p, v);
+    if (d < best) best = d;
+  }
+  return best;
+}
+
+bool touches(const Polygon& p, const Polygon& q) {
+  return boundary_squared_distance(p, q) == 0 && !interiors_overlap(p, q);
+}
+
+BoundaryLocation nearest_boundary_location(const Polygon& p, Vec2d x, double vertex_tol) {
+  BoundaryLocation loc;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2d a = to_double(p.vertex(i)), b = to_double(p.vertex(i + 1));
+    const Vec2d ab = b - a;
+    const double s = std::clamp((x - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+    const double d = (x - (a + ab * s)).norm();
+    if (d < best) {
+      best = d;
+      loc.edge = i;
+    }
+  }
+  const Vec2d a = to_double(p.vertex(loc.edge)), b = to_double(p.vertex(loc.edge + 1));
+  const double da = (x - a).norm(), db = (x - b).norm();
+  if (da <= vertex_tol || db <= vertex_tol) {
+    loc.at_vertex = true;
+    loc.vertex = da <= db ? loc.edge : (loc.edge + 1) % p.size();
+  }
+  return loc;
+}
+
+Vector edge_outward_normal(const Polygon& p, std::size_t i) {
+  const Vector d = p.vertex(i + 1) - p.vertex(i);
+  return Vector(d.y(), -d.x());  // CCW polygon: interior on the left
+}
+
+Vec2d outward_normal(const Polygon& p, Vec2d x) {
+  auto unit = [&](std::size_t i) {
+    const Vec2d n = to_double(edge_outward_normal(p, i));
+    return n * (1.0 / n.norm());
+  };
+  const BoundaryLocation loc = nearest_boundary_location(p, x);
+  if (!loc.at_vertex) return unit(loc.edge);
+  const std::size_t prev = (loc.vertex + p.size() - 1) % p.size();
+  const Vec2d s = unit(prev) + unit(loc.vertex);
+  const double len = s.norm();
+  if (len == 0) return unit(loc.vertex);  // a zero-angle spike cannot occur in a simple polygon
+  return s * (1.0 / len);
+}
+
+bool disk_overlaps(const Polygon& p, const Point& c, const FT& r) {
+  if (locate(p, c) == Side::inside) return true;
+  return squared_distance_to_boundary(p, c) < r * r;
+}
+
+bool swept_disk_overlaps(const Polygon& p, const Point& c0, const Point& c1, const FT& r) {
+  if (c0 == c1) return disk_overlaps(p, c0, r);
+  if (locate(p, c0) == Side::inside) return true;
+  const Segment path(c0, c1);
+  const FT r2 = r * r;
+  const CGAL::Bbox_2 pb = path.bbox();
+  const double rd = CGAL::to_double(r) * (1 + 1e-9) + 1e-9;
+  const CGAL::Bbox_2 grown(pb.xmin() - rd, pb.ymin() - rd, pb.xmax() + rd, pb.ymax() + rd);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Segment e = p.edge(i);
+    if (!CGAL::do_overlap(grown, e.bbox())) continue;
+    if (CGAL::squared_distance(path, e) < r2) return true;
+  }
+  return false;
+}
+
+}  // namespace jig

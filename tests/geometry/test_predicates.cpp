@@ -1,0 +1,200 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "helpers.hpp"
+#include "jig/geometry/contact.hpp"
+#include "jig/geometry/predicates.hpp"
+#include "jig/geometry/random_polygon.hpp"
+#include "jig/geometry/transform.hpp"
+
+namespace jig {
+namespace {
+using test::poly;
+using test::rect;
+
+// All three overlap implementations must agree; returns their common answer.
+bool overlap_all(const Polygon& p, const Polygon& q) {
+  const bool fast = interiors_overlap(p, q);
+  EXPECT_EQ(fast, interiors_overlap_brute(p, q));
+  EXPECT_EQ(fast, interiors_overlap_boolean(p, q));
+  EXPECT_EQ(fast, interiors_overlap(q, p));
+  return fast;
+}
+
+TEST(Overlap, DisjointSquares) { EXPECT_FALSE(overlap_all(rect(0, 0, 1, 1), rect(2, 0, 3, 1))); }
+TEST(Overlap, CrossingSquares) { EXPECT_TRUE(overlap_all(rect(0, 0, 2, 2), rect(1, 1, 3, 3))); }
+
+TEST(Overlap, FlushEdgeToEdgeTouches) {
+  EXPECT_FALSE(overlap_all(rect(0, 0, 1, 1), rect(1, 0, 2, 1)));
+  EXPECT_TRUE(touches(rect(0, 0, 1, 1), rect(1, 0, 2, 1)));
+}
+
+TEST(Overlap, PartlyFlushEdgesTouch) {
+  EXPECT_FALSE(overlap_all(rect(0, 0, 1, 1), rect(1, 0.5, 2, 3)));
+  EXPECT_TRUE(touches(rect(0, 0, 1, 1), rect(1, 0.5, 2, 3)));
+}
+
+TEST(Overlap, VertexOnVertexTouches) {
+  EXPECT_FALSE(overlap_all(rect(0, 0, 1, 1), rect(1, 1, 2, 2)));
+  EXPECT_TRUE(touches(rect(0, 0, 1, 1), rect(1, 1, 2, 2)));
+}
+
+TEST(Overlap, VertexOnEdgeTouches) {
+  const Polygon tri = poly({{0, 1}, {1, 3}, {-1, 3}});  // tip at (0, 1)
+  EXPECT_FALSE(overlap_all(rect(-2, 0, 2, 1), tri));
+  EXPECT_TRUE(touches(rect(-2, 0, 2, 1), tri));
+}
+
+TEST(Overlap, CollinearEdgesWithExtraVertices) {
+  const Polygon a = poly({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}});
+  EXPECT_FALSE(overlap_all(a, rect(2, 0, 3, 1)));
+  EXPECT_TRUE(overlap_all(a, rect(1.5, 0, 3, 1)));
+}
+
+TEST(Overlap, IdenticalPolygonsOverlap) {
+  EXPECT_TRUE(overlap_all(rect(0, 0, 1, 1), rect(0, 0, 1, 1)));
+  EXPECT_FALSE(touches(rect(0, 0, 1, 1), rect(0, 0, 1, 1)));
+}
+
+TEST(Overlap, NestedPolygonsOverlap) {
+  EXPECT_TRUE(overlap_all(rect(0, 0, 10, 10), rect(2, 2, 3, 3)));
+  EXPECT_TRUE(overlap_all(rect(0, 0, 10, 10), rect(0, 2, 3, 3)));  // nested, sharing part of an edge
+}
+
+TEST(Overlap, SameLineSameSideOverlaps) {
+  // Two squares on the same side of the x axis sharing a piece of their bottom edges.
+  EXPECT_TRUE(overlap_all(rect(0, 0, 2, 1), rect(1, 0, 3, 1)));
+}
+
+TEST(Overlap, SliverTriangle) {
+  const Polygon sliver = poly({{0, 0}, {10, 0}, {5, 1e-9}});
+  EXPECT_TRUE(overlap_all(sliver, rect(4, -1, 6, 1e-10)));
+  EXPECT_FALSE(overlap_all(sliver, rect(4, -1, 6, 0)));
+  EXPECT_TRUE(touches(sliver, rect(4, -1, 6, 0)));
+}
+
+TEST(Overlap, HugeAndTinyCoordinates) {
+  EXPECT_FALSE(overlap_all(rect(1e6, 1e6, 1e6 + 1, 1e6 + 1), rect(1e6 + 1, 1e6, 1e6 + 2, 1e6 + 1)));
+  EXPECT_TRUE(overlap_all(rect(1e6, 1e6, 1e6 + 1, 1e6 + 1), rect(1e6 + 0.999, 1e6, 1e6 + 2, 1e6 + 1)));
+  EXPECT_FALSE(overlap_all(rect(0, 0, 1e-3, 1e-3), rect(1e-3, 0, 2e-3, 1e-3)));
+  EXPECT_TRUE(overlap_all(rect(0, 0, 1e-3, 1e-3), rect(0.5e-3, 0.5e-3, 2e-3, 1e-3)));
+}
+
+TEST(Overlap, InterlockedCombs) {
+  // Two combs whose teeth interleave and touch flush: no overlap.
+  const Polygon a = poly({{0, 0}, {5, 0}, {5, 1}, {4, 1}, {4, 3}, {3, 3}, {3, 1}, {2, 1}, {2, 3}, {1, 3}, {1, 1}, {0, 1}});
+  const Polygon b = poly({{2, 1}, {3, 1}, {3, 3}, {4, 3}, {4, 4}, {1, 4}, {1, 3}, {2, 3}});
+  EXPECT_FALSE(overlap_all(a, b));
+  EXPECT_TRUE(touches(a, b));
+}
+
+TEST(Distance, BoundaryDistanceIsExact) {
+  EXPECT_EQ(boundary_squared_distance(rect(0, 0, 1, 1), rect(4, 5, 6, 6)), 3 * 3 + 4 * 4);
+  EXPECT_EQ(boundary_squared_distance(rect(0, 0, 1, 1), rect(0.5, 0.5, 2, 2)), 0);
+  EXPECT_EQ(boundary_squared_distance(rect(0, 0, 10, 10), rect(2, 3, 4, 4)), 4);  // nested: to the boundary
+}
+
+TEST(Locate, PointsInsideOnAndOutside) {
+  const Polygon sq = rect(0, 0, 2, 2);
+  EXPECT_EQ(locate(sq, Point(1, 1)), Side::inside);
+  EXPECT_EQ(locate(sq, Point(2, 1)), Side::on_boundary);
+  EXPECT_EQ(locate(sq, Point(2, 2)), Side::on_boundary);
+  EXPECT_EQ(locate(sq, Point(3, 1)), Side::outside);
+  EXPECT_TRUE(on_boundary(sq, Point(0, 0.25)));
+  EXPECT_EQ(squared_distance_to_boundary(sq, Point(5, 6)), 9 + 16);
+}
+
+TEST(Normals, EdgeAndVertexRule) {
+  const Polygon sq = rect(0, 0, 2, 2);
+  const Vec2d n_edge = outward_normal(sq, {1, 0});
+  EXPECT_DOUBLE_EQ(n_edge.x, 0);
+  EXPECT_DOUBLE_EQ(n_edge.y, -1);
+  const Vec2d n_vertex = outward_normal(sq, {2, 2 - 0.5e-6});  // within 1e-6 of the vertex
+  EXPECT_NEAR(n_vertex.x, std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(n_vertex.y, std::sqrt(0.5), 1e-15);
+  const Vec2d n_near = outward_normal(sq, {2, 2 - 2e-6});  // beyond: the edge's normal
+  EXPECT_DOUBLE_EQ(n_near.x, 1);
+  EXPECT_DOUBLE_EQ(n_near.y, 0);
+  EXPECT_EQ(edge_outward_normal(sq, 0), Vector(0, -2));
+}
+
+TEST(Disk, OverlapAndTouch) {
+  const Polygon sq = rect(0, 0, 2, 2);
+  EXPECT_FALSE(disk_overlaps(sq, Point(3, 1), 1));  // touching at (2, 1)
+  EXPECT_TRUE(disk_overlaps(sq, Point(2.5, 1), 1));
+  EXPECT_TRUE(disk_overlaps(sq, Point(1, 1), FT(0.01)));  // centre inside
+  EXPECT_FALSE(swept_disk_overlaps(sq, Point(3, -5), Point(3, 5), 1));  // grazes x = 2
+  EXPECT_TRUE(swept_disk_overlaps(sq, Point(3, -5), Point(2.9, 5), 1));
+  EXPECT_TRUE(swept_disk_overlaps(sq, Point(-5, 1), Point(5, 1), FT(0.1)));  // passes through
+}
+
+TEST(Swept, PolygonSweep) {
+  const Polygon sq = rect(0, 0, 1, 1);
+  EXPECT_FALSE(swept_polygon_overlaps(sq, Vector(2, 0), rect(3, 0, 4, 1)));  // stops touching
+  EXPECT_TRUE(swept_polygon_overlaps(sq, Vector(2.5, 0), rect(3, 0, 4, 1)));
+  EXPECT_TRUE(swept_polygon_overlaps(sq, Vector(10, 0), rect(3, 0.2, 4, 0.3)));  // passes over it
+  EXPECT_FALSE(swept_polygon_overlaps(sq, Vector(10, 0), rect(3, 1, 4, 2)));     // slides flush past it
+}
+
+// Random pairs, many degenerate (integer grid, shared edges, same lines):
+// indexed, brute-force and Boolean-operation answers agree.
+TEST(OverlapRandom, IndexedAgreesWithBruteForceAndBooleanOps) {
+  std::mt19937_64 rng(20261212);
+  std::uniform_int_distribution<int> nv(3, 40), off(-25, 25);
+  int overlaps = 0, touch_count = 0;
+  const int n_cases = test::cases(3000);
+  for (int i = 0; i < n_cases; ++i) {
+    StarPolygonOptions o;
+    o.radius = 10;
+    o.grid = (i % 2 == 0) ? 1.0 : 0.0;
+    o.smooth = (i % 3 == 0);
+    const Polygon p = Polygon::from_points(random_star_polygon(rng, nv(rng), o));
+    Polygon q;
+    if (i % 4 == 0) {
+      // A translated copy on the grid: many flush edges and shared vertices.
+      q = p.translated(Vector(off(rng), off(rng)));
+    } else {
+      o.center = {static_cast<double>(off(rng)), static_cast<double>(off(rng))};
+      q = Polygon::from_points(random_star_polygon(rng, nv(rng), o));
+      if (i % 4 >= 2) {
+        // Start far away and slide into contact: exactly touching, or a hair
+        // beyond it (overlap), or a hair short of it (disjoint).
+        const Vector away(60 + off(rng), off(rng));
+        q = q.translated(away);
+        const std::vector<Polygon> obstacle{p};
+        const ContactResult r = translate_until_contact(q, obstacle, -away);
+        if (r.status == ContactStatus::contact) {
+          const FT extra = (i % 8 == 3) ? FT(1e-9) : (i % 8 == 7 ? FT(-1e-9) : FT(0));
+          q = q.translated((r.t + extra) * -away);
+        }
+      }
+    }
+    const bool fast = interiors_overlap(p, q);
+    ASSERT_EQ(fast, interiors_overlap_brute(p, q)) << "case " << i;
+    ASSERT_EQ(fast, interiors_overlap_boolean(p, q)) << "case " << i;
+    ASSERT_EQ(fast, intersection_area(p, q) > 0) << "case " << i;
+    overlaps += fast;
+    touch_count += touches(p, q);
+  }
+  // The generator must exercise both outcomes and real touching.
+  EXPECT_GT(overlaps, n_cases / 10);
+  EXPECT_LT(overlaps, n_cases * 9 / 10);
+  EXPECT_GT(touch_count, n_cases / 100);
+}
+
+TEST(OverlapRandom, LargePolygons) {
+  std::mt19937_64 rng(99);
+  for (int i = 0; i < test::cases(40); ++i) {
+    StarPolygonOptions o;
+    o.radius = 50;
+    const Polygon p = Polygon::from_points(random_star_polygon(rng, 500, o));
+    o.center = {60 + static_cast<double>(i % 7) * 5, static_cast<double>(i % 3)};
+    const Polygon q = Polygon::from_points(random_star_polygon(rng, 500, o));
+    ASSERT_EQ(interiors_overlap(p, q), interiors_overlap_brute(p, q)) << i;
+    ASSERT_EQ(interiors_overlap(p, q), interiors_overlap_boolean(p, q)) << i;
+  }
+}
+
+}  // namespace
+}  // namespace jig
