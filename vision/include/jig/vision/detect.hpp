@@ -1,0 +1,79 @@
+#pragma once
+// Image -> objects (paper IV-A, IV-B, IV-D): foreground by the background model,
+// morphological clean-up, connected components filtered by area, sub-pixel
+// contours, normals, and simple polygons in the table frame [mm].
+//
+// Sub-pixel edges: per component, the continuous Mahalanobis distance d(x) of
+// each pixel to the background Gaussian is (nearly) linear in the coverage of a
+// pixel by the object, so the edge is its iso-line at the level halfway between
+// the object's level (median inside) and the background's (median of a ring
+// outside). The iso-line of the bilinearly interpolated d is traced on a grid
+// upsampled `upsample` times and each point is then moved onto the iso-line.
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+#include "jig/calib/calibration.hpp"
+#include "jig/geometry/types.hpp"
+#include "jig/vision/background.hpp"
+
+namespace jig::vision {
+
+enum class NormalSource {
+  mask_gradient,  // gradient of the (smoothed) foreground mask, as the paper
+  polygon,        // bisector of the two adjacent edge normals of the polygon
+};
+
+struct DetectParams {
+  double threshold_sigma = 4.0;  // foreground when the bin value < exp(-t^2/2) [sigma]
+  int open_radius = 1;           // [px] morphological opening, then closing
+  int close_radius = 1;          // [px]
+  double min_area_px = 150.0;    // components smaller are dropped [px^2]
+  double max_area_px = 0.0;      // larger are dropped (warning); 0 = a quarter of the image [px^2]
+  bool subpixel = true;          // false: whole-pixel contours of the mask
+  int upsample = 4;              // grid refinement for the iso-line (1..8)
+  double simplify_mm = 0.1;      // polygon simplification tolerance [mm]; 0 = none
+  NormalSource normals = NormalSource::mask_gradient;
+  cv::Mat region;                // optional CV_8U, image size: where to look (non-zero)
+};
+
+struct BoxPx {
+  int x = 0, y = 0, width = 0, height = 0;  // [px]
+};
+
+struct DetectedObject {
+  int label = 0;                     // component label in `Detection::labels` (1-based)
+  double area_px = 0.0;              // pixel count of the component [px^2]
+  Vec2d centroid_px;                 // [px]
+  BoxPx box;                         // [px]
+  bool touches_border = false;       // component reaches the image border
+  std::vector<Vec2d> contour_px;     // sub-pixel outer contour [px], image orientation
+  std::vector<Vec2d> normals_px;     // outward unit normals at contour_px (image frame)
+  std::vector<Vec2d> polygon_mm;     // simple polygon, CCW, table frame [mm] (empty without calibration)
+  double area_mm2 = 0.0;             // of polygon_mm [mm^2]
+  Vec2d centroid_mm;                 // of polygon_mm [mm]
+};
+
+struct Detection {
+  cv::Mat foreground;                  // CV_8U 255/0 after morphology
+  cv::Mat labels;                      // CV_32S component labels (0 = background)
+  std::vector<DetectedObject> objects; // sorted by label
+  std::vector<std::string> warnings;   // merged components, no foreground, dropped components...
+};
+
+// Runs the pipeline on an 8-bit BGR image. With `calib` (may be null) the
+// polygons are mapped to the table frame and simplified to params.simplify_mm.
+// Throws InputError when params.region has the wrong size or params are out of range.
+// An image without foreground gives no objects and a warning.
+Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::Calibration* calib,
+                 const DetectParams& params = {});
+
+// Outward unit normals of a closed contour [px]: from the gradient of the
+// Gaussian-smoothed mask at each point, or from the contour polygon itself.
+std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& contour_px, const cv::Mat& mask, NormalSource source);
+
+// Overlay: foreground tinted, component ids, contours/polygons drawn on the image.
+// `scale` resizes the picture (e.g. 0.5 to keep files small).
+cv::Mat draw_overlay(const cv::Mat& bgr, const Detection& det, const calib::Calibration* calib, double scale = 1.0);
+
+}  // namespace jig::vision

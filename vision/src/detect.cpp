@@ -1,0 +1,339 @@
+#include "jig/vision/detect.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/simplify.hpp"
+#include "jig/vision/image_io.hpp"
+
+namespace jig::vision {
+namespace {
+
+constexpr int kRoiPad = 7;              // [px] around a component's box
+constexpr int kInnerErode = 2;          // [px] inside the edge: object level
+constexpr int kRingNear = 3;            // [px] background ring, from ...
+constexpr int kRingFar = 6;             // [px] ... to
+constexpr int kAllowedDilate = 4;       // [px] the iso-line may leave the component by this much
+constexpr double kRefineRange = 0.6;    // [px] search for the iso-line along the normal
+constexpr double kRefineStep = 0.1;     // [px]
+constexpr int kMergeErode = 3;          // [px] erosion that splits touching objects at a neck
+constexpr double kPreDecimatePx = 0.03; // [px] lossless-in-practice decimation before CGAL
+
+cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
+
+float median_of(const cv::Mat& f, const cv::Mat& mask) {
+  std::vector<float> v;
+  v.reserve(static_cast<std::size_t>(cv::countNonZero(mask)));
+  for (int y = 0; y < f.rows; ++y) {
+    const float* a = f.ptr<float>(y);
+    const unsigned char* m = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < f.cols; ++x)
+      if (m[x]) v.push_back(a[x]);
+  }
+  if (v.empty()) return 0.0f;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// Bilinear sample of a CV_32F image at (x, y) [px, pixel centres at integers], clamped.
+float sample(const cv::Mat& f, double x, double y) {
+  x = std::clamp(x, 0.0, static_cast<double>(f.cols - 1));
+  y = std::clamp(y, 0.0, static_cast<double>(f.rows - 1));
+  const int x0 = std::min(static_cast<int>(x), f.cols - 2 < 0 ? 0 : f.cols - 2);
+  const int y0 = std::min(static_cast<int>(y), f.rows - 2 < 0 ? 0 : f.rows - 2);
+  const int x1 = std::min(x0 + 1, f.cols - 1), y1 = std::min(y0 + 1, f.rows - 1);
+  const double ax = x - x0, ay = y - y0;
+  const float* r0 = f.ptr<float>(y0);
+  const float* r1 = f.ptr<float>(y1);
+  return static_cast<float>((1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x1]));
+}
+
+double signed_area(const std::vector<Vec2d>& p) {
+  double a = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) a += p[i].cross(p[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+Vec2d centroid_of(const std::vector<Vec2d>& p) {
+  double a = 0, cx = 0, cy = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+    const Vec2d u = p[i], v = p[(i + 1) % n];
+    const double c = u.cross(v);
+    a += c;
+    cx += (u.x + v.x) * c;
+    cy += (u.y + v.y) * c;
+  }
+  if (a == 0) return p.empty() ? Vec2d{} : p[0];
+  return {cx / (3 * a), cy / (3 * a)};
+}
+
+// Largest external contour of a binary image.
+std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
+  std::vector<std::vector<cv::Point>> cs;
+  cv::findContours(bin, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Point> best;
+  double best_a = -1;
+  for (auto& c : cs) {
+    const double a = cv::contourArea(c) + static_cast<double>(c.size()) * 1e-3;
+    if (a > best_a) {
+      best_a = a;
+      best = std::move(c);
+    }
+  }
+  return best;
+}
+
+// Sub-pixel contour of component `label` [image px].
+std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, int label, const cv::Rect& roi,
+                                    const BackgroundModel& model, int U) {
+  const cv::Mat lab = labels(roi);
+  const cv::Mat comp = lab == label;
+  const cv::Mat others = (lab != label) & (lab != 0);
+  const cv::Mat f = model.distance(bgr, roi);
+  cv::Mat inner;
+  cv::erode(comp, inner, disk(kInnerErode));
+  if (cv::countNonZero(inner) < 5) inner = comp;
+  const float level_obj = median_of(f, inner);
+  cv::Mat near, far, others_grown;
+  cv::dilate(comp, near, disk(kRingNear));
+  cv::dilate(comp, far, disk(kRingFar));
+  cv::dilate(others, others_grown, disk(1));
+  const cv::Mat ring = far & ~near & (lab == 0);
+  const float level_bg = cv::countNonZero(ring) > 0 ? median_of(f, ring) : 0.0f;
+  const float level = 0.5f * (level_obj + level_bg);
+  cv::Mat allowed;
+  cv::dilate(comp, allowed, disk(kAllowedDilate));
+  allowed &= ~others_grown;
+
+  cv::Mat fU, allowedU;
+  cv::resize(f, fU, {}, U, U, cv::INTER_LINEAR);
+  cv::resize(allowed, allowedU, fU.size(), 0, 0, cv::INTER_NEAREST);
+  const cv::Mat bin = (fU > level) & allowedU;
+  const auto c = largest_contour(bin);
+  if (c.size() < 3) return {};
+  std::vector<Vec2d> pts;
+  pts.reserve(c.size());
+  for (const auto& q : c) pts.push_back({(q.x + 0.5) / U - 0.5, (q.y + 0.5) / U - 0.5});  // ROI px
+  // Move each point onto the iso-line of the bilinear field, along the contour normal.
+  const std::size_t n = pts.size();
+  const std::size_t k = std::min<std::size_t>(2, n / 4);
+  std::vector<Vec2d> out(n);
+  const int steps = static_cast<int>(std::lround(2 * kRefineRange / kRefineStep));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2d t = pts[(i + k) % n] - pts[(i + n - k) % n];
+    const double len = t.norm();
+    out[i] = pts[i];
+    if (len == 0 || k == 0) continue;
+    const Vec2d nn{t.y / len, -t.x / len};
+    double best = 1e9;
+    double prev_s = -kRefineRange;
+    double prev_g = sample(f, pts[i].x + nn.x * prev_s, pts[i].y + nn.y * prev_s) - level;
+    for (int j = 1; j <= steps; ++j) {
+      const double s = -kRefineRange + j * kRefineStep;
+      const double g = sample(f, pts[i].x + nn.x * s, pts[i].y + nn.y * s) - level;
+      if ((prev_g <= 0) != (g <= 0)) {
+        const double z = prev_s + (s - prev_s) * prev_g / (prev_g - g);
+        if (std::abs(z) < std::abs(best)) best = z;
+      }
+      prev_s = s;
+      prev_g = g;
+    }
+    if (std::abs(best) <= kRefineRange) out[i] = pts[i] + nn * best;
+  }
+  for (auto& p : out) p = p + Vec2d{static_cast<double>(roi.x), static_cast<double>(roi.y)};
+  return out;
+}
+
+std::vector<Vec2d> pixel_contour(const cv::Mat& labels, int label, const cv::Rect& roi) {
+  const cv::Mat comp = labels(roi) == label;
+  const auto c = largest_contour(comp);
+  std::vector<Vec2d> out;
+  for (const auto& q : c) out.push_back({static_cast<double>(q.x + roi.x), static_cast<double>(q.y + roi.y)});
+  return out;
+}
+
+std::vector<Vec2d> decimate(const std::vector<Vec2d>& pts, double eps) {
+  if (pts.size() < 8 || eps <= 0) return pts;
+  std::vector<cv::Point2f> in, out;
+  in.reserve(pts.size());
+  for (const auto& p : pts) in.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  cv::approxPolyDP(in, out, eps, true);
+  if (out.size() < 3) return pts;
+  std::vector<Vec2d> r;
+  for (const auto& p : out) r.push_back({p.x, p.y});
+  return r;
+}
+
+// Polygon in mm from a pixel contour; empty when no simple polygon results.
+std::vector<Vec2d> to_polygon_mm(const std::vector<Vec2d>& contour, const calib::Calibration& calib, double tol) {
+  for (double eps : {kPreDecimatePx, 0.0}) {
+    std::vector<Vec2d> mm;
+    for (const auto& p : decimate(contour, eps)) mm.push_back(calib.to_table(p));
+    try {
+      return simplify_polygon(mm, tol);
+    } catch (const InvalidPolygon&) {
+      // try again without decimation, then give up (caller warns)
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& c, const cv::Mat& mask, NormalSource source) {
+  const std::size_t n = c.size();
+  std::vector<Vec2d> out(n);
+  if (n < 3) return out;
+  if (source == NormalSource::mask_gradient) {
+    CV_Assert(mask.type() == CV_8U);
+    cv::Mat m, gx, gy;
+    mask.convertTo(m, CV_32F, 1.0 / 255.0);
+    cv::GaussianBlur(m, m, {0, 0}, 1.5);
+    cv::Sobel(m, gx, CV_32F, 1, 0, 3);
+    cv::Sobel(m, gy, CV_32F, 0, 1, 3);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2d g{sample(gx, c[i].x, c[i].y), sample(gy, c[i].x, c[i].y)};
+      const double l = g.norm();
+      out[i] = l > 0 ? g * (-1.0 / l) : Vec2d{};  // the mask decreases outwards
+    }
+    return out;
+  }
+  // Polygon: outward edge normals averaged at each vertex (orientation from the signed area).
+  const double sgn = signed_area(c) > 0 ? 1.0 : -1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2d e0 = c[i] - c[(i + n - 1) % n], e1 = c[(i + 1) % n] - c[i];
+    auto outward = [&](Vec2d e) {
+      const double l = e.norm();
+      return l > 0 ? Vec2d{e.y, -e.x} * (sgn / l) : Vec2d{};
+    };
+    const Vec2d s = outward(e0) + outward(e1);
+    const double l = s.norm();
+    out[i] = l > 0 ? s * (1.0 / l) : outward(e1);
+  }
+  return out;
+}
+
+Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const calib::Calibration* calib,
+                 const DetectParams& p) {
+  if (p.upsample < 1 || p.upsample > 8) throw InputError(fmt::format("upsample {} not in [1, 8]", p.upsample));
+  if (!(p.threshold_sigma > 0)) throw InputError(fmt::format("threshold {} must be > 0", p.threshold_sigma));
+  if (p.open_radius < 0 || p.close_radius < 0) throw InputError("morphology radii must be >= 0");
+  if (!(p.simplify_mm >= 0)) throw InputError(fmt::format("simplify tolerance {} mm must be >= 0", p.simplify_mm));
+  const cv::Mat bgr = to_bgr(bgr_in, "image");
+  if (!p.region.empty() && p.region.size() != bgr.size())
+    throw InputError(fmt::format("region mask is {}x{}, the image is {}x{}", p.region.cols, p.region.rows, bgr.cols,
+                                 bgr.rows));
+  Detection det;
+  cv::Mat fg = model.foreground(bgr, p.threshold_sigma);
+  if (!p.region.empty()) fg &= (p.region != 0);
+  if (p.open_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_OPEN, disk(p.open_radius));
+  if (p.close_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, disk(p.close_radius));
+  det.foreground = fg;
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(fg, det.labels, stats, centroids, 8, CV_32S);
+  const double max_area = p.max_area_px > 0 ? p.max_area_px : 0.25 * bgr.total();
+  if (n <= 1) {
+    det.warnings.push_back("no foreground in the image (nothing differs from the background model)");
+    return det;
+  }
+  int small = 0;
+  const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
+  for (int l = 1; l < n; ++l) {
+    const double area = stats.at<int>(l, cv::CC_STAT_AREA);
+    const cv::Rect box(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
+                       stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
+    const Vec2d c{centroids.at<double>(l, 0), centroids.at<double>(l, 1)};
+    if (area < p.min_area_px) {
+      ++small;
+      continue;
+    }
+    if (area > max_area) {
+      det.warnings.push_back(fmt::format(
+          "component at ({:.0f}, {:.0f}) px, area {:.0f} px, is larger than the maximum {:.0f} px: dropped", c.x, c.y,
+          area, max_area));
+      continue;
+    }
+    DetectedObject o;
+    o.label = l;
+    o.area_px = area;
+    o.centroid_px = c;
+    o.box = {box.x, box.y, box.width, box.height};
+    o.touches_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
+    const cv::Rect roi = cv::Rect(box.x - kRoiPad, box.y - kRoiPad, box.width + 2 * kRoiPad, box.height + 2 * kRoiPad) & whole;
+    // Touching objects merge into one component: a neck that an erosion cuts shows it.
+    {
+      cv::Mat comp = det.labels(roi) == l, er, lab2, st2, c2;
+      cv::erode(comp, er, disk(kMergeErode));
+      const int m = cv::connectedComponentsWithStats(er, lab2, st2, c2, 8, CV_32S);
+      int big = 0;
+      for (int j = 1; j < m; ++j)
+        if (st2.at<int>(j, cv::CC_STAT_AREA) >= std::max(20.0, 0.25 * p.min_area_px)) ++big;
+      if (big >= 2)
+        det.warnings.push_back(fmt::format(
+            "component {} at ({:.0f}, {:.0f}) px looks like {} touching objects merged into one (it splits when eroded "
+            "by {} px); separate them",
+            l, c.x, c.y, big, kMergeErode));
+    }
+    o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.upsample)
+                              : pixel_contour(det.labels, l, roi);
+    if (o.contour_px.size() < 3) o.contour_px = pixel_contour(det.labels, l, roi);
+    if (calib) {
+      o.polygon_mm = to_polygon_mm(o.contour_px, *calib, p.simplify_mm);
+      if (o.polygon_mm.empty() && p.subpixel) o.polygon_mm = to_polygon_mm(pixel_contour(det.labels, l, roi), *calib, p.simplify_mm);
+      if (o.polygon_mm.empty()) {
+        det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px: contour is not a simple polygon; skipped", l, c.x, c.y));
+        continue;
+      }
+      o.area_mm2 = std::abs(signed_area(o.polygon_mm));
+      o.centroid_mm = centroid_of(o.polygon_mm);
+    }
+    o.normals_px = contour_normals(o.contour_px,
+                                   p.normals == NormalSource::mask_gradient ? cv::Mat(det.labels == l) : cv::Mat(),
+                                   p.normals);
+    det.objects.push_back(std::move(o));
+  }
+  if (small > 0 && det.objects.empty())
+    det.warnings.push_back(fmt::format("no objects: {} foreground specks, all smaller than {:.0f} px", small, p.min_area_px));
+  return det;
+}
+
+cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::Calibration* calib, double scale) {
+  const cv::Mat bgr = to_bgr(bgr_in, "image");
+  cv::Mat out = bgr.clone();
+  if (!det.foreground.empty()) {
+    cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(255, 0, 255));
+    cv::Mat blend;
+    cv::addWeighted(bgr, 0.55, tint, 0.45, 0, blend);
+    blend.copyTo(out, det.foreground);
+  }
+  if (scale != 1.0) cv::resize(out, out, {}, scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  constexpr int kShift = 4;
+  auto P = [&](Vec2d q) {
+    return cv::Point(static_cast<int>(std::lround((q.x + 0.5) * scale * (1 << kShift) - 0.5 * (1 << kShift))),
+                     static_cast<int>(std::lround((q.y + 0.5) * scale * (1 << kShift) - 0.5 * (1 << kShift))));
+  };
+  const int thick = std::max(1, static_cast<int>(std::lround(1.5 * scale)));
+  for (const auto& o : det.objects) {
+    std::vector<cv::Point> c;
+    for (const auto& q : o.contour_px) c.push_back(P(q));
+    cv::polylines(out, std::vector<std::vector<cv::Point>>{c}, true, cv::Scalar(0, 255, 255), thick, cv::LINE_AA, kShift);
+    if (calib && !o.polygon_mm.empty()) {
+      std::vector<cv::Point> poly;
+      for (const auto& m : o.polygon_mm) poly.push_back(P(calib->to_pixel(m)));
+      cv::polylines(out, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(0, 0, 255), thick, cv::LINE_AA, kShift);
+      for (const auto& q : poly) cv::circle(out, q, 2 << kShift, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA, kShift);
+    }
+    const std::string text = std::to_string(o.label);
+    const cv::Point at(static_cast<int>(o.centroid_px.x * scale) - 6, static_cast<int>(o.centroid_px.y * scale) + 6);
+    cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 4, cv::LINE_AA);
+    cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  }
+  return out;
+}
+
+}  // namespace jig::vision
