@@ -8,11 +8,22 @@
 // the vertex-edge pairs whose ray can meet by box intersection in a frame where
 // the direction is the x axis (an affine map: ray parameters are preserved);
 // the brute-force version tries every pair.
+//
+// To keep the indexed version output-sensitive on outlines whose rays cross
+// many edges, an upper bound on the contact time comes first: each vertex's
+// first edge along its ray (CGAL AABB tree, in doubles, z = 0) is re-checked
+// exactly; a vertex that enters an edge's interior from outside proves overlap
+// just after that time. Rays are then clipped at the bound.
 #include "jig/geometry/contact.hpp"
 
+#include <CGAL/AABB_segment_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 
@@ -49,6 +60,62 @@ void ray_segment_times(const Point& v, const Vector& d, const Point& a, const Po
   }
 }
 
+// Exact time at which v + t*d enters the interior of edge [a, b] of a CCW
+// polygon from outside (crossing inside the edge, moving against its outward
+// normal): overlap is certain just after it.
+std::optional<FT> entering_time(const Point& v, const Vector& d, const Point& a, const Point& b) {
+  const Vector ab = b - a;
+  const FT den = CGAL::determinant(d, ab);  // = d . outward normal of [a, b]
+  if (den >= 0) return std::nullopt;
+  const Vector av = a - v;
+  const FT t = CGAL::determinant(av, ab) / den;
+  if (t < 0) return std::nullopt;
+  const FT s = CGAL::determinant(av, d) / den;
+  if (s <= 0 || s >= 1) return std::nullopt;
+  return t;
+}
+
+namespace approx {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Segments = std::vector<K::Segment_3>;
+using Primitive = CGAL::AABB_segment_primitive<K, Segments::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+}  // namespace approx
+
+// Smallest entering time over the first few edges met by each vertex ray of
+// `from` (direction `dir`) against `to`, or none.
+void entering_bound(const Polygon& from, const Polygon& to, const Vector& dir, std::optional<FT>& bound) {
+  // In the frame u = A p (A d = (|d|^2, 0)) the rays run along +x: CGAL's
+  // ray-segment construction in doubles is reliable there (z = 0 throughout).
+  const Vec2d dd = to_double(dir);
+  auto map = [&](const Point& p) {
+    const Vec2d q = to_double(p);
+    return approx::K::Point_3(dd.x * q.x + dd.y * q.y, -dd.y * q.x + dd.x * q.y, 0);
+  };
+  approx::Segments segs;
+  segs.reserve(to.size());
+  for (std::size_t j = 0; j < to.size(); ++j) segs.emplace_back(map(to.vertex(j)), map(to.vertex(j + 1)));
+  const approx::Tree tree(segs.begin(), segs.end());
+  const approx::K::Vector_3 d3(1, 0, 0);
+  constexpr int kTries = 3;  // edges examined per ray before giving up on it
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const approx::K::Ray_3 ray(map(from.vertex(i)), d3);
+    std::vector<approx::Segments::const_iterator> skipped;
+    for (int k = 0; k < kTries; ++k) {
+      const auto hit = tree.first_intersected_primitive(
+          ray, [&](approx::Segments::const_iterator id) { return std::find(skipped.begin(), skipped.end(), id) != skipped.end(); });
+      if (!hit) break;
+      const std::size_t j = static_cast<std::size_t>(*hit - segs.begin());
+      const auto t = entering_time(from.vertex(i), dir, to.vertex(j), to.vertex(j + 1));
+      if (t) {
+        if (!bound || *t < *bound) bound = *t;
+        break;
+      }
+      skipped.push_back(*hit);
+    }
+  }
+}
+
 using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT>;
 
 // Candidate (vertex of `from`, edge of `to`) pairs whose rays v + t*dir, t >= 0,
@@ -56,7 +123,8 @@ using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t, 
 // horizontal; boxes are computed in doubles and widened by `eps` so that no
 // pair is missed (the exact test decides).
 template <class Visit>
-void candidate_pairs(const Polygon& from, const Polygon& to, const Vector& dir, Visit&& visit) {
+void candidate_pairs(const Polygon& from, const Polygon& to, const Vector& dir, const std::optional<FT>& bound,
+                     Visit&& visit) {
   const double dx = CGAL::to_double(dir.x()), dy = CGAL::to_double(dir.y());
   auto map = [&](const Point& p) {
     const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y());
@@ -73,11 +141,15 @@ void candidate_pairs(const Polygon& from, const Polygon& to, const Vector& dir, 
   const double eps = 1e-9 * scale;
   double to_xmax = -std::numeric_limits<double>::infinity();
   for (const Vec2d& u : ut) to_xmax = std::max(to_xmax, u.x);
+  // Length of a ray clipped at the bound, in the mapped frame (speed |d|^2).
+  const double reach = bound ? CGAL::to_double(*bound) * (dx * dx + dy * dy) * (1 + 1e-9) + eps
+                             : std::numeric_limits<double>::infinity();
   std::vector<Box> rays, edges;
   rays.reserve(from.size());
   for (std::size_t i = 0; i < uf.size(); ++i) {
     if (uf[i].x > to_xmax + eps) continue;  // the ray starts past the whole obstacle
-    rays.emplace_back(CGAL::Bbox_2(uf[i].x - eps, uf[i].y - eps, to_xmax + eps, uf[i].y + eps), i);
+    const double end = std::min(to_xmax, uf[i].x + reach) + eps;
+    rays.emplace_back(CGAL::Bbox_2(uf[i].x - eps, uf[i].y - eps, end, uf[i].y + eps), i);
   }
   edges.reserve(to.size());
   for (std::size_t j = 0; j < ut.size(); ++j) {
@@ -91,7 +163,8 @@ void candidate_pairs(const Polygon& from, const Polygon& to, const Vector& dir, 
 }
 
 template <bool Indexed>
-void collect_events(const Polygon& m, const Polygon& o, std::size_t k, const Vector& d, std::vector<Event>& events) {
+void collect_events(const Polygon& m, const Polygon& o, std::size_t k, const Vector& d, const std::optional<FT>& bound,
+                    std::vector<Event>& events) {
   std::vector<FT> ts;
   auto moving_vertex = [&](std::size_t i, std::size_t j) {
     ts.clear();
@@ -104,8 +177,8 @@ void collect_events(const Polygon& m, const Polygon& o, std::size_t k, const Vec
     for (const FT& t : ts) events.push_back({t, {k, false, j, i, o.vertex(j)}});
   };
   if constexpr (Indexed) {
-    candidate_pairs(m, o, d, moving_vertex);
-    candidate_pairs(o, m, -d, obstacle_vertex);
+    candidate_pairs(m, o, d, bound, moving_vertex);
+    candidate_pairs(o, m, -d, bound, obstacle_vertex);
   } else {
     for (std::size_t i = 0; i < m.size(); ++i)
       for (std::size_t j = 0; j < o.size(); ++j) {
@@ -130,16 +203,26 @@ ContactResult contact_with(const Polygon& m, const Polygon& o, std::size_t k, co
     r.obstacle = k;
     return r;
   }
+  std::optional<FT> bound;
+  if constexpr (Indexed) {
+    entering_bound(m, o, d, bound);
+    entering_bound(o, m, -d, bound);
+  }
   std::vector<Event> events;
-  collect_events<Indexed>(m, o, k, d, events);
+  collect_events<Indexed>(m, o, k, d, bound, events);
   std::vector<FT> times;
   times.reserve(events.size() + 1);
   times.push_back(FT(0));
-  for (const Event& e : events) times.push_back(e.t);
+  for (const Event& e : events)
+    if (!bound || e.t <= *bound) times.push_back(e.t);
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   std::optional<FT> hit;
   for (std::size_t i = 0; i < times.size() && !hit; ++i) {
+    if (bound && times[i] == *bound) {
+      hit = times[i];  // overlap is certain just after the bound
+      break;
+    }
     const FT probe = (i + 1 < times.size()) ? (times[i] + times[i + 1]) / 2 : times[i] + 1;
     if (overlap<Indexed>(m.translated(probe * d), o)) hit = times[i];
   }
