@@ -3,6 +3,7 @@
 // checker and as a test reference).
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
 #include <iterator>
@@ -31,6 +32,38 @@ FT intersection_area(const Polygon& p, const Polygon& q) {
   for (const auto& part : parts) {
     area += part.outer_boundary().area();
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) area += h->area();  // holes are CW: negative
+  }
+  return area;
+}
+
+FT swept_intersection_area(const Polygon& p, const Vector& v, const Polygon& q) {
+  const CGAL::Bbox_2 qb = q.bbox();
+  std::vector<CgalPolygon> pieces;
+  auto add = [&](CgalPolygon piece) {
+    if (CGAL::do_overlap(piece.bbox(), qb)) pieces.push_back(std::move(piece));
+  };
+  add(to_cgal(p));
+  if (v != CGAL::NULL_VECTOR) {
+    add(to_cgal(p.translated(v)));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Point a = p.vertex(i), c = p.vertex(i + 1);
+      const auto o = CGAL::orientation(a, c, c + v);
+      if (o == CGAL::COLLINEAR) continue;  // edge parallel to v sweeps no area
+      std::vector<Point> quad{a, c, c + v, a + v};
+      if (o == CGAL::CLOCKWISE) std::reverse(quad.begin(), quad.end());
+      add(CgalPolygon(quad.begin(), quad.end()));
+    }
+  }
+  if (pieces.empty()) return 0;
+  CGAL::Polygon_set_2<Kernel> swept;
+  swept.join(pieces.begin(), pieces.end());
+  swept.intersection(to_cgal(q));
+  std::vector<CgalPolygonWithHoles> parts;
+  swept.polygons_with_holes(std::back_inserter(parts));
+  FT area = 0;
+  for (const auto& part : parts) {
+    area += part.outer_boundary().area();
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h) area += h->area();
   }
   return area;
 }

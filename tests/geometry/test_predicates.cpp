@@ -198,3 +198,30 @@ TEST(OverlapRandom, LargePolygons) {
 
 }  // namespace
 }  // namespace jig
+
+namespace jig {
+namespace {
+// The fast swept-polygon test (through translate_until_contact) agrees with the
+// Boolean-operation area of the swept region on random cases.
+TEST(SweptRandom, FastAgreesWithBooleanSweptArea) {
+  std::mt19937_64 rng(8080);
+  std::uniform_int_distribution<int> nv(3, 20), off(-30, 30);
+  int hits = 0;
+  const int n_cases = test::cases(600);
+  for (int i = 0; i < n_cases; ++i) {
+    StarPolygonOptions o;
+    o.radius = 8;
+    o.grid = (i % 2 == 0) ? 1.0 : 0.0;
+    const Polygon p = Polygon::from_points(random_star_polygon(rng, nv(rng), o));
+    o.center = {static_cast<double>(off(rng)), static_cast<double>(off(rng))};
+    const Polygon q = Polygon::from_points(random_star_polygon(rng, nv(rng), o));
+    const Vector v(off(rng), off(rng) / 3);
+    const bool fast = swept_polygon_overlaps(p, v, q);
+    ASSERT_EQ(fast, swept_intersection_area(p, v, q) > 0) << "case " << i;
+    hits += fast;
+  }
+  EXPECT_GT(hits, n_cases / 10);
+  EXPECT_LT(hits, n_cases * 9 / 10);
+}
+}  // namespace
+}  // namespace jig

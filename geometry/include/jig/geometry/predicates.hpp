@@ -18,6 +18,10 @@ bool interiors_overlap_brute(const Polygon& p, const Polygon& q);
 bool interiors_overlap_boolean(const Polygon& p, const Polygon& q);
 // Exact area of the intersection of the two polygons [mm^2] (Boolean ops).
 FT intersection_area(const Polygon& p, const Polygon& q);
+// Exact area of q covered by the region that p sweeps when translated from 0
+// to v [mm^2]: the union of p, p + v and every edge's parallelogram, by
+// Boolean ops (independent reference, used by the checker).
+FT swept_intersection_area(const Polygon& p, const Vector& v, const Polygon& q);
 
 // Boundaries meet and interiors are disjoint.
 bool touches(const Polygon& p, const Polygon& q);
