@@ -1,0 +1,1 @@
+jig_bench(bench_grasp SOURCES bench_enumerate.cpp LIBS jig::grasp jig::geometry)

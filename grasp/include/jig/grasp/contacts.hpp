@@ -1,0 +1,36 @@
+#pragma once
+// Contact candidates on a polygon boundary (spec planning-model.md section 4).
+// Doubles only (no CGAL): frames are whatever frame the polygon is given in.
+#include <cstddef>
+#include <vector>
+
+#include "jig/geometry/types.hpp"
+
+namespace jig::grasp {
+
+// How contact candidates are placed on a boundary.
+struct SamplingOptions {
+  double spacing = 2.0;           // [mm] arc-length step between samples; > 0
+  bool edge_midpoints = true;     // also one sample at every edge midpoint
+  double smoothing_radius = 0.0;  // [mm] 0: spec edge normals; > 0: normals averaged over the
+                                  // boundary within this arc length on each side (noisy outlines)
+};
+
+// One contact candidate. Samples never lie within kVertexTolerance of a
+// vertex, so the spec normal is always the normal of `edge`.
+struct ContactSample {
+  Vec2d point;            // [mm] on the boundary (rounded from the exact edge point)
+  Vec2d normal_in;        // inward unit normal (edge normal, or smoothed)
+  std::size_t edge = 0;   // edge index (from vertex `edge` to `edge + 1`, CCW polygon)
+  double t = 0.0;         // exact position on the edge: v_edge + t (v_edge+1 - v_edge), 0 < t < 1
+  double arc = 0.0;       // [mm] arc length from vertex 0 along the CCW boundary
+};
+
+// Samples at arc lengths k*spacing from vertex 0 (skipping those within
+// 1e-6 mm of a vertex) plus edge midpoints, in boundary order.
+// `polygon`: simple, either orientation (stored CCW). Throws InvalidPolygon
+// (an InputError) for a bad polygon, std::invalid_argument for spacing <= 0 or
+// smoothing_radius < 0.
+std::vector<ContactSample> sample_boundary(const std::vector<Vec2d>& polygon, const SamplingOptions& options);
+
+}  // namespace jig::grasp

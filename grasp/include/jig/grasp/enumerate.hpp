@@ -1,0 +1,119 @@
+#pragma once
+// 3-contact grasp candidates of a scene's goal pair in its assembled state
+// (spec planning-model.md sections 3, 4; issue 3). No CGAL here (pimpl).
+//
+// Frame: the table frame with object a at its scene placement and b at
+// T_rel (the assembled state T_b = T_a o T_rel with T_a = identity).
+// Role 0: the fingers hold a, the support touches b. Role 1: the reverse.
+//
+// A candidate (f1, f2, s) is a pair f1 < f2 of samples on the held object and
+// a sample s on the supported object such that
+//   1. both finger disks (centre c + r n_out) are free of both objects
+//      (overlap tested exactly with radius r - 1e-6 mm, spec tolerance);
+//   2. the opening |centre1 - centre2| lies in [min_opening - 1e-6, max_opening + 1e-6];
+//   3. the two fingers are closed (Nguyen, gripper.friction, exact);
+//   4. s lies on the boundary of the convex hull of the assembled pair (where a
+//      flat support face can touch the pair without entering it; exact);
+//   5. the support face there (the line of that hull edge) leaves both finger
+//      disks on the pair's side: each finger centre at least r - 1e-6 mm inside
+//      the line (double arithmetic).
+// Whether the support body of the scene really reaches s is the planner's job.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "jig/geometry/scene.hpp"
+#include "jig/grasp/closure.hpp"
+#include "jig/grasp/contacts.hpp"
+#include "jig/grasp/features.hpp"
+
+namespace jig::grasp {
+
+inline constexpr double kGraspTolerance = 1e-6;  // [mm], spec section 5
+
+struct GraspOptions {
+  SamplingOptions sampling;     // contact candidates on both objects
+  int samples_per_object = 0;   // > 0: each object's spacing = its perimeter / this (overrides sampling.spacing)
+};
+
+// Indices: f1 < f2 into the held object's samples, s into the supported one's.
+struct Triple {
+  std::uint32_t f1 = 0, f2 = 0, s = 0;
+  friend auto operator<=>(const Triple&, const Triple&) = default;
+};
+
+class GraspProblem {
+ public:
+  // Builds the assembled pair and its contact samples. Throws InputError when
+  // a or b is not an object of the scene, when the assembled pair overlaps
+  // and goal.overlap is false (message names both ids and the overlap area),
+  // or for bad sampling options.
+  static GraspProblem from_scene(const Scene& scene, const GraspOptions& options = {});
+  GraspProblem(GraspProblem&&) noexcept;
+  GraspProblem& operator=(GraspProblem&&) noexcept;
+  ~GraspProblem();
+
+  const std::string& object_id(int object) const;   // 0: a, 1: b
+  Pose2d pose(int object) const;                      // 0: identity, 1: T_rel
+  std::vector<Vec2d> polygon(int object) const;       // assembled, CCW [mm]
+  const std::vector<ContactSample>& samples(int object) const;
+  bool finger_free(int object, std::size_t sample) const;     // condition 1
+  bool support_reachable(int object, std::size_t sample) const;  // condition 4
+  // Condition 5 for fingers i, j on `held` and a reachable sample s on the other object.
+  bool fingers_clear_of_support(int held, std::size_t i, std::size_t j, std::size_t s) const;
+  static int held_object(int role) { return role; }
+  static int supported_object(int role) { return 1 - role; }
+
+  // Conditions 2 and 3 for samples i, j of `object` (no disk test).
+  bool finger_pair_ok(int object, std::size_t i, std::size_t j) const;
+
+  // All candidates of a role, sorted. Indexed: a 4-D kd-tree over (point,
+  // normal) of the free finger samples answers, for each sample, a box query
+  // enclosing the friction-cone sector within reach and the matching normal
+  // arc; the exact tests above then decide. Work ~ n log n + pairs tried +
+  // output. Precondition: role 0 or 1.
+  std::vector<Triple> candidates(int role) const;
+  // The paper's method: every triple (s outermost, then f1 < f2) is tested
+  // with the same predicates. O(n_held^2 n_supported). `supports` restricts s
+  // to the given sample indices (for sampled timing); empty = all.
+  std::vector<Triple> candidates_brute(int role, std::span<const std::uint32_t> supports = {}) const;
+  // Number of finger pairs passing conditions 1-3 found by the index (for stats).
+  std::size_t finger_pair_count(int role) const;
+
+  // The grasp of a triple (fingers, then support; inward unit normals).
+  Grasp3 grasp(int role, const Triple& t) const;
+  // The contacts for closure: fingers with gripper.friction, support with
+  // support_friction; normals are the exact edge normals (or smoothed ones).
+  std::array<PointContact, 3> contacts(int role, const Triple& t) const;
+  // Exact 3-contact force closure (spec section 4). Note: condition 3 (closed
+  // fingers) already implies it, so every candidate is force closed; the
+  // epsilon below is what tells candidates apart.
+  bool force_closed(int role, const Triple& t) const;
+  // Ferrari-Canny epsilon, torque about the assembled pair's area centroid,
+  // scaled by the largest centroid-vertex distance (torque_scale()).
+  double epsilon(int role, const Triple& t) const;
+  Vec2d centroid() const;       // [mm] area centroid of the assembled pair (a and b's areas added)
+  double torque_scale() const;  // [mm]
+  const Scene& scene() const;
+
+  struct Impl;  // opaque (exact geometry lives in the .cpp)
+
+ private:
+  explicit GraspProblem(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Counts of both roles, as `jig grasps` prints them.
+struct GraspCounts {
+  std::size_t candidates = 0;  // both roles
+  std::size_t closed = 0;      // force closed among them
+  std::array<std::size_t, 2> per_role{};
+  std::array<std::size_t, 2> closed_per_role{};
+  double enumerate_ms = 0.0, closure_ms = 0.0;
+};
+GraspCounts count_grasps(const GraspProblem& problem, bool brute);
+
+}  // namespace jig::grasp

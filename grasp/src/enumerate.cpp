@@ -1,0 +1,505 @@
+// Contact sampling on exact polygons and the 3-contact candidate enumeration
+// (indexed with a CGAL kd-tree, and the brute-force reference). The one
+// CGAL-kernel-heavy translation unit of jig::grasp.
+#include "jig/grasp/enumerate.hpp"
+
+#include <CGAL/Kd_tree.h>
+#include <CGAL/Search_traits.h>
+#include <CGAL/convex_hull_2.h>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "closure_core.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/polygon.hpp"
+#include "jig/geometry/predicates.hpp"
+#include "jig/geometry/transform.hpp"
+
+namespace jig::grasp {
+
+static_assert(std::is_same_v<FT::ET, detail::Q>, "kernel exact type and closure rational must agree");
+
+namespace {
+
+// Samples of one exact CCW polygon, with the exact point on the edge and the
+// exact inward normal used by the closure tests.
+struct ExactSamples {
+  std::vector<ContactSample> samples;
+  std::vector<Point> exact_points;
+  std::vector<std::pair<detail::Q, detail::Q>> normals;  // inward, exact (any length)
+};
+
+Vec2d unit(Vec2d v) {
+  const double l = v.norm();
+  return {v.x / l, v.y / l};
+}
+
+void check_sampling(const SamplingOptions& o) {
+  if (!(o.spacing > 0) || !std::isfinite(o.spacing))
+    throw std::invalid_argument(fmt::format("sampling spacing must be > 0 mm (got {})", o.spacing));
+  if (!(o.smoothing_radius >= 0) || !std::isfinite(o.smoothing_radius))
+    throw std::invalid_argument(fmt::format("smoothing radius must be >= 0 mm (got {})", o.smoothing_radius));
+}
+
+ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o) {
+  check_sampling(o);
+  const std::size_t m = poly.size();
+  std::vector<double> len(m), start(m + 1, 0.0);
+  std::vector<Vec2d> unit_in(m);
+  for (std::size_t e = 0; e < m; ++e) {
+    const Vec2d a = to_double(poly.vertex(e)), b = to_double(poly.vertex(e + 1));
+    len[e] = (b - a).norm();
+    start[e + 1] = start[e] + len[e];
+    const Vector d = poly.vertex(e + 1) - poly.vertex(e);
+    unit_in[e] = unit(to_double(Vector(-d.y(), d.x())));
+  }
+  const double perimeter = start[m];
+  // (edge, local distance) positions; arc samples then midpoints, merged in order.
+  std::vector<std::pair<std::size_t, double>> pos;
+  const auto n_arc = static_cast<std::size_t>(std::floor(perimeter / o.spacing));
+  std::size_t e = 0;
+  for (std::size_t k = 0; k <= n_arc; ++k) {
+    const double s = static_cast<double>(k) * o.spacing;
+    if (s >= perimeter) break;
+    while (e + 1 < m && s >= start[e + 1]) ++e;
+    const double u = s - start[e];
+    if (u < kVertexTolerance || len[e] - u < kVertexTolerance) continue;
+    pos.emplace_back(e, u);
+  }
+  if (o.edge_midpoints)
+    for (std::size_t k = 0; k < m; ++k) pos.emplace_back(k, len[k] / 2);
+  std::sort(pos.begin(), pos.end());
+  pos.erase(std::unique(pos.begin(), pos.end(),
+                        [](const auto& x, const auto& y) { return x.first == y.first && std::abs(x.second - y.second) < 1e-9; }),
+            pos.end());
+
+  ExactSamples out;
+  out.samples.reserve(pos.size());
+  for (const auto& [edge, u] : pos) {
+    ContactSample c;
+    c.edge = edge;
+    c.t = u / len[edge];
+    c.arc = start[edge] + u;
+    const Point& a = poly.vertex(edge);
+    const Vector d = poly.vertex(edge + 1) - a;
+    const Point q = a + d * FT(c.t);
+    c.point = to_double(q);
+    if (o.smoothing_radius > 0) {
+      // Length-weighted mean of the unit edge normals within +-R of arc length.
+      Vec2d acc{0, 0};
+      const double R = std::min(o.smoothing_radius, perimeter / 2);
+      auto add_window = [&](double lo, double hi) {  // lo <= hi within [0, perimeter]
+        for (std::size_t k = 0; k < m; ++k) {
+          const double ov = std::min(hi, start[k + 1]) - std::max(lo, start[k]);
+          if (ov > 0) acc = acc + unit_in[k] * ov;
+        }
+      };
+      double lo = c.arc - R, hi = c.arc + R;
+      if (lo < 0) {
+        add_window(lo + perimeter, perimeter);
+        lo = 0;
+      }
+      if (hi > perimeter) {
+        add_window(0, hi - perimeter);
+        hi = perimeter;
+      }
+      add_window(lo, hi);
+      c.normal_in = acc.norm() > 0 ? unit(acc) : unit_in[edge];
+      out.normals.emplace_back(detail::Q(c.normal_in.x), detail::Q(c.normal_in.y));
+    } else {
+      c.normal_in = unit_in[edge];
+      out.normals.emplace_back(CGAL::exact(-d.y()), CGAL::exact(d.x()));
+    }
+    out.samples.push_back(c);
+    out.exact_points.push_back(q);
+  }
+  return out;
+}
+
+// ---- kd-tree over (px, py, nx, ny) ---------------------------------------
+struct P4 {
+  std::array<double, 4> c{};
+  std::uint32_t id = 0;
+  bool operator==(const P4& o) const { return c == o.c && id == o.id; }
+};
+struct P4Coords {
+  using result_type = const double*;
+  const double* operator()(const P4& p) const { return p.c.data(); }
+  const double* operator()(const P4& p, int) const { return p.c.data() + 4; }
+};
+using Traits4 = CGAL::Search_traits<double, P4, const double*, P4Coords, CGAL::Dimension_tag<4>>;
+using Tree4 = CGAL::Kd_tree<Traits4>;
+// Closed axis-aligned box query (a FuzzyQueryItem for Kd_tree::search;
+// CGAL's Fuzzy_iso_box needs traits with an Iso_box_d, which user point types lack).
+struct Box4 {
+  using Point_d = P4;
+  using FT = double;
+  using Dimension = CGAL::Dimension_tag<4>;
+  std::array<double, 4> lo, hi;
+  bool contains(const P4& p) const {
+    for (int i = 0; i < 4; ++i)
+      if (p.c[i] < lo[i] || p.c[i] > hi[i]) return false;
+    return true;
+  }
+  bool inner_range_intersects(const CGAL::Kd_tree_rectangle<double, Dimension>& r) const {
+    for (int i = 0; i < 4; ++i)
+      if (hi[i] < r.min_coord(i) || lo[i] > r.max_coord(i)) return false;
+    return true;
+  }
+  bool outer_range_contains(const CGAL::Kd_tree_rectangle<double, Dimension>& r) const {
+    for (int i = 0; i < 4; ++i)
+      if (hi[i] < r.max_coord(i) || lo[i] > r.min_coord(i)) return false;
+    return true;
+  }
+};
+
+// Bounding box of the unit directions at angles [c - h, c + h] (h < pi), scaled by r.
+void arc_bbox(double c, double h, double r, double& xlo, double& xhi, double& ylo, double& yhi) {
+  xlo = std::min(std::cos(c - h), std::cos(c + h)) * r;
+  xhi = std::max(std::cos(c - h), std::cos(c + h)) * r;
+  ylo = std::min(std::sin(c - h), std::sin(c + h)) * r;
+  yhi = std::max(std::sin(c - h), std::sin(c + h)) * r;
+  // Axis directions inside the arc extend the box.
+  const double pi = std::numbers::pi;
+  for (int k = 0; k < 4; ++k) {
+    const double phi = k * pi / 2;
+    double diff = std::remainder(phi - c, 2 * pi);
+    if (std::abs(diff) <= h) {
+      if (k == 0) xhi = r;
+      if (k == 1) yhi = r;
+      if (k == 2) xlo = -r;
+      if (k == 3) ylo = -r;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<ContactSample> sample_boundary(const std::vector<Vec2d>& polygon, const SamplingOptions& options) {
+  check_sampling(options);
+  return sample_exact(Polygon::from_points(polygon, "polygon"), options).samples;
+}
+
+struct GraspProblem::Impl {
+  Scene scene;
+  std::array<std::string, 2> ids;
+  std::array<Pose2d, 2> poses;
+  std::array<Polygon, 2> polys;
+  std::array<ExactSamples, 2> ex;
+  std::array<std::vector<detail::XContact>, 2> finger_x, support_x;
+  std::array<std::vector<char>, 2> free, reach;
+  std::array<std::vector<int>, 2> hull_edge;  // hull edge through a reachable sample, else -1
+  std::vector<Vec2d> hull_in;                 // inward unit normal of hull edge k
+  std::vector<double> hull_off;               // hull_in[k] . (a point of edge k)
+  std::array<std::vector<std::vector<std::uint32_t>>, 2> by_hull_edge;  // reachable samples per hull edge
+  // Maximal runs of consecutive reachable sample indices on one hull edge,
+  // ordered by index: {hull edge, first, last}.
+  struct Run {
+    int edge;
+    std::uint32_t first, last;
+  };
+  std::array<std::vector<Run>, 2> runs;
+  double finger_r = 0;
+  std::array<std::vector<Vec2d>, 2> centres;  // finger centres [mm]
+  Vec2d centroid{0, 0};
+  double torque_scale = 1.0;
+  double lo2 = 0, hi2 = 0;  // squared opening bounds with tolerance
+
+  bool pair_ok(int o, std::size_t i, std::size_t j) const {
+    const Vec2d d = centres[o][i] - centres[o][j];
+    const double d2 = d.x * d.x + d.y * d.y;
+    if (d2 < lo2 || d2 > hi2) return false;
+    return detail::two_finger_closed(finger_x[o][i], finger_x[o][j]);
+  }
+  // Condition 5: both finger centres at least r - tol inside the support line
+  // (the hull edge k), i.e. the fingers stay out of the support's half-plane.
+  bool clear_of_support(int o, std::size_t i, std::size_t j, int k) const {
+    const double lim = finger_r - kGraspTolerance;
+    return hull_in[k].dot(centres[o][i]) - hull_off[k] >= lim && hull_in[k].dot(centres[o][j]) - hull_off[k] >= lim;
+  }
+};
+
+GraspProblem::GraspProblem(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GraspProblem::GraspProblem(GraspProblem&&) noexcept = default;
+GraspProblem& GraspProblem::operator=(GraspProblem&&) noexcept = default;
+GraspProblem::~GraspProblem() = default;
+
+GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& options) {
+  try {
+    check_sampling(options.sampling);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  auto impl = std::make_unique<Impl>();
+  Impl& m = *impl;
+  m.scene = scene;
+  m.ids = {scene.goal.a, scene.goal.b};
+  std::array<const Body*, 2> bodies{};
+  for (int o = 0; o < 2; ++o) {
+    for (const Body& b : scene.objects)
+      if (b.id == m.ids[o]) bodies[o] = &b;
+    if (!bodies[o])
+      throw InputError(fmt::format("goal.{}: \"{}\" is not an object of the scene", o == 0 ? "a" : "b", m.ids[o]));
+  }
+  if (m.ids[0] == m.ids[1]) throw InputError(fmt::format("goal: a and b are the same object \"{}\"", m.ids[0]));
+  const Pose2d rel = goal_relative(scene);
+  m.poses = {Pose2d{}, rel};
+  m.polys[0] = Polygon::from_points(bodies[0]->polygon, m.ids[0]);
+  m.polys[1] = Transform::from_pose(rel).apply(Polygon::from_points(bodies[1]->polygon, m.ids[1]));
+  if (!scene.goal.overlap && interiors_overlap(m.polys[0], m.polys[1])) {
+    throw InputError(fmt::format(
+        "goal: \"{}\" and \"{}\" overlap once assembled (intersection {:.6g} mm^2 at relative [{:g}, {:g}, {:g}]) "
+        "but goal.overlap is false: the pair cannot be assembled",
+        m.ids[0], m.ids[1], CGAL::to_double(intersection_area(m.polys[0], m.polys[1])), rel.tx, rel.ty, rel.theta));
+  }
+  const Gripper& g = scene.gripper;
+  const double lo = std::max(0.0, g.min_opening - kGraspTolerance), hi = g.max_opening + kGraspTolerance;
+  m.lo2 = lo * lo;
+  m.hi2 = hi * hi;
+  const FT r_eff = FT(std::max(0.0, g.finger_radius - kGraspTolerance));
+
+  // Convex hull of the assembled pair: where a flat support face can touch it.
+  std::vector<Point> all(m.polys[0].vertices());
+  all.insert(all.end(), m.polys[1].vertices().begin(), m.polys[1].vertices().end());
+  std::vector<Point> hull;
+  CGAL::convex_hull_2(all.begin(), all.end(), std::back_inserter(hull));
+  m.finger_r = g.finger_radius;
+  for (std::size_t k = 0; k < hull.size(); ++k) {
+    const Vec2d h0 = to_double(hull[k]), h1 = to_double(hull[(k + 1) % hull.size()]);
+    const Vec2d in = unit(Vec2d{-(h1 - h0).y, (h1 - h0).x});  // CCW hull: inside is on the left
+    m.hull_in.push_back(in);
+    m.hull_off.push_back(in.dot(h0));
+  }
+
+  // Centroid (area-weighted over a and b) and torque scale.
+  double area = 0;
+  Vec2d acc{0, 0};
+  for (const Polygon& p : m.polys) {
+    const auto v = p.to_doubles();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const Vec2d a = v[i], b = v[(i + 1) % v.size()];
+      const double cr = a.cross(b);
+      area += cr / 2;
+      acc = acc + (a + b) * (cr / 6);
+    }
+  }
+  m.centroid = acc * (1.0 / area);
+  m.torque_scale = 0;
+  for (const Polygon& p : m.polys)
+    for (const Vec2d v : p.to_doubles()) m.torque_scale = std::max(m.torque_scale, (v - m.centroid).norm());
+
+  for (int o = 0; o < 2; ++o) {
+    SamplingOptions so = options.sampling;
+    if (options.samples_per_object > 0) {
+      double per = 0;
+      const auto v = m.polys[o].to_doubles();
+      for (std::size_t i = 0; i < v.size(); ++i) per += (v[(i + 1) % v.size()] - v[i]).norm();
+      so.spacing = per / options.samples_per_object;
+    }
+    m.ex[o] = sample_exact(m.polys[o], so);
+    const auto& S = m.ex[o];
+    const std::size_t n = S.samples.size();
+    m.free[o].assign(n, 0);
+    m.reach[o].assign(n, 0);
+    m.hull_edge[o].assign(n, -1);
+    m.by_hull_edge[o].assign(hull.size(), {});
+    m.centres[o].resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const ContactSample& c = S.samples[i];
+      m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, g.friction));
+      m.support_x[o].push_back(
+          detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, scene.support_friction));
+      m.centres[o][i] = c.point - c.normal_in * g.finger_radius;
+      const Point centre = to_exact(m.centres[o][i]);
+      m.free[o][i] = !disk_overlaps(m.polys[0], centre, r_eff) && !disk_overlaps(m.polys[1], centre, r_eff);
+      const Point& q = S.exact_points[i];
+      for (std::size_t k = 0; k < hull.size(); ++k) {
+        const Point& h0 = hull[k];
+        const Point& h1 = hull[(k + 1) % hull.size()];
+        if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {
+          m.reach[o][i] = 1;
+          m.hull_edge[o][i] = static_cast<int>(k);
+          m.by_hull_edge[o][k].push_back(static_cast<std::uint32_t>(i));
+          break;
+        }
+      }
+    }
+  }
+  for (int o = 0; o < 2; ++o) {
+    for (std::uint32_t i = 0; i < m.hull_edge[o].size(); ++i) {
+      const int k = m.hull_edge[o][i];
+      if (k < 0) continue;
+      if (!m.runs[o].empty() && m.runs[o].back().edge == k && m.runs[o].back().last + 1 == i) {
+        m.runs[o].back().last = i;
+      } else {
+        m.runs[o].push_back(Impl::Run{k, i, i});
+      }
+    }
+  }
+  return GraspProblem(std::move(impl));
+}
+
+const std::string& GraspProblem::object_id(int o) const { return impl_->ids.at(o); }
+Pose2d GraspProblem::pose(int o) const { return impl_->poses.at(o); }
+std::vector<Vec2d> GraspProblem::polygon(int o) const { return impl_->polys.at(o).to_doubles(); }
+const std::vector<ContactSample>& GraspProblem::samples(int o) const { return impl_->ex.at(o).samples; }
+bool GraspProblem::finger_free(int o, std::size_t i) const { return impl_->free.at(o).at(i); }
+bool GraspProblem::support_reachable(int o, std::size_t i) const { return impl_->reach.at(o).at(i); }
+bool GraspProblem::finger_pair_ok(int o, std::size_t i, std::size_t j) const {
+  if (i >= samples(o).size() || j >= samples(o).size()) throw std::out_of_range("finger_pair_ok: sample index");
+  return impl_->pair_ok(o, i, j);
+}
+bool GraspProblem::fingers_clear_of_support(int held, std::size_t i, std::size_t j, std::size_t s) const {
+  const int k = impl_->hull_edge.at(1 - held).at(s);
+  if (k < 0) throw std::invalid_argument("fingers_clear_of_support: sample is not support-reachable");
+  return impl_->clear_of_support(held, i, j, k);
+}
+Vec2d GraspProblem::centroid() const { return impl_->centroid; }
+double GraspProblem::torque_scale() const { return impl_->torque_scale; }
+const Scene& GraspProblem::scene() const { return impl_->scene; }
+
+namespace {
+std::vector<std::pair<std::uint32_t, std::uint32_t>> indexed_pairs(const GraspProblem::Impl& m, int o) {
+  const auto& S = m.ex[o].samples;
+  std::vector<P4> pts;
+  for (std::size_t i = 0; i < S.size(); ++i)
+    if (m.free[o][i])
+      pts.push_back(P4{{S[i].point.x, S[i].point.y, S[i].normal_in.x, S[i].normal_in.y}, static_cast<std::uint32_t>(i)});
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  if (pts.size() < 2) return pairs;
+  Tree4 tree(pts.begin(), pts.end());
+  tree.build();
+  const Gripper& g = m.scene.gripper;
+  const double alpha = std::atan(g.friction);
+  // Margins make the box a superset of what the exact tests accept.
+  constexpr double kPosMargin = 1e-6;  // [mm]
+  constexpr double kDirMargin = 1e-9;  // unit-normal coordinates
+  const double reach = g.max_opening + kGraspTolerance + 2 * g.finger_radius + kPosMargin;
+  std::vector<P4> found;
+  for (const P4& p : pts) {
+    const double theta = std::atan2(p.c[3], p.c[2]);
+    double xlo, xhi, ylo, yhi, nxlo, nxhi, nylo, nyhi;
+    arc_bbox(theta, alpha, reach, xlo, xhi, ylo, yhi);
+    xlo = std::min(xlo, 0.0), ylo = std::min(ylo, 0.0), xhi = std::max(xhi, 0.0), yhi = std::max(yhi, 0.0);
+    arc_bbox(theta + std::numbers::pi, std::min(2 * alpha, std::numbers::pi), 1.0, nxlo, nxhi, nylo, nyhi);
+    const Box4 box{{p.c[0] + xlo - kPosMargin, p.c[1] + ylo - kPosMargin, nxlo - kDirMargin, nylo - kDirMargin},
+                   {p.c[0] + xhi + kPosMargin, p.c[1] + yhi + kPosMargin, nxhi + kDirMargin, nyhi + kDirMargin}};
+    found.clear();
+    tree.search(std::back_inserter(found), box);
+    for (const P4& q : found) {
+      if (q.id <= p.id) continue;
+      if (m.pair_ok(o, p.id, q.id)) pairs.emplace_back(p.id, q.id);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+}  // namespace
+
+std::size_t GraspProblem::finger_pair_count(int role) const {
+  if (role != 0 && role != 1) throw std::invalid_argument("role must be 0 or 1");
+  return indexed_pairs(*impl_, held_object(role)).size();
+}
+
+std::vector<Triple> GraspProblem::candidates(int role) const {
+  if (role != 0 && role != 1) throw std::invalid_argument("role must be 0 or 1");
+  const Impl& m = *impl_;
+  const int h = held_object(role), s = supported_object(role);
+  const auto pairs = indexed_pairs(m, h);
+  // Support samples come grouped by hull edge; condition 5 is one test per
+  // (pair, hull edge), so the work per pair is O(hull edges + its output).
+  const auto& groups = m.by_hull_edge[s];
+  const auto& runs = m.runs[s];
+  std::vector<char> ok(groups.size(), 0);
+  std::vector<Triple> out;
+  for (const auto& [i, j] : pairs) {
+    for (std::size_t k = 0; k < groups.size(); ++k)
+      ok[k] = !groups[k].empty() && m.clear_of_support(h, i, j, static_cast<int>(k));
+    for (const auto& run : runs)
+      if (ok[run.edge])
+        for (std::uint32_t q = run.first; q <= run.last; ++q) out.push_back(Triple{i, j, q});
+  }
+  return out;  // sorted: pairs sorted, runs in index order
+}
+
+std::vector<Triple> GraspProblem::candidates_brute(int role, std::span<const std::uint32_t> supports) const {
+  if (role != 0 && role != 1) throw std::invalid_argument("role must be 0 or 1");
+  const Impl& m = *impl_;
+  const int h = held_object(role), s = supported_object(role);
+  const auto nh = static_cast<std::uint32_t>(m.ex[h].samples.size());
+  std::vector<std::uint32_t> all;
+  if (supports.empty()) {
+    for (std::uint32_t k = 0; k < m.ex[s].samples.size(); ++k) all.push_back(k);
+    supports = all;
+  }
+  std::vector<Triple> out;
+  for (const std::uint32_t k : supports) {
+    if (k >= m.ex[s].samples.size()) throw std::out_of_range("candidates_brute: support index");
+    for (std::uint32_t i = 0; i < nh; ++i)
+      for (std::uint32_t j = i + 1; j < nh; ++j)
+        if (m.free[h][i] && m.free[h][j] && m.pair_ok(h, i, j) && m.reach[s][k] &&
+            m.clear_of_support(h, i, j, m.hull_edge[s][k]))
+          out.push_back(Triple{i, j, k});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Grasp3 GraspProblem::grasp(int role, const Triple& t) const {
+  const int h = held_object(role), s = supported_object(role);
+  const auto& H = samples(h);
+  const auto& S = samples(s);
+  const auto& a = H.at(t.f1);
+  const auto& b = H.at(t.f2);
+  const auto& c = S.at(t.s);
+  return Grasp3{{a.point, b.point, c.point}, {a.normal_in, b.normal_in, c.normal_in}};
+}
+
+std::array<PointContact, 3> GraspProblem::contacts(int role, const Triple& t) const {
+  const Grasp3 g = grasp(role, t);
+  const auto& gr = impl_->scene.gripper;
+  return {PointContact{g.p[0], g.n[0], gr.friction}, PointContact{g.p[1], g.n[1], gr.friction},
+          PointContact{g.p[2], g.n[2], impl_->scene.support_friction}};
+}
+
+bool GraspProblem::force_closed(int role, const Triple& t) const {
+  const Impl& m = *impl_;
+  const int h = held_object(role), s = supported_object(role);
+  const detail::XContact& f1 = m.finger_x[h].at(t.f1);
+  const detail::XContact& f2 = m.finger_x[h].at(t.f2);
+  // Nguyen: closed fingers alone positively span the wrench space, so any third
+  // contact keeps force closure (exact, and cheap: candidates always take this path).
+  if (detail::two_finger_closed(f1, f2)) return true;
+  return detail::force_closed({&f1, &f2, &m.support_x[s].at(t.s)});
+}
+
+double GraspProblem::epsilon(int role, const Triple& t) const {
+  return ferrari_canny(contacts(role, t), impl_->centroid, impl_->torque_scale);
+}
+
+GraspCounts count_grasps(const GraspProblem& problem, bool brute) {
+  GraspCounts c;
+  using clock = std::chrono::steady_clock;
+  for (int role = 0; role < 2; ++role) {
+    const auto t0 = clock::now();
+    const std::vector<Triple> cand = brute ? problem.candidates_brute(role) : problem.candidates(role);
+    const auto t1 = clock::now();
+    std::size_t closed = 0;
+    for (const Triple& t : cand) closed += problem.force_closed(role, t);
+    const auto t2 = clock::now();
+    c.per_role[role] = cand.size();
+    c.closed_per_role[role] = closed;
+    c.candidates += cand.size();
+    c.closed += closed;
+    c.enumerate_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    c.closure_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+  }
+  return c;
+}
+
+}  // namespace jig::grasp

@@ -1,0 +1,295 @@
+// 3-contact candidate enumeration: the indexed enumerator against the
+// all-triples reference on thousands of seeded random and real cases, the
+// candidate conditions checked independently, and bad scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "helpers.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/outlines.hpp"
+#include "jig/geometry/random_polygon.hpp"
+#include "jig/grasp/enumerate.hpp"
+
+namespace jig::grasp {
+namespace {
+
+using test::pair_scene;
+using test::rect;
+using test::shared_datasets;
+
+double perimeter(const std::vector<Vec2d>& p) {
+  double l = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) l += (p[(i + 1) % p.size()] - p[i]).norm();
+  return l;
+}
+
+// Indexed == brute for both roles; returns the number of candidates.
+std::size_t expect_same_sets(const GraspProblem& g, const std::string& what) {
+  std::size_t total = 0;
+  for (int role = 0; role < 2; ++role) {
+    const auto fast = g.candidates(role);
+    const auto ref = g.candidates_brute(role);
+    EXPECT_EQ(fast.size(), ref.size()) << what << " role " << role;
+    EXPECT_TRUE(fast == ref) << what << " role " << role;
+    total += fast.size();
+  }
+  return total;
+}
+
+// Double-precision re-check of the candidate conditions (independent of the
+// exact code paths): opening, disks clear of both polygons, support on hull.
+double dist_to_polygon(Vec2d c, const std::vector<Vec2d>& p) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2d a = p[i], b = p[(i + 1) % p.size()];
+    const Vec2d ab = b - a;
+    const double t = std::clamp((c - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+    best = std::min(best, (c - (a + ab * t)).norm());
+  }
+  return best;
+}
+bool inside(Vec2d c, const std::vector<Vec2d>& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
+    if ((p[i].y > c.y) != (p[j].y > c.y) && c.x < (p[j].x - p[i].x) * (c.y - p[i].y) / (p[j].y - p[i].y) + p[i].x) in = !in;
+  return in;
+}
+
+void recheck(const GraspProblem& g, int role, const std::vector<Triple>& cand) {
+  const Scene& s = g.scene();
+  const double r = s.gripper.finger_radius;
+  const auto held = g.polygon(GraspProblem::held_object(role));
+  const auto other = g.polygon(GraspProblem::supported_object(role));
+  for (std::size_t k = 0; k < cand.size(); k += std::max<std::size_t>(1, cand.size() / 200)) {
+    const Grasp3 gr = g.grasp(role, cand[k]);
+    const Vec2d c1 = gr.p[0] - gr.n[0] * r, c2 = gr.p[1] - gr.n[1] * r;
+    const double open = (c1 - c2).norm();
+    EXPECT_GE(open, s.gripper.min_opening - 1e-5);
+    EXPECT_LE(open, s.gripper.max_opening + 1e-5);
+    for (const Vec2d c : {c1, c2}) {
+      for (const auto* poly : {&held, &other}) {
+        EXPECT_GE(dist_to_polygon(c, *poly), r - 1e-5);
+        if (r > 1e-5) {
+          EXPECT_FALSE(inside(c, *poly));
+        }
+      }
+    }
+    // Nguyen in double (the fingers' segment inside both cones, with margin).
+    const Vec2d d = gr.p[1] - gr.p[0];
+    const double mu = s.gripper.friction;
+    EXPECT_LE(std::abs(gr.n[0].cross(d)), mu * gr.n[0].dot(d) + 1e-9);
+    EXPECT_LE(std::abs(gr.n[1].cross(d)), -mu * gr.n[1].dot(d) + 1e-9);
+    EXPECT_TRUE(g.support_reachable(GraspProblem::supported_object(role), cand[k].s));
+    // Condition 5: the support line at s (tangent, normal n3) leaves both finger disks inside.
+    for (const Vec2d c : {c1, c2}) EXPECT_GE(gr.n[2].dot(c - gr.p[2]), r - 1e-5);
+  }
+}
+
+GraspOptions sampling_for(const Scene& s, int n_target, bool midpoints) {
+  const double per = std::max(perimeter(s.objects[0].polygon), perimeter(s.objects[1].polygon));
+  GraspOptions o;
+  o.sampling.spacing = per / n_target;
+  o.sampling.edge_midpoints = midpoints;
+  return o;
+}
+
+void random_gripper(Scene& s, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  s.gripper.max_opening = 10 + 60 * u(rng);
+  s.gripper.min_opening = u(rng) < 0.5 ? 0.0 : 10 * u(rng);
+  s.gripper.finger_radius = u(rng) < 0.1 ? 0.0 : 5 * u(rng);
+  s.gripper.friction = u(rng) < 0.05 ? 0.0 : (u(rng) < 0.1 ? 0.5 : u(rng));
+  s.support_friction = 0.8 * u(rng);
+}
+
+TEST(Enumerate, PenAndCapScene) {
+  // Demo-like: a 50 x 12 cap open... (a rectangle) and a 130 x 10 pen whose tip sits in it.
+  Scene s = pair_scene(rect(40, 60, 90, 72), rect(120, 100, 250, 110), {-40, -39, 0});
+  GraspOptions o;
+  o.sampling.spacing = 2.0;
+  const GraspProblem g = GraspProblem::from_scene(s, o);
+  const std::size_t n = expect_same_sets(g, "pen/cap");
+  EXPECT_GT(n, 0u);
+  // Role 1 (fingers on the pen, support on the cap): the cap's outer end x = 40 is on
+  // the hull, its top y = 72 too; the pen's part inside the cap gets no fingers.
+  for (std::size_t i = 0; i < g.samples(1).size(); ++i) {
+    const Vec2d p = g.samples(1)[i].point;
+    if (p.x < 90 - 1e-9) {
+      EXPECT_FALSE(g.finger_free(1, i)) << p.x;
+    }
+  }
+  std::size_t closed = 0;
+  for (int role = 0; role < 2; ++role) {
+    const auto c = g.candidates(role);
+    recheck(g, role, c);
+    for (const Triple& t : c) closed += g.force_closed(role, t);
+  }
+  EXPECT_GT(closed, 0u);
+}
+
+TEST(Enumerate, IndexedEqualsBruteOnRandomPolygons) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int n_cases = test::cases(2000);
+  std::size_t total = 0, nonempty = 0, rejected = 0;
+  for (int k = 0; k < n_cases; ++k) {
+    StarPolygonOptions oa, ob;
+    oa.radius = 10 + 30 * u(rng);
+    ob.radius = 10 + 30 * u(rng);
+    oa.jitter = ob.jitter = 0.4 * u(rng);
+    if (k % 4 == 1) oa.grid = ob.grid = 1.0;  // snapped: exact antipodal and collinear edges
+    ob.center = {100, 50};
+    const int va = 3 + static_cast<int>(u(rng) * 10), vb = 3 + static_cast<int>(u(rng) * 10);
+    auto a = random_star_polygon(rng, va, oa);
+    auto b = random_star_polygon(rng, vb, ob);
+    const double ang = 2 * M_PI * u(rng), dist = (oa.radius + ob.radius) * (0.3 + 0.9 * u(rng));
+    // b's centre goes near a's centre; theta a multiple of 90 deg on snapped cases.
+    const double th = (k % 4 == 1) ? M_PI / 2 * std::floor(4 * u(rng)) : 2 * M_PI * u(rng);
+    const Pose2d rot{0, 0, th};
+    const Vec2d cb = rot.apply(ob.center);
+    Vec2d t{dist * std::cos(ang) - cb.x, dist * std::sin(ang) - cb.y};
+    if (k % 4 == 1) t = {std::round(t.x), std::round(t.y)};
+    Scene s = pair_scene(a, b, {t.x, t.y, th}, u(rng) < 0.8);
+    random_gripper(s, rng);
+    const int n_target = 10 + static_cast<int>(u(rng) * 30);
+    try {
+      const GraspProblem g = GraspProblem::from_scene(s, sampling_for(s, n_target, u(rng) < 0.7));
+      const std::size_t n = expect_same_sets(g, "random case " + std::to_string(k));
+      if (::testing::Test::HasFailure()) FAIL() << "first failing case " << k;
+      total += n;
+      nonempty += n > 0;
+      if (k % 50 == 0)
+        for (int role = 0; role < 2; ++role) recheck(g, role, g.candidates(role));
+    } catch (const InputError& e) {
+      ASSERT_FALSE(s.goal.overlap) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cannot be assembled"), std::string::npos) << e.what();
+      ++rejected;
+    }
+  }
+  EXPECT_GT(nonempty, static_cast<std::size_t>(n_cases) / 4) << "too few cases with candidates to mean anything";
+  EXPECT_GT(rejected, 0u);
+  std::printf("[ info ] %d random cases, %zu with candidates, %zu candidates, %zu not assemblable\n", n_cases, nonempty,
+              total, rejected);
+}
+
+// Real outlines: ESICUP parts and MPEG-7 silhouettes, scaled to 40-80 mm, paired.
+std::vector<std::vector<Vec2d>> real_outlines(std::size_t max_count) {
+  std::vector<std::vector<Vec2d>> out;
+  const auto dir = shared_datasets();
+  auto normalise = [](std::vector<Vec2d> p, double size) {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (Vec2d v : p) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    const double s = size / std::max(x1 - x0, y1 - y0);
+    for (Vec2d& v : p) v = {(v.x - x0) * s, (v.y - y0) * s};
+    return p;
+  };
+  std::size_t i = 0;
+  for (const char* f : {"albano", "blaz1", "dagli", "fu", "jakobs1", "jakobs2", "mao", "marques", "shapes0", "shirts",
+                        "swim", "trousers"}) {
+    const auto path = dir / "esicup" / (std::string(f) + ".json");
+    if (!std::filesystem::exists(path)) continue;
+    for (const Outline& o : read_esicup(path)) out.push_back(normalise(o.points, 40 + 40 * ((i++ % 5) / 4.0)));
+  }
+  for (const char* c : {"Bone", "apple", "bat", "bottle", "cup", "fork", "hammer", "key", "pencil", "spoon", "watch",
+                        "shoe", "heart", "fish", "car"}) {
+    for (int k = 1; k <= 3; ++k) {
+      const auto path = dir / "mpeg7" / (std::string(c) + "-" + std::to_string(k) + ".txt");
+      if (std::filesystem::exists(path)) out.push_back(normalise(read_mpeg7(path).points, 40 + 40 * ((i++ % 5) / 4.0)));
+    }
+  }
+  if (out.size() > max_count) out.resize(max_count);
+  return out;
+}
+
+TEST(Enumerate, IndexedEqualsBruteOnRealOutlines) {
+  if (!std::filesystem::exists(shared_datasets() / "esicup") || !std::filesystem::exists(shared_datasets() / "mpeg7"))
+    GTEST_SKIP() << "real datasets not found at " << shared_datasets() << " (../shared/datasets): skipped";
+  const auto outlines = real_outlines(400);
+  ASSERT_GT(outlines.size(), 50u);
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int n_cases = test::cases(1000);
+  std::size_t total = 0, nonempty = 0, ran = 0;
+  for (int k = 0; k < n_cases; ++k) {
+    const auto& a = outlines[rng() % outlines.size()];
+    const auto& b = outlines[rng() % outlines.size()];
+    const double th = 2 * M_PI * u(rng);
+    Scene s = pair_scene(a, b, {0, 0, 0}, true);
+    // Put b's bbox centre near a's bbox centre, offset.
+    const Pose2d rot{0, 0, th};
+    const Vec2d cb = rot.apply({20, 20});
+    const double ang = 2 * M_PI * u(rng), dist = 20 + 40 * u(rng);
+    s.goal.relative = Pose2d{20 + dist * std::cos(ang) - cb.x, 20 + dist * std::sin(ang) - cb.y, th};
+    random_gripper(s, rng);
+    try {
+      const bool many = a.size() > 40 || b.size() > 40;
+      const GraspProblem g = GraspProblem::from_scene(s, sampling_for(s, 15 + static_cast<int>(u(rng) * 25), !many));
+      const std::size_t n = expect_same_sets(g, "real case " + std::to_string(k));
+      if (::testing::Test::HasFailure()) FAIL() << "first failing case " << k;
+      total += n;
+      nonempty += n > 0;
+      ++ran;
+      if (k % 50 == 0)
+        for (int role = 0; role < 2; ++role) recheck(g, role, g.candidates(role));
+    } catch (const InvalidPolygon&) {
+      // an outline that is not simple as given: skipped (counted below)
+    }
+  }
+  EXPECT_GT(ran, static_cast<std::size_t>(n_cases) * 8 / 10);
+  EXPECT_GT(nonempty, ran / 4);
+  std::printf("[ info ] %zu real cases run (%zu outlines), %zu with candidates, %zu candidates\n", ran, outlines.size(),
+              nonempty, total);
+}
+
+TEST(Enumerate, SampledBruteMatchesTheIndexRestrictedToThoseSupports) {
+  Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
+  const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{1.0, true, 0.0}});
+  for (int role = 0; role < 2; ++role) {
+    const auto all = g.candidates(role);
+    std::vector<std::uint32_t> subset;
+    for (std::uint32_t k = 0; k < g.samples(GraspProblem::supported_object(role)).size(); k += 3) subset.push_back(k);
+    std::vector<Triple> expect;
+    for (const Triple& t : all)
+      if (t.s % 3 == 0) expect.push_back(t);
+    EXPECT_EQ(g.candidates_brute(role, subset), expect);
+    EXPECT_FALSE(expect.empty());
+  }
+}
+
+TEST(Enumerate, FrictionlessFingersGiveNoCandidates) {
+  Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
+  s.gripper.friction = 0.0;
+  const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{1.0, true, 0.0}});
+  EXPECT_TRUE(g.candidates(0).empty());
+  EXPECT_TRUE(g.candidates(1).empty());
+}
+
+TEST(Enumerate, UnassemblablePairIsAClearError) {
+  Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0}, /*overlap=*/false);
+  const std::string msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });
+  EXPECT_NE(msg.find("\"a\" and \"b\" overlap once assembled"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot be assembled"), std::string::npos) << msg;
+  // Touching only (b flush against a's end): allowed.
+  s.goal.relative = Pose2d{60, -2, 0};
+  EXPECT_NO_THROW((void)GraspProblem::from_scene(s));
+}
+
+TEST(Enumerate, UnknownIdsAreAClearError) {
+  Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
+  s.goal.b = "lid";
+  std::string msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });
+  EXPECT_NE(msg.find("goal.b: \"lid\" is not an object of the scene"), std::string::npos) << msg;
+  s.goal.b = "wall";
+  msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });
+  EXPECT_NE(msg.find("goal.b: \"wall\" is not an object"), std::string::npos) << msg;
+  s.goal.b = "b";
+  GraspOptions o;
+  o.sampling.spacing = 0;
+  msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s, o); });
+  EXPECT_NE(msg.find("spacing must be > 0"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace jig::grasp

@@ -1,0 +1,79 @@
+// The 9 features of spec section 8 on hand-computed values, and the named sets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/grasp/features.hpp"
+
+namespace jig::grasp {
+namespace {
+
+TEST(Features, PaperNineMatchHandComputedValues) {
+  // p1 = (0,0), p2 = (2,0), p3 = (0,2); c = (2/3, 2/3).
+  const Grasp3 g{{Vec2d{0, 0}, Vec2d{2, 0}, Vec2d{0, 2}}, {Vec2d{0, 1}, Vec2d{-1, 0}, Vec2d{0, -1}}};
+  const auto f = paper_features(g);
+  const double r2 = std::sqrt(2.0), r5 = std::sqrt(5.0);
+  const double expected[9] = {
+      0.0,       // n1.n2
+      -1.0,      // n1.n3
+      0.0,       // n2.n3
+      0.0,       // (p1-p2).n1/|p1-p2| = (-2,0).(0,1)/2
+      -1 / r2,   // (p2-p3).n2/|p2-p3| = (2,-2).(-1,0)/(2 sqrt 2)
+      -1.0,      // (p3-p1).n3/|p3-p1| = (0,2).(0,-1)/2
+      1 / r2,    // (c-p1).n1/|c-p1| = (2/3)/(2 sqrt2/3)
+      2 / r5,    // (c-p2).n2/|c-p2| = (4/3)/(sqrt20/3)
+      2 / r5,    // (c-p3).n3/|c-p3| = (4/3)/(sqrt20/3)
+  };
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(f[i], expected[i], 1e-15) << "feature " << i + 1;
+}
+
+TEST(Features, SecondHandComputedCase) {
+  // Pen-like: fingers antipodal across a 10 mm bar, support at the far end.
+  // p1 = (0,-5) n1 = (0,1); p2 = (0,5) n2 = (0,-1); p3 = (30,0) n3 = (-1,0); c = (10,0).
+  const Grasp3 g{{Vec2d{0, -5}, Vec2d{0, 5}, Vec2d{30, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
+  const auto f = paper_features(g);
+  const double l23 = std::sqrt(30.0 * 30 + 25), l1c = std::sqrt(125.0);
+  const double expected[9] = {-1, 0, 0,
+                              -1,                   // (0,-10).(0,1)/10
+                              (-30.0 * 0 + 5 * -1) / l23 * 1.0,  // (p2-p3) = (-30,5); .(0,-1) = -5
+                              -1,                   // (p3-p1) = (30,5); .(-1,0) = -30 / sqrt(925)... see below
+                              5 / l1c,              // (c-p1) = (10,5); .(0,1) = 5
+                              5 / l1c,              // (c-p2) = (10,-5); .(0,-1) = 5
+                              1};                   // (c-p3) = (-20,0); .(-1,0) = 20 / 20
+  EXPECT_NEAR(f[0], expected[0], 1e-15);
+  EXPECT_NEAR(f[1], expected[1], 1e-15);
+  EXPECT_NEAR(f[2], expected[2], 1e-15);
+  EXPECT_NEAR(f[3], expected[3], 1e-15);
+  EXPECT_NEAR(f[4], -5 / l23, 1e-15);
+  EXPECT_NEAR(f[5], -30 / l23, 1e-15);
+  EXPECT_NEAR(f[6], expected[6], 1e-15);
+  EXPECT_NEAR(f[7], expected[7], 1e-15);
+  EXPECT_NEAR(f[8], expected[8], 1e-15);
+}
+
+TEST(Features, NamedSets) {
+  const Grasp3 g{{Vec2d{0, -5}, Vec2d{0, 5}, Vec2d{30, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
+  const auto p9 = grasp_features(g, "paper9");
+  const auto ext = grasp_features(g, "ext");
+  ASSERT_EQ(p9.size(), 9u);
+  ASSERT_EQ(ext.size(), feature_count("ext"));
+  EXPECT_GT(ext.size(), 9u);
+  const auto f = paper_features(g);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_EQ(p9[i], f[i]);
+    EXPECT_EQ(ext[i], f[i]);  // ext starts with the paper's 9
+  }
+  const std::string msg = test::error_of<InputError>([&] { (void)grasp_features(g, "fancy"); });
+  EXPECT_NE(msg.find("unknown feature set \"fancy\""), std::string::npos) << msg;
+}
+
+TEST(Features, CoincidentPointsAreRejected) {
+  const Grasp3 g{{Vec2d{0, 0}, Vec2d{0, 0}, Vec2d{1, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
+  const std::string msg = test::error_of<std::invalid_argument>([&] { (void)paper_features(g); });
+  EXPECT_NE(msg.find("coincide"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace jig::grasp
