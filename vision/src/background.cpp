@@ -13,7 +13,7 @@
 
 namespace jig::vision {
 
-float BackgroundModel::bin_value(int b, int g, int r) const {
+double BackgroundModel::bin_value(int b, int g, int r) const {
   return table_[static_cast<std::size_t>((b * bins_ + g) * bins_ + r)];
 }
 
@@ -21,7 +21,7 @@ double BackgroundModel::value_threshold(double sigma) { return std::exp(-0.5 * s
 
 void BackgroundModel::build_table() {
   icov_ = cov_.inv(cv::DECOMP_CHOLESKY);
-  table_.assign(static_cast<std::size_t>(bins_) * bins_ * bins_, 0.0f);
+  table_.assign(static_cast<std::size_t>(bins_) * bins_ * bins_, 0.0);
   const double w = 256.0 / bins_;
   std::size_t k = 0;
   for (int b = 0; b < bins_; ++b)
@@ -29,7 +29,7 @@ void BackgroundModel::build_table() {
       for (int r = 0; r < bins_; ++r) {
         const cv::Vec3d v = cv::Vec3d((b + 0.5) * w - 0.5, (g + 0.5) * w - 0.5, (r + 0.5) * w - 0.5) - mean_;
         const double d2 = (v.t() * icov_ * v)(0);
-        table_[k++] = static_cast<float>(std::exp(-0.5 * d2));
+        table_[k++] = std::exp(-0.5 * d2);
       }
 }
 
@@ -82,7 +82,9 @@ BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const
 
 cv::Mat BackgroundModel::foreground(const cv::Mat& bgr, double sigma) const {
   CV_Assert(bgr.type() == CV_8UC3);
-  const float thr = static_cast<float>(value_threshold(sigma));
+  if (!(sigma > 0 && sigma <= kMaxThresholdSigma))
+    throw InputError(fmt::format("foreground threshold {} sigma not in (0, {}]", sigma, kMaxThresholdSigma));
+  const double thr = value_threshold(sigma);
   // Per-bin decision once, then a byte lookup per pixel.
   std::vector<unsigned char> fg(table_.size());
   for (std::size_t i = 0; i < table_.size(); ++i) fg[i] = table_[i] < thr ? 255 : 0;
@@ -140,7 +142,7 @@ void BackgroundModel::save(const std::filesystem::path& path) const {
     fs << "pixel_count" << static_cast<double>(count_);
     fs << "mean" << cv::Mat(mean_);
     fs << "covariance" << cv::Mat(cov_);
-    fs << "table" << cv::Mat(1, static_cast<int>(table_.size()), CV_32F, const_cast<float*>(table_.data()));
+    fs << "table" << cv::Mat(1, static_cast<int>(table_.size()), CV_64F, const_cast<double*>(table_.data()));
     fs << "}";
     fs.release();
   } catch (const cv::Exception& e) {
@@ -182,17 +184,17 @@ BackgroundModel BackgroundModel::load(const std::filesystem::path& path) {
     if (mean.total() != 3 || mean.type() != CV_64F) throw InputError(fmt::format("{}: mean: expected 3 doubles", src));
     if (cov.rows != 3 || cov.cols != 3 || cov.type() != CV_64F)
       throw InputError(fmt::format("{}: covariance: expected a 3x3 double matrix", src));
-    if (table.type() != CV_32F || table.total() != static_cast<std::size_t>(m.bins_) * m.bins_ * m.bins_)
-      throw InputError(fmt::format("{}: table: expected {}^3 floats, got {}", src, m.bins_, table.total()));
+    if (table.type() != CV_64F || table.total() != static_cast<std::size_t>(m.bins_) * m.bins_ * m.bins_)
+      throw InputError(fmt::format("{}: table: expected {}^3 doubles, got {}", src, m.bins_, table.total()));
     m.mean_ = cv::Vec3d(mean.ptr<double>());
     m.cov_ = cv::Matx33d(cov.ptr<double>());
     cv::Matx33d L = m.cov_;
     if (!cv::Cholesky(L.val, 3 * sizeof(double), 3, nullptr, 0, 0))
       throw InputError(fmt::format("{}: covariance is not positive definite", src));
     m.build_table();  // the stored table must be the Gaussian's values
-    const float* t = table.ptr<float>();
+    const double* t = table.ptr<double>();
     for (std::size_t i = 0; i < m.table_.size(); ++i)
-      if (std::abs(t[i] - m.table_[i]) > 1e-5f)
+      if (std::abs(t[i] - m.table_[i]) > 1e-9 * std::max(1e-300, m.table_[i]) + 1e-300)
         throw InputError(fmt::format("{}: table does not match the stored Gaussian (bin {}: {} vs {})", src, i, t[i],
                                      m.table_[i]));
   } catch (const cv::Exception& e) {

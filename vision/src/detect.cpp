@@ -21,6 +21,8 @@ constexpr int kAllowedDilate = 4;       // [px] the iso-line may leave the compo
 constexpr double kRefineRange = 0.6;    // [px] search for the iso-line along the normal
 constexpr double kRefineStep = 0.1;     // [px]
 constexpr int kMergeErode = 3;          // [px] erosion that splits touching objects at a neck
+constexpr double kMergePartFraction = 0.15;  // each split part at least this fraction of the component
+constexpr double kIsoCoverage = 0.85;   // the iso-region's main piece must hold this much of the object
 constexpr double kPreDecimatePx = 0.03; // [px] lossless-in-practice decimation before CGAL
 
 cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
@@ -116,6 +118,10 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
   const cv::Mat bin = (fU > level) & allowedU;
   const auto c = largest_contour(bin);
   if (c.size() < 3) return {};
+  // Textured or many-coloured objects break into pieces at the mid level: then
+  // the iso-line is not the object's outline, and the caller uses the mask's.
+  const double above = cv::countNonZero(comp & (f > level));
+  if (cv::contourArea(c) / (U * U) < kIsoCoverage * above) return {};
   std::vector<Vec2d> pts;
   pts.reserve(c.size());
   for (const auto& q : c) pts.push_back({(q.x + 0.5) / U - 0.5, (q.y + 0.5) / U - 0.5});  // ROI px
@@ -233,6 +239,13 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
   if (!p.region.empty()) fg &= (p.region != 0);
   if (p.open_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_OPEN, disk(p.open_radius));
   if (p.close_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, disk(p.close_radius));
+  if (p.fill_holes) {
+    // Background reachable from the border stays; everything else is object.
+    cv::Mat pad;
+    cv::copyMakeBorder(fg, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+    cv::floodFill(pad, cv::Point(0, 0), cv::Scalar(128));
+    fg = pad(cv::Rect(1, 1, fg.cols, fg.rows)) != 128;
+  }
   det.foreground = fg;
   cv::Mat stats, centroids;
   const int n = cv::connectedComponentsWithStats(fg, det.labels, stats, centroids, 8, CV_32S);
@@ -270,9 +283,9 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
       cv::Mat comp = det.labels(roi) == l, er, lab2, st2, c2;
       cv::erode(comp, er, disk(kMergeErode));
       const int m = cv::connectedComponentsWithStats(er, lab2, st2, c2, 8, CV_32S);
-      int big = 0;
+      int big = 0;  // parts of comparable size (thin appendages such as straps do not count)
       for (int j = 1; j < m; ++j)
-        if (st2.at<int>(j, cv::CC_STAT_AREA) >= std::max(20.0, 0.25 * p.min_area_px)) ++big;
+        if (st2.at<int>(j, cv::CC_STAT_AREA) >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
       if (big >= 2)
         det.warnings.push_back(fmt::format(
             "component {} at ({:.0f}, {:.0f}) px looks like {} touching objects merged into one (it splits when eroded "
@@ -317,7 +330,8 @@ cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::C
     return cv::Point(static_cast<int>(std::lround((q.x + 0.5) * scale * (1 << kShift) - 0.5 * (1 << kShift))),
                      static_cast<int>(std::lround((q.y + 0.5) * scale * (1 << kShift) - 0.5 * (1 << kShift))));
   };
-  const int thick = std::max(1, static_cast<int>(std::lround(1.5 * scale)));
+  const int thick = std::max(1, static_cast<int>(std::lround(1.2 * scale)));
+  const int dot = std::max(1 << kShift, static_cast<int>(std::lround(2.0 * scale * (1 << kShift))));
   for (const auto& o : det.objects) {
     std::vector<cv::Point> c;
     for (const auto& q : o.contour_px) c.push_back(P(q));
@@ -326,7 +340,7 @@ cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::C
       std::vector<cv::Point> poly;
       for (const auto& m : o.polygon_mm) poly.push_back(P(calib->to_pixel(m)));
       cv::polylines(out, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(0, 0, 255), thick, cv::LINE_AA, kShift);
-      for (const auto& q : poly) cv::circle(out, q, 2 << kShift, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA, kShift);
+      for (const auto& q : poly) cv::circle(out, q, dot, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA, kShift);
     }
     const std::string text = std::to_string(o.label);
     const cv::Point at(static_cast<int>(o.centroid_px.x * scale) - 6, static_cast<int>(o.centroid_px.y * scale) + 6);

@@ -13,6 +13,7 @@
 namespace jig::vision {
 
 inline constexpr int kBackgroundFormatVersion = 1;  // bumped when the file layout changes
+inline constexpr double kMaxThresholdSigma = 35.0;  // exp(-sigma^2/2) still a normal double
 inline constexpr double kVarianceFloor = 2.0;       // [grey level^2] added to the covariance diagonal
 
 class BackgroundModel {
@@ -35,11 +36,12 @@ class BackgroundModel {
   long long pixel_count() const { return count_; }
 
   // The bin's stored value: exp(-d^2 / 2) at the bin centre, d the Mahalanobis distance (1 at the mean).
-  float bin_value(int b, int g, int r) const;
+  double bin_value(int b, int g, int r) const;
   // Threshold on the bin value for a distance of `sigma`: exp(-sigma^2 / 2).
   static double value_threshold(double sigma);
 
   // Foreground mask (CV_8U, 255 = foreground) by the bin lookup. Precondition: 8-bit BGR.
+  // Throws InputError unless 0 < sigma <= kMaxThresholdSigma.
   cv::Mat foreground(const cv::Mat& bgr, double sigma) const;
   // Continuous Mahalanobis distance [sigma] of each pixel of `bgr(roi)` (CV_32F).
   cv::Mat distance(const cv::Mat& bgr, const cv::Rect& roi) const;
@@ -50,7 +52,7 @@ class BackgroundModel {
   cv::Vec3d mean_;
   cv::Matx33d cov_, icov_;
   long long count_ = 0;
-  std::vector<float> table_;  // bins^3, index (b * bins + g) * bins + r
+  std::vector<double> table_;  // bins^3, index (b * bins + g) * bins + r (double: exp(-d^2/2) underflows float past 13 sigma)
 };
 
 }  // namespace jig::vision

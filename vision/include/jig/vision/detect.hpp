@@ -28,6 +28,7 @@ struct DetectParams {
   double threshold_sigma = 4.0;  // foreground when the bin value < exp(-t^2/2) [sigma]
   int open_radius = 1;           // [px] morphological opening, then closing
   int close_radius = 1;          // [px]
+  bool fill_holes = false;       // fill holes inside components (textured objects; polygons have none)
   double min_area_px = 150.0;    // components smaller are dropped [px^2]
   double max_area_px = 0.0;      // larger are dropped (warning); 0 = a quarter of the image [px^2]
   bool subpixel = true;          // false: whole-pixel contours of the mask

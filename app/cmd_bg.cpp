@@ -1,0 +1,54 @@
+// `jig bg learn IMAGE... [--mask MASK]... -o BG [--bins N]`: learns and saves
+// the background colour model (vision/background.hpp).
+#include <fmt/core.h>
+
+#include <cmath>
+#include <memory>
+
+#include "command.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/vision/background.hpp"
+#include "jig/vision/image_io.hpp"
+
+namespace {
+struct BgOptions {
+  std::vector<std::string> images, masks;
+  std::string out;
+  int bins = 32;
+};
+
+const bool registered = jig::app::add_command(
+    "bg", "Background model: `jig bg learn IMAGE... [--mask MASK] -o BG`",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto o = std::make_shared<BgOptions>();
+      sub.require_subcommand(1);
+      CLI::App* learn = sub.add_subcommand("learn", "Learn the background colour model from background images");
+      learn->add_option("images", o->images, "Background images (objects absent)")->required();
+      learn->add_option("--mask", o->masks,
+                        "Where the background is (8-bit image, non-zero = background); one for all images or one per image");
+      learn->add_option("-o,--out", o->out, "Output model file (.yml, .xml, .yml.gz)")->required();
+      learn->add_option("--bins", o->bins, "Histogram bins per colour channel")->check(CLI::Range(4, 128));
+      return [o, learn]() {
+        if (!learn->parsed()) return 2;
+        std::vector<cv::Mat> imgs, masks;
+        for (const auto& p : o->images) imgs.push_back(jig::vision::read_image(p));
+        if (!o->masks.empty() && o->masks.size() != 1 && o->masks.size() != o->images.size())
+          throw jig::InputError(fmt::format("--mask given {} times for {} images: give one mask, or one per image",
+                                            o->masks.size(), o->images.size()));
+        for (std::size_t i = 0; i < o->masks.size(); ++i)
+          masks.push_back(jig::vision::read_mask(o->masks[i], imgs[o->masks.size() == 1 ? 0 : i].size()));
+        if (o->masks.size() == 1)
+          for (std::size_t i = 1; i < imgs.size(); ++i)
+            if (imgs[i].size() != imgs[0].size())
+              throw jig::InputError(fmt::format("{}: image is {}x{}, the mask {} is {}x{}", o->images[i], imgs[i].cols,
+                                                imgs[i].rows, o->masks[0], masks[0].cols, masks[0].rows));
+        const auto model = jig::vision::BackgroundModel::learn(imgs, masks, o->bins);
+        model.save(o->out);
+        const auto& m = model.mean();
+        fmt::print(stderr, "background model: {} pixels from {} images, mean BGR ({:.1f}, {:.1f}, {:.1f}), sd ({:.1f}, {:.1f}, {:.1f}) -> {}\n",
+                   model.pixel_count(), imgs.size(), m[0], m[1], m[2], std::sqrt(model.covariance()(0, 0)),
+                   std::sqrt(model.covariance()(1, 1)), std::sqrt(model.covariance()(2, 2)), o->out);
+        return 0;
+      };
+    });
+}  // namespace

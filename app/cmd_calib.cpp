@@ -1,0 +1,88 @@
+// `jig calib fit POINTS.json -o CALIB [--model homography|bilinear]` and
+// `jig calib map CALIB U V` (calib/calibration.hpp).
+#include <fmt/core.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "jig/calib/calibration.hpp"
+#include "jig/geometry/error.hpp"
+
+namespace {
+struct CalibOptions {
+  std::string points, out, model = "homography", calib;
+  std::vector<std::string> boards;
+  std::string board_size = "9x6";
+  double square = 25.0;
+  double u = 0, v = 0;
+  bool json = false;
+};
+
+const bool registered = jig::app::add_command(
+    "calib", "Image-to-table calibration: `jig calib fit POINTS.json -o CALIB`, `jig calib map CALIB U V`",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto o = std::make_shared<CalibOptions>();
+      sub.require_subcommand(1);
+      CLI::App* fit = sub.add_subcommand("fit", "Fit the mapping from point pairs {\"pairs\": [[[u,v],[x,y]], ...]}");
+      fit->add_option("points", o->points, "POINTS.json")->required();
+      fit->add_option("-o,--out", o->out, "Output CALIB file")->required();
+      fit->add_option("--model", o->model, "homography (>= 4 pairs, default) or bilinear (exactly 4)")
+          ->check(CLI::IsMember({"homography", "bilinear"}));
+      fit->add_option("--checkerboard", o->boards, "Checkerboard images for lens distortion (optional, >= 3)");
+      fit->add_option("--board", o->board_size, "Checkerboard inner corners COLSxROWS");
+      fit->add_option("--square", o->square, "Checkerboard square size [mm]");
+      fit->add_flag("--json", o->json, "Print residuals as one JSON object on stdout");
+      CLI::App* map = sub.add_subcommand("map", "Print the table point x y [mm] of pixel (U, V)");
+      map->add_option("calib", o->calib, "CALIB file")->required();
+      map->add_option("u", o->u, "pixel column")->required();
+      map->add_option("v", o->v, "pixel row")->required();
+      return [o, fit, map]() {
+        using namespace jig::calib;
+        if (map->parsed()) {
+          const Calibration c = load(o->calib);
+          const jig::Vec2d x = c.to_table({o->u, o->v});
+          fmt::print("{:.4f} {:.4f}\n", x.x, x.y);
+          return 0;
+        }
+        if (!fit->parsed()) return 2;
+        const auto pairs = read_point_pairs(o->points);
+        std::optional<LensDistortion> lens;
+        if (!o->boards.empty()) {
+          int cols = 0, rows = 0;
+          if (std::sscanf(o->board_size.c_str(), "%dx%d", &cols, &rows) != 2)
+            throw jig::InputError(fmt::format("--board '{}': expected COLSxROWS, e.g. 9x6", o->board_size));
+          std::vector<std::filesystem::path> files(o->boards.begin(), o->boards.end());
+          std::vector<std::string> warnings;
+          lens = calibrate_lens(files, cols, rows, o->square, &warnings);
+          for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+          fmt::print(stderr, "lens: reprojection rms {:.3f} px, k1 {:.4f}\n", lens->rms_px, lens->coefficients.at(0));
+        }
+        Calibration c;
+        try {
+          c = Calibration::fit(pairs, model_from_string(o->model), lens);
+        } catch (const jig::InputError& e) {
+          throw jig::InputError(fmt::format("{}: {}", o->points, e.what()));
+        }
+        const FitReport r = evaluate(c, pairs);
+        save(o->out, c);
+        if (o->json) {
+          nlohmann::json j{{"model", o->model}, {"pairs", pairs.size()}, {"residual_mm", r.residual_mm},
+                           {"rms_mm", r.rms_mm}, {"max_mm", r.max_mm}};
+          if (r.loo_rms_mm) j["loo_rms_mm"] = *r.loo_rms_mm;
+          fmt::print("{}\n", j.dump());
+        }
+        for (std::size_t i = 0; i < pairs.size(); ++i)
+          fmt::print(stderr, "pair {}: pixel ({:.2f}, {:.2f}) -> residual {:.4f} mm{}\n", i, pairs[i].pixel.x,
+                     pairs[i].pixel.y, r.residual_mm[i],
+                     r.loo_mm.empty() ? std::string() : fmt::format(", leave-one-out {:.4f} mm", r.loo_mm[i]));
+        fmt::print(stderr, "{} from {} pairs: rms {:.4f} mm, max {:.4f} mm, leave-one-out rms {} -> {}\n", o->model,
+                   pairs.size(), r.rms_mm, r.max_mm,
+                   r.loo_rms_mm ? fmt::format("{:.4f} mm", *r.loo_rms_mm)
+                                : std::string(o->model == "bilinear" ? "n/a (bilinear uses exactly 4 pairs)"
+                                                                     : "n/a (needs >= 5 pairs)"),
+                   o->out);
+        return 0;
+      };
+    });
+}  // namespace

@@ -1,0 +1,102 @@
+// `jig scene IMAGE --background BG --calib CALIB [--goal GOAL.json] -o SCENE
+//  [--overlay FILE]`: image -> objects -> `jig-scene/1` (vision/).
+#include <fmt/core.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "jig/calib/calibration.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/json_fields.hpp"
+#include "jig/geometry/scene.hpp"
+#include "jig/vision/detect.hpp"
+#include "jig/vision/image_io.hpp"
+#include "jig/vision/scene_from_image.hpp"
+
+namespace {
+struct SceneOptions {
+  std::string image, background, calib, goal, out, overlay, region, normals = "gradient";
+  double threshold = 4.0, min_area = 150, max_area = 0, simplify = 0.1, overlay_scale = 1.0;
+  int open = 1, close = 1;
+  bool json = false, whole_pixel = false, fill_holes = false;
+};
+
+const bool registered = jig::app::add_command(
+    "scene", "Image -> objects -> jig-scene/1 (with --goal GOAL.json); without --goal, lists the objects found",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto o = std::make_shared<SceneOptions>();
+      sub.add_option("image", o->image, "Top-down camera image")->required();
+      sub.add_option("--background", o->background, "Background model from `jig bg learn`")->required();
+      sub.add_option("--calib", o->calib, "CALIB file from `jig calib fit`")->required();
+      sub.add_option("--goal", o->goal, "GOAL.json: support, a, b and two point pairs (px or mm)");
+      sub.add_option("-o,--out", o->out, "Output scene file (needs --goal)");
+      sub.add_option("--overlay", o->overlay, "PNG: mask, component ids and polygons on the image");
+      sub.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay picture")->check(CLI::Range(0.1, 4.0));
+      sub.add_option("--mask", o->region, "Where to look (8-bit image, non-zero = look), same size as the image");
+      sub.add_option("--threshold", o->threshold, "Foreground beyond this many background sigmas");
+      sub.add_option("--min-area", o->min_area, "Drop components smaller than this [px]");
+      sub.add_option("--max-area", o->max_area, "Drop components larger than this [px] (0: a quarter of the image)");
+      sub.add_option("--simplify", o->simplify, "Polygon simplification tolerance [mm]");
+      sub.add_option("--open", o->open, "Morphological opening radius [px]");
+      sub.add_option("--close", o->close, "Morphological closing radius [px]");
+      sub.add_option("--normals", o->normals, "Contour normals: gradient (of the mask) or polygon")
+          ->check(CLI::IsMember({"gradient", "polygon"}));
+      sub.add_flag("--fill-holes", o->fill_holes, "Fill holes in components (textured objects)");
+      sub.add_flag("--whole-pixel", o->whole_pixel, "Whole-pixel contours (no sub-pixel edges)");
+      sub.add_flag("--json", o->json, "Print the objects found as one JSON object on stdout");
+      return [o]() {
+        using namespace jig::vision;
+        if (!o->out.empty() && o->goal.empty())
+          throw jig::InputError("-o needs --goal GOAL.json (which objects are the support, a and b)");
+        const cv::Mat img = read_image(o->image);
+        const BackgroundModel model = BackgroundModel::load(o->background);
+        const jig::calib::Calibration calib = jig::calib::load(o->calib);
+        DetectParams p;
+        p.threshold_sigma = o->threshold;
+        p.min_area_px = o->min_area;
+        p.max_area_px = o->max_area;
+        p.simplify_mm = o->simplify;
+        p.open_radius = o->open;
+        p.close_radius = o->close;
+        p.subpixel = !o->whole_pixel;
+        p.fill_holes = o->fill_holes;
+        p.normals = o->normals == "polygon" ? NormalSource::polygon : NormalSource::mask_gradient;
+        if (!o->region.empty()) p.region = read_mask(o->region, img.size());
+        Detection det;
+        try {
+          det = detect(img, model, &calib, p);
+        } catch (const jig::InputError& e) {
+          throw jig::InputError(fmt::format("{}: {}", o->image, e.what()));
+        }
+        for (const auto& w : det.warnings) fmt::print(stderr, "warning: {}: {}\n", o->image, w);
+        fmt::print(stderr, "{}: {} objects\n", o->image, det.objects.size());
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& ob : det.objects) {
+          fmt::print(stderr, "  {:>3}  area {:9.1f} mm^2  centroid ({:8.2f}, {:8.2f}) mm  box [{} {} {} {}] px  {} vertices{}\n",
+                     ob.label, ob.area_mm2, ob.centroid_mm.x, ob.centroid_mm.y, ob.box.x, ob.box.y, ob.box.width,
+                     ob.box.height, ob.polygon_mm.size(), ob.touches_border ? "  (touches the image border)" : "");
+          list.push_back({{"id", ob.label},
+                          {"area_mm2", ob.area_mm2},
+                          {"area_px", ob.area_px},
+                          {"centroid_mm", jig::json::to_json(ob.centroid_mm)},
+                          {"centroid_px", jig::json::to_json(ob.centroid_px)},
+                          {"box_px", {ob.box.x, ob.box.y, ob.box.width, ob.box.height}},
+                          {"touches_border", ob.touches_border},
+                          {"vertices", ob.polygon_mm.size()}});
+        }
+        if (!o->overlay.empty()) write_image(o->overlay, draw_overlay(img, det, &calib, o->overlay_scale));
+        if (o->json) fmt::print("{}\n", nlohmann::json{{"objects", list}, {"warnings", det.warnings}}.dump());
+        if (o->goal.empty()) return 0;
+        std::vector<std::string> warnings;
+        const GoalSpec goal = read_goal(o->goal, &warnings);
+        for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+        const jig::Scene scene = build_scene(det, calib, goal, o->goal);
+        if (o->out.empty()) throw jig::InputError("--goal needs -o SCENE (where to write the scene)");
+        jig::write_scene(o->out, scene);
+        fmt::print(stderr, "scene: support {}, a, b, {} other bodies -> {}\n", scene.support ? "yes" : "none",
+                   scene.fixed.size() - (scene.support ? 1 : 0), o->out);
+        return 0;
+      };
+    });
+}  // namespace

@@ -1,0 +1,42 @@
+#pragma once
+// Objects found in an image -> a `jig-scene/1` (spec planning-model.md section 6),
+// with the user's choices from GOAL.json (spec cli.md): which component is the
+// support, which are a and b, and two point pairs, in pixels or mm.
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jig/calib/calibration.hpp"
+#include "jig/geometry/scene.hpp"
+#include "jig/vision/detect.hpp"
+
+namespace jig::vision {
+
+struct GoalSpec {
+  bool units_mm = false;                          // false: all points are pixels [px]
+  std::optional<Vec2d> support;                   // a point inside the support
+  Vec2d a, b;                                     // a point inside each object
+  std::array<std::array<Vec2d, 2>, 2> point_pairs{};  // (a-point, b-point) x 2
+  bool overlap = true;
+  std::optional<Gripper> gripper;                 // optional overrides
+  std::optional<Workspace> workspace;
+  std::optional<double> clearance, support_friction;
+};
+
+// Reads GOAL.json. Throws InputError naming file and field.
+GoalSpec read_goal(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+GoalSpec parse_goal(const std::string& text, const std::string& source, std::vector<std::string>* warnings = nullptr);
+
+// Builds the scene: `support` (fixed), `a`, `b` (objects), every other
+// component as a fixed obstacle `obj1`, `obj2`... Point pairs in mm.
+// Throws InputError (naming `source` and the field) when a point picks no
+// object, two roles pick the same object, or the point pairs are inconsistent.
+Scene build_scene(const Detection& det, const calib::Calibration& calib, const GoalSpec& goal,
+                  const std::string& source = "goal");
+
+// Index into det.objects of the object at a point (pixel or mm), or -1.
+int object_at(const Detection& det, const calib::Calibration& calib, Vec2d point, bool units_mm);
+
+}  // namespace jig::vision

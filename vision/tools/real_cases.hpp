@@ -1,0 +1,111 @@
+#pragma once
+// The real images of issue 7, read in place (never copied into datasets/):
+// where the background is (for learning), where to look, and what a person
+// sees in the overlay (count, rough area per object). Shared by the tests
+// and by the tool that writes the committed overlays.
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace jig::vision::cases {
+
+using Poly = std::vector<cv::Point>;
+
+struct RealCase {
+  std::string name;                          // overlay file stem
+  std::filesystem::path image;
+  std::vector<std::filesystem::path> learn;  // background images (empty: the image itself)
+  std::vector<Poly> background;              // background region for learning [px]
+  std::vector<Poly> region;                  // where to look (empty: whole image) [px]
+  double threshold_sigma = 4.0;
+  double min_area_px = 150;
+  int open_radius = 1;
+  int close_radius = 1;
+  bool fill_holes = false;
+  // Verified by looking at the overlay:
+  int count = 0;                 // objects found
+  double min_area = 0, max_area = 0;  // each object's area in this range [px^2]
+  bool merged_warning = false;   // two touching objects merge (a warning is expected)
+};
+
+inline cv::Mat poly_mask(cv::Size size, const std::vector<Poly>& polys, int erode_px = 0) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8U);
+  cv::fillPoly(m, polys, cv::Scalar(255));
+  if (erode_px > 0) cv::erode(m, m, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * erode_px + 1, 2 * erode_px + 1}));
+  return m;
+}
+
+inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
+  std::vector<RealCase> out;
+  const std::filesystem::path opencv = "/usr/share/doc/opencv-doc/examples/data";
+  const std::filesystem::path skimage = "/usr/lib/python3/dist-packages/skimage/data";
+  // Cornell: one camera, white foam board; learn from the board region of all 20 photos.
+  const Poly board{{0, 205}, {75, 112}, {430, 127}, {440, 100}, {528, 99}, {583, 479}, {0, 479}};
+  std::vector<std::filesystem::path> cornell;
+  for (int i = 100; i < 120; ++i) cornell.push_back(shared / "cornell" / ("pcd0" + std::to_string(i) + "r.png"));
+  // Object areas [px] read off the overlays datasets/vision/real/cornell_*.png (one
+  // object each; white shoe soles on the white board are not seen); +-35% allowed.
+  const double cornell_area[20] = {3732, 3894, 3050, 4084, 3267, 2893, 2046, 1230, 1982, 2393,
+                                   3956, 5831, 6573, 6171, 3772, 6025, 5094, 5993, 991,  1079};
+  for (int i = 0; i < 20; ++i) {
+    RealCase c;
+    c.name = "cornell_pcd0" + std::to_string(100 + i);
+    c.image = cornell[static_cast<std::size_t>(i)];
+    c.learn = cornell;
+    c.background = {board};
+    c.region = {board};
+    c.threshold_sigma = 5.0;
+    c.min_area_px = 250;
+    c.count = 1;
+    c.min_area = 0.65 * cornell_area[i], c.max_area = 1.35 * cornell_area[i];
+    out.push_back(c);
+  }
+  {
+    RealCase c;
+    c.name = "pca_test1";
+    c.image = opencv / "pca_test1.jpg";
+    // Object-free strips of the backlit panel: left, bottom, top.
+    c.background = {{{122, 30}, {150, 30}, {150, 520}, {122, 520}},
+                    {{130, 478}, {640, 472}, {645, 522}, {128, 528}},
+                    {{125, 25}, {630, 18}, {630, 36}, {125, 42}}};
+    c.region = {{{118, 24}, {640, 12}, {660, 532}, {112, 538}}};
+    c.threshold_sigma = 12.0;  // the panel is brighter at its rim than in the middle
+    c.count = 6;
+    c.min_area = 12000, c.max_area = 19000;  // blades about 350 x 45 px
+    out.push_back(c);
+  }
+  {
+    RealCase c;
+    c.name = "smarties";
+    c.image = opencv / "smarties.png";
+    c.background = {{{0, 0}, {230, 0}, {230, 170}, {0, 170}}};
+    c.threshold_sigma = 25.0;  // soft grey shadows on the white card are not objects
+    // 14 candies; touching ones merge into 2 components (red+blue, red+brown+orange): 11 objects.
+    c.count = 11;
+    c.min_area = 600, c.max_area = 3200;  // single candies (the 2 cut by the border ~700-1100)
+    c.merged_warning = true;
+    out.push_back(c);
+  }
+  {
+    RealCase c;
+    c.name = "coins";
+    c.image = skimage / "coins.png";
+    // The dark cloth between the rows of coins.
+    c.background = {{{0, 80}, {383, 80}, {383, 90}, {0, 90}}, {{0, 153}, {383, 153}, {383, 161}, {0, 161}},
+                    {{0, 222}, {383, 222}, {383, 228}, {0, 228}}};
+    c.close_radius = 5;  // coins are textured: join their bright parts (gaps between coins > 10 px)
+    c.open_radius = 2;
+    c.region = {{{0, 16}, {383, 16}, {383, 302}, {0, 302}}};  // the top rows are a bright band, not cloth
+    c.threshold_sigma = 2.5;
+    c.min_area_px = 300;
+    // 24 coins: 22 found alone, one dim coin (bottom left) in 2 pieces, two close coins (bottom) as one.
+    c.count = 24;
+    c.min_area = 300, c.max_area = 3700;
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace jig::vision::cases
