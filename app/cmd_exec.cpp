@@ -1,0 +1,94 @@
+// `jig exec PLAN --port DEV [--baud 1000000] [--arm ARM.json] [--dry-run]`:
+// checks every waypoint of the plan against the arm's limits before the first
+// command, then executes it on the AX-12 bus behind DEV. Exit 0 done, 1 plan
+// not executable, 2 bad input, 3 device or bus failure (the arm is stopped).
+#include <fmt/core.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "jig/arm/bus.hpp"
+#include "jig/arm/config.hpp"
+#include "jig/arm/exec_log.hpp"
+#include "jig/arm/executor.hpp"
+#include "jig/arm/trajectory.hpp"
+#include "jig/arm/transport.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/plan.hpp"
+
+namespace {
+struct ExecArgs {
+  std::string plan, port, arm, log = "jig-exec.jsonl";
+  unsigned baud = 0;
+  bool dry_run = false, json = false;
+};
+
+const bool registered = jig::app::add_command(
+    "exec", "Executes a plan on the AX-12 arm behind DEV (checks every target against the limits first)",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto a = std::make_shared<ExecArgs>();
+      sub.add_option("PLAN", a->plan, "Plan file (jig-plan/1)")->required();
+      sub.add_option("--port", a->port, "Serial device (USB adapter or the pty of jig sim)");
+      sub.add_option("--baud", a->baud, "Baud rate (default: the arm file's, 1000000)");
+      sub.add_option("--arm", a->arm, "Arm description (default datasets/arm/arm.json)");
+      sub.add_flag("--dry-run", a->dry_run, "Print the packet sequence; no port");
+      sub.add_option("--log", a->log, "Execution log, JSONL: every command and reply")->capture_default_str();
+      sub.add_flag("--json", a->json, "Print the summary as one JSON object on stdout");
+      return [a]() {
+        std::vector<std::string> warnings;
+        const jig::Plan plan = jig::read_plan(a->plan, &warnings);
+        const auto arm_path = a->arm.empty() ? jig::arm::default_arm_config_path() : std::filesystem::path(a->arm);
+        const jig::arm::ArmConfig arm = jig::arm::read_arm_config(arm_path, &warnings);
+        for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+        const auto tr = jig::arm::plan_trajectory(plan, arm);
+        if (!tr.trajectory) {
+          fmt::print(stderr, "jig: plan not executable: {}\n", tr.error);
+          if (a->json) fmt::print("{}\n", nlohmann::json{{"status", "rejected"}, {"reason", tr.error}}.dump());
+          return 1;
+        }
+        const auto& traj = *tr.trajectory;
+        if (a->dry_run) {
+          for (const auto& line : jig::arm::dry_run_lines(traj, arm)) fmt::print("{}\n", line);
+          return 0;
+        }
+        if (a->port.empty()) throw jig::InputError("jig exec: --port DEV is required (or --dry-run)");
+        const unsigned baud = a->baud ? a->baud : arm.bus.baud;
+        auto transport = jig::arm::open_serial(a->port, baud);
+        jig::arm::BusOptions bo;
+        bo.timeout = std::chrono::microseconds(static_cast<long>(arm.bus.timeout_ms * 1000));
+        bo.retries = arm.bus.retries;
+        jig::arm::Bus bus(*transport, bo);
+        jig::arm::ExecLog log(a->log);
+        fmt::print(stderr, "jig exec: {} moves, {} steps on {} ({} baud)\n", traj.moves, traj.steps.size(), a->port, baud);
+        const auto rep = jig::arm::execute(traj, arm, bus, &log);
+        log.finish();
+        const bool done = rep.status == jig::arm::ExecStatus::done;
+        const double rtt = rep.bus.replies ? rep.bus.round_trip_us_sum / static_cast<double>(rep.bus.replies) : 0.0;
+        fmt::print(stderr,
+                   "jig exec: {}: {}/{} steps, {} moves, {:.2f} s of motion (nominal), {:.2f} s wall; {} commands, "
+                   "{} retries, {} timeouts, {} goal resends; round trip {:.0f} us mean, {:.0f} us max; log {}\n",
+                   done ? "done" : "stopped", rep.steps_done, rep.steps_total, rep.moves, rep.nominal_motion_s,
+                   rep.wall_s, rep.bus.commands, rep.bus.retries, rep.bus.timeouts, rep.goal_resends, rtt,
+                   rep.bus.round_trip_us_max, log.path().string());
+        if (!done) fmt::print(stderr, "jig: stopped: {}\n", rep.reason);
+        if (a->json)
+          fmt::print("{}\n", nlohmann::json{{"status", done ? "done" : "stopped"},
+                                            {"reason", rep.reason},
+                                            {"servo", rep.servo ? nlohmann::json(*rep.servo) : nlohmann::json()},
+                                            {"moves", rep.moves},
+                                            {"steps", rep.steps_total},
+                                            {"steps_done", rep.steps_done},
+                                            {"nominal_motion_s", rep.nominal_motion_s},
+                                            {"wall_s", rep.wall_s},
+                                            {"commands", rep.bus.commands},
+                                            {"retries", rep.bus.retries},
+                                            {"timeouts", rep.bus.timeouts},
+                                            {"goal_resends", rep.goal_resends},
+                                            {"rtt_us", {{"mean", rtt}, {"max", rep.bus.round_trip_us_max}}},
+                                            {"log", log.path().string()}}
+                                 .dump());
+        return done ? 0 : 3;
+      };
+    });
+}  // namespace

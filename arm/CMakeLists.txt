@@ -1,0 +1,10 @@
+# jig::arm: Dynamixel AX-12A protocol 1.0, serial bus (Boost.Asio), simulator,
+# arm kinematics, plan-to-trajectory and execution.
+file(GLOB JIG_ARM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(jig_arm ${JIG_ARM_SOURCES})
+add_library(jig::arm ALIAS jig_arm)
+jig_target(jig_arm)
+target_include_directories(jig_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(jig_arm PUBLIC jig::geometry nlohmann_json::nlohmann_json fmt::fmt
+                              PRIVATE Boost::boost Threads::Threads util)
+target_compile_definitions(jig_arm PRIVATE JIG_ARM_DEFAULT_CONFIG="${JIG_DATASETS}/arm/arm.json")

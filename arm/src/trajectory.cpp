@@ -1,0 +1,145 @@
+#include "jig/arm/trajectory.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "jig/arm/control_table.hpp"
+
+namespace jig::arm {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kRadPerSpeedUnit = kRpmPerSpeedUnit * 2 * std::numbers::pi / 60.0;
+constexpr double kRadPerPosition = kDegPerUnit * kDeg;
+constexpr double kMinStepS = 0.02;  // shortest nominal step [s]
+
+std::array<int, kServos> goals(const ArmConfig& arm, const JointAngles& q, double opening) {
+  std::array<int, kServos> g{};
+  for (int i = 0; i < kArmJoints; ++i) g[static_cast<std::size_t>(i)] = arm.joints[static_cast<std::size_t>(i)].to_position(q[static_cast<std::size_t>(i)]);
+  g[kArmJoints] = arm.gripper.to_position(opening);
+  return g;
+}
+
+double max_speed(const ArmConfig& arm, std::size_t i) {
+  return i < kArmJoints ? arm.joints[i].max_speed_rad_s : arm.gripper.max_speed_rad_s;
+}
+}  // namespace
+
+std::pair<int, int> position_limits(const ArmConfig& arm, int servo) {
+  if (servo < kArmJoints) {
+    const auto& j = arm.joints[static_cast<std::size_t>(servo)];
+    const int a = j.to_position(j.min_rad), b = j.to_position(j.max_rad);
+    return {std::min(a, b), std::max(a, b)};
+  }
+  const int a = arm.gripper.to_position(arm.gripper.min_opening), b = arm.gripper.to_position(arm.gripper.max_opening);
+  return {std::min(a, b), std::max(a, b)};
+}
+
+double step_duration(const ArmConfig& arm, const std::array<int, kServos>& from, const std::array<int, kServos>& to) {
+  double t = kMinStepS;
+  for (std::size_t i = 0; i < kServos; ++i)
+    t = std::max(t, std::abs(to[i] - from[i]) * kRadPerPosition / max_speed(arm, i));
+  return t;
+}
+
+std::array<int, kServos> step_speeds(const ArmConfig& arm, const std::array<int, kServos>& from,
+                                     const std::array<int, kServos>& to) {
+  const double t = step_duration(arm, from, to);
+  std::array<int, kServos> s{};
+  for (std::size_t i = 0; i < kServos; ++i) {
+    const double rad_s = std::abs(to[i] - from[i]) * kRadPerPosition / t;
+    // 0 would mean "maximum, uncontrolled": never send it.
+    s[i] = std::clamp(static_cast<int>(std::ceil(rad_s / kRadPerSpeedUnit)), 1, 1023);
+  }
+  return s;
+}
+
+TrajectoryResult plan_trajectory(const Plan& plan, const ArmConfig& arm) {
+  TrajectoryResult result;
+  if (!plan.solved) {
+    result.error = fmt::format("the plan is infeasible ({}): nothing to execute", plan.reason.value_or("no reason given"));
+    return result;
+  }
+  Trajectory traj;
+  traj.moves = static_cast<int>(plan.moves.size());
+  const MotionConfig& mc = arm.motion;
+  auto fail = [&](int move, const std::string& phase, const std::string& why) {
+    const std::string who = move < 0 ? "home" : fmt::format("move {} ({})", move + 1, plan.moves[static_cast<std::size_t>(move)].object);
+    result.error = fmt::format("{}, {}: {}", who, phase, why);
+    return result;
+  };
+  auto home = [&]() {
+    Waypoint w;
+    w.phase = "home";
+    w.q = mc.home;
+    w.opening = mc.home_opening;
+    w.goal = goals(arm, w.q, w.opening);
+    return w;
+  };
+  traj.steps.push_back(home());
+  for (std::size_t m = 0; m < plan.moves.size(); ++m) {
+    const Move& mv = plan.moves[m];
+    const int mi = static_cast<int>(m);
+    const Vec2d c1 = mv.fingers[0], c2 = mv.fingers[1];
+    const double width = (c2 - c1).norm();
+    if (width + 1e-9 > arm.gripper.max_opening)
+      return fail(mi, "close", fmt::format("gripper: grasp width {:.1f} mm above the max opening {:.1f} mm", width, arm.gripper.max_opening));
+    const double closed = width - mc.squeeze;
+    if (closed < arm.gripper.min_opening)
+      return fail(mi, "close", fmt::format("gripper: closing to {:.1f} mm is below the min opening {:.1f} mm", closed, arm.gripper.min_opening));
+    const double open = std::min(width + mc.open_margin, arm.gripper.max_opening);
+    const Vec2d g_pick = (c1 + c2) * 0.5;
+    const double yaw_pick = std::atan2(c2.y - c1.y, c2.x - c1.x);
+    // Fingers are body-fixed: the grasp point follows the object's placement.
+    const Pose2d X_pre = mv.pre.compose(mv.from.inverse());
+    const Vec2d g_pre = X_pre.apply(g_pick);
+    const double yaw_pre = yaw_pick + (mv.pre.theta - mv.from.theta);
+    auto add = [&](const std::string& phase, Vec2d g, double z, double yaw, double opening, bool closing) -> bool {
+      Waypoint w;
+      w.move = mi;
+      w.phase = phase;
+      w.pose = {g.x, g.y, z, yaw};
+      w.opening = opening;
+      w.closing = closing;
+      const IkResult ik = inverse_kinematics(arm, w.pose);
+      if (ik.status != IkStatus::ok) {
+        fail(mi, phase, fmt::format("{} at ({:.1f}, {:.1f}, z {:.1f}): {}", ik.joint, g.x, g.y, z, ik.why));
+        return false;
+      }
+      w.q = ik.q;
+      w.goal = goals(arm, w.q, w.opening);
+      traj.steps.push_back(std::move(w));
+      return true;
+    };
+    const double zs = mc.safe_height, zg = mc.grasp_height;
+    if (!add("above pick", g_pick, zs, yaw_pick, open, false)) return result;
+    if (!add("descend", g_pick, zg, yaw_pick, open, false)) return result;
+    if (!add("close", g_pick, zg, yaw_pick, closed, true)) return result;
+    if (!add("lift", g_pick, zs, yaw_pick, closed, false)) return result;
+    if (!add("carry", g_pre, zs, yaw_pre, closed, false)) return result;
+    if (!add("lower", g_pre, zg, yaw_pre, closed, false)) return result;
+    const int n = std::max(1, static_cast<int>(std::ceil(mv.distance / mc.slide_step - 1e-9)));
+    for (int k = 1; k <= n; ++k) {
+      const Vec2d g = g_pre + mv.direction * (mv.distance * k / n);
+      if (!add(fmt::format("slide {}/{}", k, n), g, zg, yaw_pre, closed, false)) return result;
+    }
+    const Vec2d g_to = g_pre + mv.direction * mv.distance;
+    if (!add("open", g_to, zg, yaw_pre, open, false)) return result;
+    if (!add("retreat", g_to, zs, yaw_pre, open, false)) return result;
+  }
+  traj.steps.push_back(home());
+  // Belt and braces: every goal within its servo's limits (the executor checks again before sending).
+  for (const auto& w : traj.steps)
+    for (int i = 0; i < kServos; ++i) {
+      const auto [lo, hi] = position_limits(arm, i);
+      if (w.goal[static_cast<std::size_t>(i)] < lo || w.goal[static_cast<std::size_t>(i)] > hi)
+        return fail(w.move, w.phase, fmt::format("servo {} goal {} outside {}..{}", i, w.goal[static_cast<std::size_t>(i)], lo, hi));
+    }
+  result.trajectory = std::move(traj);
+  return result;
+}
+
+}  // namespace jig::arm

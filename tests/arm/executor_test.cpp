@@ -1,0 +1,234 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "jig/arm/control_table.hpp"
+#include "jig/arm/executor.hpp"
+#include "jig/arm/sim.hpp"
+#include "test_util.hpp"
+
+using namespace jig::arm;
+
+namespace {
+constexpr double kFastTime = 50;  // simulated motion 50x faster than real time
+
+Trajectory fixture_trajectory(const ArmConfig& arm) {
+  auto r = plan_trajectory(jig::read_plan(test::fixture_plan()), arm);
+  EXPECT_TRUE(r.trajectory) << r.error;
+  return *r.trajectory;
+}
+
+BusOptions bus_options(const ArmConfig& arm) {
+  BusOptions o;
+  o.timeout = std::chrono::microseconds(static_cast<long>(arm.bus.timeout_ms * 1000));
+  o.retries = arm.bus.retries;
+  return o;
+}
+
+// Every goal the simulated servos received must lie within the arm's limits.
+struct GoalAudit {
+  const ArmConfig* arm;
+  long goals = 0, outside = 0;
+  void operator()(const std::string& line) {
+    const auto j = nlohmann::json::parse(line);
+    if (!j.contains("rx") || !j["checksum_ok"].get<bool>()) return;
+    Bytes b;
+    const std::string h = j["rx"];
+    for (std::size_t i = 0; i + 1 < h.size(); i += 3) b.push_back(static_cast<std::uint8_t>(std::stoi(h.substr(i, 2), nullptr, 16)));
+    const auto p = decode_exact(b, StreamKind::instruction);
+    ASSERT_TRUE(p);
+    const auto ids = arm->servo_ids();
+    auto check = [&](std::uint8_t id, int goal) {
+      ++goals;
+      for (int i = 0; i < kServos; ++i)
+        if (ids[i] == id) {
+          const auto [lo_lim, hi_lim] = position_limits(*arm, i);
+          if (goal < lo_lim || goal > hi_lim) ++outside;
+        }
+    };
+    if (p->code == static_cast<std::uint8_t>(Instruction::sync_write) && p->params[0] == reg::goal_position) {
+      const std::size_t n = p->params[1] + 1u;
+      for (std::size_t i = 2; i + n <= p->params.size(); i += n) check(p->params[i], word(p->params[i + 1], p->params[i + 2]));
+    }
+    if (p->code == static_cast<std::uint8_t>(Instruction::write) && p->params[0] == reg::goal_position)
+      check(p->id, word(p->params[1], p->params[2]));
+  }
+};
+
+std::vector<nlohmann::json> read_log(const std::filesystem::path& path) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+// A transport that loses the port after `writes_left` writes.
+class LosingTransport final : public Transport {
+ public:
+  LosingTransport(Transport& inner, int writes_left) : inner_(inner), left_(writes_left) {}
+  IoResult write(std::span<const std::uint8_t> b) override {
+    if (left_-- <= 0) return {IoStatus::closed, 0, "Input/output error"};
+    return inner_.write(b);
+  }
+  IoResult read_some(std::span<std::uint8_t> b, std::chrono::microseconds t) override {
+    if (left_ <= 0) return {IoStatus::closed, 0, "Input/output error"};
+    return inner_.read_some(b, t);
+  }
+  void discard_input() override { inner_.discard_input(); }
+
+ private:
+  Transport& inner_;
+  int left_;
+};
+}  // namespace
+
+TEST(Executor, FixturePlanEndsWithEveryServoAtItsFinalTarget) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimOptions o;
+  o.time_scale = kFastTime;
+  SimTransport t(o);
+  GoalAudit audit{&arm};
+  t.bus().log = std::ref(audit);
+  Bus bus(t, bus_options(arm));
+  const auto log_path = test::tmp("exec-fixture.jsonl");
+  ExecReport rep;
+  {
+    ExecLog log(log_path);
+    rep = execute(traj, arm, bus, &log);
+  }
+  ASSERT_EQ(rep.status, ExecStatus::done) << rep.reason;
+  EXPECT_EQ(rep.steps_done, static_cast<int>(traj.steps.size()));
+  EXPECT_GT(rep.nominal_motion_s, 1.0);
+  const auto ids = arm.servo_ids();
+  for (int i = 0; i < kServos; ++i) {
+    const ServoSim* s = t.bus().servo(ids[i]);
+    EXPECT_EQ(s->goal(), traj.steps.back().goal[i]) << "servo " << int(ids[i]);
+    EXPECT_NEAR(s->position(), traj.steps.back().goal[i], arm.motion.arrive_tolerance) << "servo " << int(ids[i]);
+    EXPECT_FALSE(s->moving());
+  }
+  EXPECT_EQ(audit.outside, 0);
+  EXPECT_EQ(audit.goals, rep.sync_writes * kServos);
+  const auto log = read_log(log_path);
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.front()["type"], "start");
+  EXPECT_EQ(log.back()["type"], "end");
+  EXPECT_EQ(log.back()["status"], "done");
+  long steps = 0, cmds = 0, replies = 0;
+  for (const auto& j : log) {
+    steps += j["type"] == "step";
+    cmds += j["type"] == "cmd";
+    replies += j["type"] == "reply";
+  }
+  EXPECT_EQ(steps, rep.steps_total);
+  EXPECT_EQ(cmds, rep.bus.commands);
+  EXPECT_EQ(replies, rep.bus.replies);
+  EXPECT_EQ(cmds - replies, rep.sync_writes) << "every command but the broadcasts has its reply logged";
+}
+
+TEST(Executor, OverloadStopsWithTorqueOffNamingTheServo) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimOptions o;
+  o.time_scale = kFastTime;
+  o.faults = {{3, kOverload, 6}};
+  SimTransport t(o);
+  Bus bus(t, bus_options(arm));
+  const auto rep = execute(traj, arm, bus, nullptr);
+  ASSERT_EQ(rep.status, ExecStatus::stopped);
+  ASSERT_TRUE(rep.servo);
+  EXPECT_EQ(*rep.servo, 3);
+  EXPECT_EQ(rep.reason.rfind("servo 3: overload (move 1 ", 0), 0u) << rep.reason;
+  EXPECT_LT(rep.steps_done, rep.steps_total);
+  for (auto& s : t.bus().servos()) EXPECT_EQ(s.read(reg::torque_enable, 1), 0) << "servo " << int(s.id());
+}
+
+TEST(Executor, HoldModeKeepsTorqueAndFreezesGoals) {
+  ArmConfig arm = test::fast_arm();
+  arm.bus.on_stop = StopMode::hold;
+  const Trajectory traj = fixture_trajectory(arm);
+  SimOptions o;
+  o.time_scale = kFastTime;
+  o.faults = {{5, kOverheating, 4}};
+  SimTransport t(o);
+  Bus bus(t, bus_options(arm));
+  const auto rep = execute(traj, arm, bus, nullptr);
+  ASSERT_EQ(rep.status, ExecStatus::stopped);
+  EXPECT_EQ(*rep.servo, 5);
+  EXPECT_NE(rep.reason.find("overheating"), std::string::npos) << rep.reason;
+  for (int i = 0; i < kArmJoints; ++i) {
+    const ServoSim* s = t.bus().servo(arm.servo_ids()[i]);
+    EXPECT_EQ(s->read(reg::torque_enable, 1), 1);
+    EXPECT_EQ(s->goal(), rep.last_present[i]);
+  }
+}
+
+TEST(Executor, DropsAndCorruptionCompleteOrStopSafelyNeverOutsideLimits) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  int done = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SimOptions o;
+    o.time_scale = kFastTime;
+    o.drop = 0.05;
+    o.corrupt = 0.01;
+    o.seed = seed;
+    SimTransport t(o);
+    GoalAudit audit{&arm};
+    t.bus().log = std::ref(audit);
+    Bus bus(t, bus_options(arm));
+    const auto rep = execute(traj, arm, bus, nullptr);
+    EXPECT_EQ(audit.outside, 0) << "seed " << seed;
+    EXPECT_GT(rep.bus.retries, 0) << "seed " << seed << ": faults must have happened";
+    if (rep.status == ExecStatus::done) {
+      ++done;
+      for (int i = 0; i < kServos; ++i)
+        EXPECT_NEAR(t.bus().servo(arm.servo_ids()[i])->position(), traj.steps.back().goal[i], arm.motion.arrive_tolerance);
+    } else {
+      ASSERT_TRUE(rep.servo) << rep.reason;
+      EXPECT_NE(rep.reason.find("servo"), std::string::npos) << rep.reason;
+      for (auto& s : t.bus().servos()) EXPECT_EQ(s.read(reg::torque_enable, 1), 0);
+    }
+  }
+  EXPECT_GE(done, 2) << "with 4 attempts per command nearly every run completes";
+}
+
+TEST(Executor, LostPortStopsWithACompleteLog) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimOptions o;
+  o.time_scale = kFastTime;
+  SimTransport sim(o);
+  LosingTransport t(sim, 120);
+  Bus bus(t, bus_options(arm));
+  const auto log_path = test::tmp("exec-lost.jsonl");
+  std::filesystem::remove(log_path);
+  ExecReport rep;
+  {
+    ExecLog log(log_path);
+    rep = execute(traj, arm, bus, &log);
+    log.finish();
+  }
+  ASSERT_EQ(rep.status, ExecStatus::stopped);
+  EXPECT_NE(rep.reason.find("port lost"), std::string::npos) << rep.reason;
+  EXPECT_GT(rep.steps_done, 0);
+  const auto log = read_log(log_path);
+  ASSERT_GE(log.size(), 3u);
+  EXPECT_EQ(log.back()["type"], "end");
+  EXPECT_EQ(log.back()["status"], "stopped");
+  EXPECT_EQ(log[log.size() - 2]["type"], "stop");
+  EXPECT_EQ(log[log.size() - 3]["type"], "port_error");
+  EXPECT_FALSE(std::filesystem::exists(log_path.string() + ".partial"));
+}
+
+TEST(Executor, DryRunListsEveryPacket) {
+  const ArmConfig arm = test::default_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  const auto lines = dry_run_lines(traj, arm);
+  int syncs = 0;
+  for (const auto& l : lines)
+    if (l.rfind("FF FF FE", 0) == 0 && l.find("SYNC_WRITE addr 30 len 4") != std::string::npos) ++syncs;
+  EXPECT_EQ(syncs, static_cast<int>(traj.steps.size()));
+  EXPECT_EQ(lines[1].substr(0, 17), "FF FF 01 02 01 FB");  // PING id 1
+}
