@@ -210,10 +210,13 @@ struct GraspProblem::Impl {
   double torque_scale = 1.0;
   double lo2 = 0, hi2 = 0;  // squared opening bounds with tolerance
 
-  bool pair_ok(int o, std::size_t i, std::size_t j) const {
+  bool opening(int o, std::size_t i, std::size_t j) const {
     const Vec2d d = centres[o][i] - centres[o][j];
     const double d2 = d.x * d.x + d.y * d.y;
-    if (d2 < lo2 || d2 > hi2) return false;
+    return d2 >= lo2 && d2 <= hi2;
+  }
+  bool pair_ok(int o, std::size_t i, std::size_t j) const {
+    if (!opening(o, i, j)) return false;
     return detail::two_finger_closed(finger_x[o][i], finger_x[o][j]);
   }
   // Condition 5: both finger centres at least r - tol inside the support line
@@ -358,6 +361,10 @@ bool GraspProblem::fingers_clear_of_support(int held, std::size_t i, std::size_t
   const int k = impl_->hull_edge.at(1 - held).at(s);
   if (k < 0) throw std::invalid_argument("fingers_clear_of_support: sample is not support-reachable");
   return impl_->clear_of_support(held, i, j, k);
+}
+bool GraspProblem::opening_ok(int o, std::size_t i, std::size_t j) const {
+  if (i >= samples(o).size() || j >= samples(o).size()) throw std::out_of_range("opening_ok: sample index");
+  return impl_->opening(o, i, j);
 }
 Vec2d GraspProblem::centroid() const { return impl_->centroid; }
 double GraspProblem::torque_scale() const { return impl_->torque_scale; }

@@ -14,7 +14,7 @@ namespace {
 PointContact pc(double x, double y, double nx, double ny, double mu) { return {{x, y}, {nx, ny}, mu}; }
 
 // ---- 2 fingers (Nguyen) ---------------------------------------------------
-TEST(TwoFinger, AntipodalOnSquareNeedsFriction) {
+TEST(GraspTwoFinger, AntipodalOnSquareNeedsFriction) {
   // Square [-1,1]^2: fingers at the middles of the bottom and top sides.
   EXPECT_FALSE(two_finger_closed(pc(0, -1, 0, 1, 0.0), pc(0, 1, 0, -1, 0.0)));  // mu = 0: cones have no interior
   EXPECT_TRUE(two_finger_closed(pc(0, -1, 0, 1, 0.5), pc(0, 1, 0, -1, 0.5)));
@@ -23,7 +23,7 @@ TEST(TwoFinger, AntipodalOnSquareNeedsFriction) {
   EXPECT_TRUE(two_finger_closed(pc(-1, 0.3, 7, 0, 0.2), pc(1, 0.3, -0.5, 0, 0.2)));
 }
 
-TEST(TwoFinger, ExactlyOnTheConeBoundaryIsNotClosed) {
+TEST(GraspTwoFinger, ExactlyOnTheConeBoundaryIsNotClosed) {
   // d = (-1, 2): angle to the normal is atan(1/2) = atan(mu) exactly.
   EXPECT_FALSE(two_finger_closed(pc(0.5, -1, 0, 1, 0.5), pc(-0.5, 1, 0, -1, 0.5)));
   EXPECT_TRUE(two_finger_closed(pc(0.5, -1, 0, 1, 0.5000001), pc(-0.5, 1, 0, -1, 0.5000001)));
@@ -34,7 +34,7 @@ TEST(TwoFinger, ExactlyOnTheConeBoundaryIsNotClosed) {
   EXPECT_FALSE(two_finger_closed(pc(0.5, -1, 0, 1, 0.5), pc(-0.5, 1, 0, -1, 0.9)));
 }
 
-TEST(TwoFinger, AdjacentSidesAndSameSideAreNotClosed) {
+TEST(GraspTwoFinger, AdjacentSidesAndSameSideAreNotClosed) {
   EXPECT_FALSE(two_finger_closed(pc(0, -1, 0, 1, 0.5), pc(1, 0, -1, 0, 0.5)));
   EXPECT_FALSE(two_finger_closed(pc(-0.5, -1, 0, 1, 0.9), pc(0.5, -1, 0, 1, 0.9)));
   // Pointing away from each other (outward normals given as inward).
@@ -42,7 +42,7 @@ TEST(TwoFinger, AdjacentSidesAndSameSideAreNotClosed) {
 }
 
 // ---- 3 contacts -------------------------------------------------------------
-TEST(ForceClosure, TriangleEdgeMidpoints) {
+TEST(GraspForceClosure, TriangleEdgeMidpoints) {
   // Equilateral triangle, contacts at edge midpoints, inward normals through the centre.
   const double h = std::sqrt(3.0);
   const Vec2d v0{-1, 0}, v1{1, 0}, v2{0, h};
@@ -60,13 +60,13 @@ TEST(ForceClosure, TriangleEdgeMidpoints) {
   EXPECT_FALSE(cert.closed);
 }
 
-TEST(ForceClosure, TriangleVerticesNearOneCornerAreNotClosed) {
+TEST(GraspForceClosure, TriangleVerticesNearOneCornerAreNotClosed) {
   // Contacts crowded on two edges near one corner, normals not surrounding the centre.
   const std::array<PointContact, 3> c{pc(0.1, 0, 0, 1, 0.2), pc(0.2, 0, 0, 1, 0.2), pc(0, 0.1, 1, 0, 0.2)};
   EXPECT_FALSE(force_closed(c));  // no combination of the cones pushes towards (-1, -1)
 }
 
-TEST(ForceClosure, AntipodalFingersPlusAnySupport) {
+TEST(GraspForceClosure, AntipodalFingersPlusAnySupport) {
   // Two closed fingers already give force closure; a third contact keeps it.
   for (double mu : {0.2, 0.5}) {
     EXPECT_TRUE(force_closed({pc(0, -1, 0, 1, mu), pc(0, 1, 0, -1, mu), pc(1, 0.7, -1, 0, 0.0)}));
@@ -79,7 +79,7 @@ TEST(ForceClosure, AntipodalFingersPlusAnySupport) {
   EXPECT_FALSE(force_closed({pc(0, -1, 0, 1, 0), pc(0, 1, 0, -1, 0), pc(1, 0, -1, 0, 0.5)}));
 }
 
-TEST(ForceClosure, DegenerateCollinearContacts) {
+TEST(GraspForceClosure, DegenerateCollinearContacts) {
   // All on the x-axis, normals along the axis, frictionless: no torque at all (rank 2).
   const std::array<PointContact, 3> c{pc(-1, 0, 1, 0, 0), pc(1, 0, -1, 0, 0), pc(3, 0, -1, 0, 0)};
   EXPECT_FALSE(force_closed(c));
@@ -92,7 +92,7 @@ TEST(ForceClosure, DegenerateCollinearContacts) {
   EXPECT_FALSE(two_finger_closed(pc(0, 0, 0, 1, 0.5), pc(0, 0, 0, -1, 0.5)));
 }
 
-TEST(ForceClosure, CertificateWitnessesTheVerdict) {
+TEST(GraspForceClosure, CertificateWitnessesTheVerdict) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1), m(0, 0.8);
   int closed = 0, open = 0;
@@ -128,7 +128,7 @@ TEST(ForceClosure, CertificateWitnessesTheVerdict) {
 
 // Exact and double tests agree where the double verdict is stable under
 // perturbations of 1e-7 (away from the boundary); exact alone decides the rest.
-TEST(ForceClosure, ExactAndDoubleAgreeAwayFromTheBoundary) {
+TEST(GraspForceClosure, ExactAndDoubleAgreeAwayFromTheBoundary) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1), m(0, 1.0), jit(-1e-7, 1e-7);
   int stable = 0, closed = 0;
@@ -153,7 +153,7 @@ TEST(ForceClosure, ExactAndDoubleAgreeAwayFromTheBoundary) {
   EXPECT_GT(closed, stable / 20);
 }
 
-TEST(TwoFinger, ExactAndDoubleAgreeAwayFromTheBoundary) {
+TEST(GraspTwoFinger, ExactAndDoubleAgreeAwayFromTheBoundary) {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-1, 1), m(0, 1.0), jit(-1e-7, 1e-7);
   int stable = 0, closed = 0;
@@ -179,7 +179,7 @@ TEST(TwoFinger, ExactAndDoubleAgreeAwayFromTheBoundary) {
 
 // Nguyen's 2-finger closure implies 3-contact closure whatever the third
 // contact (the enumerator relies on it): the determinant test must agree.
-TEST(ForceClosure, ClosedFingersImplyThreeContactClosure) {
+TEST(GraspForceClosure, ClosedFingersImplyThreeContactClosure) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(-1, 1), m(0, 1.0);
   int hits = 0;
@@ -196,7 +196,7 @@ TEST(ForceClosure, ClosedFingersImplyThreeContactClosure) {
   EXPECT_GT(hits, 100);
 }
 
-TEST(FerrariCanny, SymmetricGraspScoresHigherThanSkewed) {
+TEST(GraspFerrariCanny, SymmetricGraspScoresHigherThanSkewed) {
   // Square [-1,1]^2, antipodal fingers + support on the side: centred beats offset.
   const double centred = ferrari_canny({pc(0, -1, 0, 1, 0.5), pc(0, 1, 0, -1, 0.5), pc(1, 0, -1, 0, 0.4)}, {0, 0}, std::sqrt(2.0));
   const double skewed = ferrari_canny({pc(0.4, -1, 0, 1, 0.5), pc(0.1, 1, 0, -1, 0.5), pc(1, 0.9, -1, 0, 0.4)}, {0, 0}, std::sqrt(2.0));
@@ -209,7 +209,7 @@ TEST(FerrariCanny, SymmetricGraspScoresHigherThanSkewed) {
                std::invalid_argument);
 }
 
-TEST(Closure, RejectsBadContacts) {
+TEST(GraspClosure, RejectsBadContacts) {
   const std::string msg = test::error_of<std::invalid_argument>(
       [] { (void)two_finger_closed(pc(0, 0, 0, 0, 0.5), pc(0, 1, 0, -1, 0.5)); });
   EXPECT_NE(msg.find("non-zero normal"), std::string::npos) << msg;

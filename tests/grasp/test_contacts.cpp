@@ -11,7 +11,7 @@
 namespace jig::grasp {
 namespace {
 
-TEST(Contacts, RectangleSamplesAndNormals) {
+TEST(GraspContacts, RectangleSamplesAndNormals) {
   // 10 x 4 rectangle, CCW from (0,0), spacing 3 mm, perimeter 28.
   const std::vector<Vec2d> ccw{{0, 0}, {10, 0}, {10, 4}, {0, 4}};
   const auto s = sample_boundary(ccw, {3.0, true, 0.0});
@@ -41,7 +41,7 @@ TEST(Contacts, RectangleSamplesAndNormals) {
   }
 }
 
-TEST(Contacts, MidpointsOptional) {
+TEST(GraspContacts, MidpointsOptional) {
   const std::vector<Vec2d> sq{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
   EXPECT_EQ(sample_boundary(sq, {100.0, true, 0.0}).size(), 4u);   // midpoints only
   EXPECT_EQ(sample_boundary(sq, {100.0, false, 0.0}).size(), 0u);  // vertex 0 skipped
@@ -49,7 +49,7 @@ TEST(Contacts, MidpointsOptional) {
   EXPECT_EQ(sample_boundary(sq, {1.0, true, 0.0}).size(), 36u);    // midpoints coincide with arc samples
 }
 
-TEST(Contacts, SmoothedNormalsReduceNoise) {
+TEST(GraspContacts, SmoothedNormalsReduceNoise) {
   // A circle of radius 50 with radial jitter: smoothed normals are closer to radial.
   std::mt19937_64 rng(3);
   std::normal_distribution<double> noise(0.0, 0.3);
@@ -73,7 +73,7 @@ TEST(Contacts, SmoothedNormalsReduceNoise) {
   EXPECT_LT(smooth, raw / 2);
 }
 
-TEST(Contacts, BadInput) {
+TEST(GraspContacts, BadInput) {
   const std::vector<Vec2d> sq{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
   EXPECT_THROW(sample_boundary(sq, {0.0, true, 0.0}), std::invalid_argument);
   EXPECT_THROW(sample_boundary(sq, {1.0, true, -1.0}), std::invalid_argument);

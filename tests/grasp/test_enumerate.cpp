@@ -104,7 +104,7 @@ void random_gripper(Scene& s, std::mt19937_64& rng) {
   s.support_friction = 0.8 * u(rng);
 }
 
-TEST(Enumerate, PenAndCapScene) {
+TEST(GraspEnumerate, PenAndCapScene) {
   // Demo-like: a 50 x 12 cap open... (a rectangle) and a 130 x 10 pen whose tip sits in it.
   Scene s = pair_scene(rect(40, 60, 90, 72), rect(120, 100, 250, 110), {-40, -39, 0});
   GraspOptions o;
@@ -129,7 +129,7 @@ TEST(Enumerate, PenAndCapScene) {
   EXPECT_GT(closed, 0u);
 }
 
-TEST(Enumerate, IndexedEqualsBruteOnRandomPolygons) {
+TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(0, 1);
   const int n_cases = test::cases(2000);
@@ -203,7 +203,7 @@ std::vector<std::vector<Vec2d>> real_outlines(std::size_t max_count) {
   return out;
 }
 
-TEST(Enumerate, IndexedEqualsBruteOnRealOutlines) {
+TEST(GraspEnumerate, IndexedEqualsBruteOnRealOutlines) {
   if (!std::filesystem::exists(shared_datasets() / "esicup") || !std::filesystem::exists(shared_datasets() / "mpeg7"))
     GTEST_SKIP() << "real datasets not found at " << shared_datasets() << " (../shared/datasets): skipped";
   const auto outlines = real_outlines(400);
@@ -243,7 +243,7 @@ TEST(Enumerate, IndexedEqualsBruteOnRealOutlines) {
               nonempty, total);
 }
 
-TEST(Enumerate, SampledBruteMatchesTheIndexRestrictedToThoseSupports) {
+TEST(GraspEnumerate, SampledBruteMatchesTheIndexRestrictedToThoseSupports) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
   const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{1.0, true, 0.0}});
   for (int role = 0; role < 2; ++role) {
@@ -258,7 +258,7 @@ TEST(Enumerate, SampledBruteMatchesTheIndexRestrictedToThoseSupports) {
   }
 }
 
-TEST(Enumerate, FrictionlessFingersGiveNoCandidates) {
+TEST(GraspEnumerate, FrictionlessFingersGiveNoCandidates) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
   s.gripper.friction = 0.0;
   const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{1.0, true, 0.0}});
@@ -266,7 +266,7 @@ TEST(Enumerate, FrictionlessFingersGiveNoCandidates) {
   EXPECT_TRUE(g.candidates(1).empty());
 }
 
-TEST(Enumerate, UnassemblablePairIsAClearError) {
+TEST(GraspEnumerate, UnassemblablePairIsAClearError) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0}, /*overlap=*/false);
   const std::string msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });
   EXPECT_NE(msg.find("\"a\" and \"b\" overlap once assembled"), std::string::npos) << msg;
@@ -276,7 +276,7 @@ TEST(Enumerate, UnassemblablePairIsAClearError) {
   EXPECT_NO_THROW((void)GraspProblem::from_scene(s));
 }
 
-TEST(Enumerate, UnknownIdsAreAClearError) {
+TEST(GraspEnumerate, UnknownIdsAreAClearError) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
   s.goal.b = "lid";
   std::string msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });

@@ -10,7 +10,7 @@
 namespace jig::grasp {
 namespace {
 
-TEST(Features, PaperNineMatchHandComputedValues) {
+TEST(GraspFeatures, PaperNineMatchHandComputedValues) {
   // p1 = (0,0), p2 = (2,0), p3 = (0,2); c = (2/3, 2/3).
   const Grasp3 g{{Vec2d{0, 0}, Vec2d{2, 0}, Vec2d{0, 2}}, {Vec2d{0, 1}, Vec2d{-1, 0}, Vec2d{0, -1}}};
   const auto f = paper_features(g);
@@ -29,7 +29,7 @@ TEST(Features, PaperNineMatchHandComputedValues) {
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(f[i], expected[i], 1e-15) << "feature " << i + 1;
 }
 
-TEST(Features, SecondHandComputedCase) {
+TEST(GraspFeatures, SecondHandComputedCase) {
   // Pen-like: fingers antipodal across a 10 mm bar, support at the far end.
   // p1 = (0,-5) n1 = (0,1); p2 = (0,5) n2 = (0,-1); p3 = (30,0) n3 = (-1,0); c = (10,0).
   const Grasp3 g{{Vec2d{0, -5}, Vec2d{0, 5}, Vec2d{30, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
@@ -53,7 +53,7 @@ TEST(Features, SecondHandComputedCase) {
   EXPECT_NEAR(f[8], expected[8], 1e-15);
 }
 
-TEST(Features, NamedSets) {
+TEST(GraspFeatures, NamedSets) {
   const Grasp3 g{{Vec2d{0, -5}, Vec2d{0, 5}, Vec2d{30, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
   const auto p9 = grasp_features(g, "paper9");
   const auto ext = grasp_features(g, "ext");
@@ -69,7 +69,7 @@ TEST(Features, NamedSets) {
   EXPECT_NE(msg.find("unknown feature set \"fancy\""), std::string::npos) << msg;
 }
 
-TEST(Features, CoincidentPointsAreRejected) {
+TEST(GraspFeatures, CoincidentPointsAreRejected) {
   const Grasp3 g{{Vec2d{0, 0}, Vec2d{0, 0}, Vec2d{1, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
   const std::string msg = test::error_of<std::invalid_argument>([&] { (void)paper_features(g); });
   EXPECT_NE(msg.find("coincide"), std::string::npos) << msg;

@@ -67,6 +67,8 @@ class GraspProblem {
   static int held_object(int role) { return role; }
   static int supported_object(int role) { return 1 - role; }
 
+  // Condition 2 alone (opening) for samples i, j of `object`.
+  bool opening_ok(int object, std::size_t i, std::size_t j) const;
   // Conditions 2 and 3 for samples i, j of `object` (no disk test).
   bool finger_pair_ok(int object, std::size_t i, std::size_t j) const;
 

@@ -1,0 +1,65 @@
+// `jig train LABELS.csv -o MODEL [--folds 10] [--json]` (../shared/spec/cli.md):
+// stratified k-fold cross-validation of the SVM grasp ranker (grid search of C
+// and gamma inside each training part), then the model trained on all labels.
+#include <fmt/core.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/grasp/svm.hpp"
+
+namespace {
+struct TrainArgs {
+  std::string labels;
+  std::string out;
+  int folds = 10;
+  bool json = false;
+  jig::grasp::TrainOptions opt;
+};
+
+const bool registered = jig::app::add_command(
+    "train", "Trains the SVM grasp ranker and reports k-fold cross-validation",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto a = std::make_shared<TrainArgs>();
+      sub.add_option("LABELS", a->labels, "Labelled grasps CSV (spec section 8)")->required();
+      sub.add_option("-o,--output", a->out, "Model file to write (jig-svm/1)")->required();
+      sub.add_option("--folds", a->folds, "Cross-validation folds")->check(CLI::Range(2, 1000));
+      sub.add_flag("--json", a->json, "Print the cross-validation result as JSON on stdout");
+      sub.add_option("--features", a->opt.features, "Feature set: paper9 or ext");
+      sub.add_option("--seed", a->opt.seed, "Fold assignment seed");
+      return [a]() {
+        const auto data = jig::grasp::read_labels(a->labels);
+        std::size_t good = 0;
+        for (const auto& r : data) good += r.label == 1;
+        fmt::print(stderr, "{}: {} labels ({} good, {} bad), features {}\n", a->labels, data.size(), good,
+                   data.size() - good, a->opt.features);
+        const auto cv = jig::grasp::cross_validate(data, a->folds, a->opt, [](int done, int total) {
+          const int width = 30, fill = width * done / total;
+          fmt::print(stderr, "\r[{}{}] fold {}/{}", std::string(fill, '#'), std::string(width - fill, '-'), done, total);
+          if (done == total) fmt::print(stderr, "\n");
+        });
+        fmt::print(stderr, "{}-fold CV: accuracy {:.2f}% +/- {:.2f}, precision {:.2f}% +/- {:.2f}, recall {:.2f}% +/- {:.2f}\n",
+                   cv.folds, 100 * cv.accuracy.mean, 100 * cv.accuracy.std, 100 * cv.precision.mean,
+                   100 * cv.precision.std, 100 * cv.recall.mean, 100 * cv.recall.std);
+        const auto model = jig::grasp::SvmModel::train(data, a->opt);
+        model.save(a->out);
+        fmt::print(stderr, "{}: C = {:g}, gamma = {:g}, {} support vectors\n", a->out, model.c(), model.gamma(),
+                   model.support_vectors());
+        if (a->json) {
+          auto ms = [](const jig::grasp::MeanStd& m) { return nlohmann::json{{"mean", m.mean}, {"std", m.std}}; };
+          nlohmann::json folds = nlohmann::json::array();
+          for (const auto& f : cv.per_fold)
+            folds.push_back({{"accuracy", f.accuracy}, {"precision", f.precision}, {"recall", f.recall}, {"C", f.c},
+                             {"gamma", f.gamma}, {"test_size", f.test_size}});
+          const nlohmann::json j{{"folds", cv.folds},         {"accuracy", ms(cv.accuracy)},
+                                 {"precision", ms(cv.precision)}, {"recall", ms(cv.recall)},
+                                 {"features", a->opt.features},   {"labels", data.size()},
+                                 {"per_fold", folds}};
+          fmt::print("{}\n", j.dump());
+        }
+        return 0;
+      };
+    });
+}  // namespace

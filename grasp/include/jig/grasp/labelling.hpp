@@ -1,0 +1,52 @@
+#pragma once
+// Making labelled grasps from the analytic quality (issue 4): scenes from real
+// outlines or the project's shapes, labels from exact force closure and the
+// Ferrari-Canny epsilon, optional camera-like contour noise on the features.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "jig/geometry/scene.hpp"
+#include "jig/grasp/enumerate.hpp"
+#include "jig/grasp/labels.hpp"
+
+namespace jig::grasp {
+
+struct LabelOptions {
+  double epsilon_min = 0.05;    // good = force closed and epsilon >= this
+  int per_scene = 200;          // labels per scene (half good, half bad when possible)
+  double spacing = 1.0;         // [mm] boundary samples the triples are drawn from
+  double noise_sigma = 0.0;     // [mm] > 0: features from a contour jittered by N(0, sigma) (clean labels)
+  double noise_step = 1.0;      // [mm] sample step of the noisy contour
+  double smoothing_radius = 0;  // [mm] > 0: smoothed normals on the noisy contour
+  std::uint64_t seed = 1;
+};
+
+struct LabelStats {
+  std::size_t good = 0, bad = 0, tried = 0;
+};
+
+// Draws triples of both roles that satisfy the enumerator's conditions 1, 2,
+// 4, 5 (finger disks free, opening, support reachable and clear of the
+// fingers) but not necessarily the finger closure, and labels them
+// good = exact 3-contact force closure with epsilon >= epsilon_min.
+// Balanced: up to per_scene/2 of each label. Throws InputError for a scene
+// that cannot be assembled.
+std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& options, LabelStats* stats = nullptr);
+
+// Scenes from outlines: pairs of outlines, each scaled to 40-100 mm and made
+// CCW; b is placed touching or partly inside a (overlap allowed); opening and
+// finger radius drawn at random, friction 0.5 at the fingers and 0.4 at the
+// support (spec defaults). Object ids are the outline names. Outlines that are
+// not simple polygons are skipped.
+// Deterministic in `seed`.
+std::vector<Scene> scenes_from_outlines(const std::vector<std::vector<Vec2d>>& outlines,
+                                        const std::vector<std::string>& names, int count, std::uint64_t seed);
+
+// The real outlines of ../shared/datasets (ESICUP items and MPEG-7 contours),
+// named "albano#3", "Bone-1"... Empty when the folder is absent.
+void real_outlines(const std::filesystem::path& shared_datasets, std::vector<std::vector<Vec2d>>& outlines,
+                   std::vector<std::string>& names, std::size_t max_mpeg7_per_class = 2);
+
+}  // namespace jig::grasp

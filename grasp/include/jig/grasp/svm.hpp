@@ -1,0 +1,91 @@
+#pragma once
+// The learned grasp ranker (issue 4): libsvm C-SVC with an RBF kernel on
+// scaled grasp features, C and gamma chosen by grid search with an inner
+// stratified cross-validation on the training data only, Platt probability
+// outputs, and stratified k-fold cross-validation. No libsvm in this header.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jig/grasp/labels.hpp"
+
+namespace jig::grasp {
+
+struct TrainOptions {
+  std::string features = "paper9";              // feature set (features.hpp)
+  std::vector<double> c_grid = {1, 10, 100, 1000};
+  std::vector<double> gamma_grid = {0.1, 0.5, 2, 8};  // on features scaled to [-1, 1]
+  int inner_folds = 3;                          // grid search CV (inside the training data)
+  bool probability = true;                      // fit Platt scaling (needed by probability())
+  std::uint64_t seed = 1;                       // fold assignment
+};
+
+class SvmModel {
+ public:
+  // Grid search (inner stratified CV on `data` only), then a fit on all of
+  // `data` with the best (C, gamma). Throws InputError when `data` lacks one
+  // of the classes or has fewer than 2 * inner_folds rows, or the feature set is unknown.
+  static SvmModel train(const std::vector<LabelledGrasp>& data, const TrainOptions& options);
+  // A fit with given C and gamma (no search).
+  static SvmModel fit(const std::vector<LabelledGrasp>& data, const std::string& features, double c, double gamma,
+                      bool probability);
+
+  SvmModel(SvmModel&&) noexcept;
+  SvmModel& operator=(SvmModel&&) noexcept;
+  ~SvmModel();
+
+  int predict(const Grasp3& g) const;             // 1 good, -1 bad
+  double decision(const Grasp3& g) const;         // signed decision value (> 0: good)
+  // P(good) from Platt scaling. Precondition: trained with probability (else throws std::logic_error).
+  double probability(const Grasp3& g) const;
+  bool has_probability() const;
+  const std::string& feature_set() const;
+  double c() const;
+  double gamma() const;
+  std::size_t support_vectors() const;
+
+  // Model file `jig-svm/1` (JSON): feature set, scaling (per-feature min/max
+  // of the training data), C, gamma, the libsvm model (SVs, coefficients, rho,
+  // Platt A/B). Saving is atomic; loading validates every field and throws
+  // InputError naming the file and field.
+  void save(const std::filesystem::path& path) const;
+  std::string to_json() const;
+  static SvmModel load(const std::filesystem::path& path);
+  static SvmModel parse(const std::string& text, const std::string& source);
+
+  struct Impl;  // opaque
+
+ private:
+  explicit SvmModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+struct MeanStd {
+  double mean = 0, std = 0;  // std: sample standard deviation over folds (n - 1)
+};
+struct FoldResult {
+  double accuracy = 0, precision = 0, recall = 0;  // precision/recall of the "good" class
+  double c = 0, gamma = 0;                         // chosen inside the fold
+  std::size_t test_size = 0;
+};
+struct CvResult {
+  int folds = 0;
+  MeanStd accuracy, precision, recall;
+  std::vector<FoldResult> per_fold;
+};
+
+// Stratified k-fold CV: each outer fold trains with SvmModel::train (grid
+// search inside the training part only) and tests on the held-out part.
+// `progress(done, total)` is called after each fold. Throws InputError when a
+// class has fewer than `folds` rows or folds < 2.
+CvResult cross_validate(const std::vector<LabelledGrasp>& data, int folds, const TrainOptions& options,
+                        const std::function<void(int, int)>& progress = {});
+
+// Stratified fold index (0..folds-1) of every row: each class shuffled with
+// `seed`, then dealt round-robin.
+std::vector<int> stratified_folds(const std::vector<LabelledGrasp>& data, int folds, std::uint64_t seed);
+
+}  // namespace jig::grasp

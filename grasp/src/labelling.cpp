@@ -1,0 +1,222 @@
+// Labelled grasps from the analytic quality; scenes from real outlines;
+// camera-like contour noise on the features.
+#include "jig/grasp/labelling.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "jig/geometry/contact.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/outlines.hpp"
+#include "jig/geometry/polygon.hpp"
+#include "jig/geometry/transform.hpp"
+
+namespace jig::grasp {
+namespace {
+
+// A noisy dense copy of a CCW boundary (as a camera contour would give):
+// resampled every `step` mm, each point moved by N(0, sigma) in x and y.
+struct NoisyContour {
+  std::vector<Vec2d> pts;
+  std::vector<double> start;     // arc length at each vertex
+  std::vector<Vec2d> unit_in;    // inward unit normal of each edge
+  double perimeter = 0;
+
+  NoisyContour(const std::vector<Vec2d>& ccw, double step, double sigma, std::mt19937_64& rng) {
+    std::normal_distribution<double> noise(0.0, sigma);
+    for (std::size_t i = 0; i < ccw.size(); ++i) {
+      const Vec2d a = ccw[i], b = ccw[(i + 1) % ccw.size()];
+      const double len = (b - a).norm();
+      const int k = std::max(1, static_cast<int>(std::ceil(len / step)));
+      for (int j = 0; j < k; ++j) {
+        const Vec2d p = a + (b - a) * (static_cast<double>(j) / k);
+        pts.push_back({p.x + noise(rng), p.y + noise(rng)});
+      }
+    }
+    start.assign(pts.size() + 1, 0.0);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Vec2d d = pts[(i + 1) % pts.size()] - pts[i];
+      start[i + 1] = start[i] + d.norm();
+      const double l = d.norm();
+      unit_in.push_back(l > 0 ? Vec2d{-d.y / l, d.x / l} : Vec2d{0, 0});
+    }
+    perimeter = start.back();
+  }
+
+  // Nearest point on the contour to x, with its normal (edge or smoothed over +-radius of arc).
+  std::pair<Vec2d, Vec2d> measure(Vec2d x, double radius) const {
+    double best = INFINITY, best_arc = 0;
+    std::size_t best_e = 0;
+    Vec2d best_p{};
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Vec2d a = pts[i], b = pts[(i + 1) % pts.size()];
+      const Vec2d ab = b - a;
+      const double l2 = ab.dot(ab);
+      const double t = l2 > 0 ? std::clamp((x - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+      const Vec2d q = a + ab * t;
+      const double d = (x - q).norm();
+      if (d < best) best = d, best_e = i, best_p = q, best_arc = start[i] + t * std::sqrt(l2);
+    }
+    if (radius <= 0) return {best_p, unit_in[best_e]};
+    Vec2d acc{0, 0};
+    const double R = std::min(radius, perimeter / 2);
+    auto add = [&](double lo, double hi) {
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        const double ov = std::min(hi, start[k + 1]) - std::max(lo, start[k]);
+        if (ov > 0) acc = acc + unit_in[k] * ov;
+      }
+    };
+    double lo = best_arc - R, hi = best_arc + R;
+    if (lo < 0) add(lo + perimeter, perimeter), lo = 0;
+    if (hi > perimeter) add(0, hi - perimeter), hi = perimeter;
+    add(lo, hi);
+    const double l = acc.norm();
+    return {best_p, l > 0 ? Vec2d{acc.x / l, acc.y / l} : unit_in[best_e]};
+  }
+};
+
+}  // namespace
+
+std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o, LabelStats* stats) {
+  GraspOptions go;
+  go.sampling.spacing = o.spacing;
+  const GraspProblem g = GraspProblem::from_scene(scene, go);
+  std::mt19937_64 rng(o.seed);
+  // Separate stream for the noise: the same seed labels the same triples with or without noise.
+  std::mt19937_64 noise_rng(o.seed ^ 0x6a09e667f3bcc909ULL);
+  std::vector<NoisyContour> noisy;
+  if (o.noise_sigma > 0)
+    for (int ob = 0; ob < 2; ++ob) noisy.emplace_back(g.polygon(ob), o.noise_step, o.noise_sigma, noise_rng);
+  std::array<std::vector<std::uint32_t>, 2> free, reach;
+  for (int ob = 0; ob < 2; ++ob)
+    for (std::uint32_t i = 0; i < g.samples(ob).size(); ++i) {
+      if (g.finger_free(ob, i)) free[ob].push_back(i);
+      if (g.support_reachable(ob, i)) reach[ob].push_back(i);
+    }
+  const std::size_t quota = static_cast<std::size_t>(std::max(1, o.per_scene / 2));
+  std::size_t good = 0, bad = 0, tried = 0;
+  std::vector<LabelledGrasp> out;
+  const std::size_t max_tries = 400 * static_cast<std::size_t>(std::max(1, o.per_scene));
+  for (std::size_t attempt = 0; attempt < max_tries && (good < quota || bad < quota); ++attempt) {
+    const int role = static_cast<int>(rng() % 2);
+    const int h = GraspProblem::held_object(role), s = GraspProblem::supported_object(role);
+    if (free[h].size() < 2 || reach[s].empty()) continue;
+    std::uint32_t i = free[h][rng() % free[h].size()], j = free[h][rng() % free[h].size()];
+    if (i == j) continue;
+    if (i > j) std::swap(i, j);
+    if (!g.opening_ok(h, i, j)) continue;
+    const std::uint32_t k = reach[s][rng() % reach[s].size()];
+    if (!g.fingers_clear_of_support(h, i, j, k)) continue;
+    const Triple t{i, j, k};
+    ++tried;
+    const bool ok = g.force_closed(role, t) && g.epsilon(role, t) >= o.epsilon_min;
+    if (ok ? good >= quota : bad >= quota) continue;
+    LabelledGrasp r{g.grasp(role, t), ok ? 1 : -1};
+    if (!noisy.empty()) {
+      const int owners[3] = {h, h, s};
+      for (int c = 0; c < 3; ++c) {
+        const auto [p, n] = noisy[owners[c]].measure(r.grasp.p[c], o.smoothing_radius);
+        r.grasp.p[c] = p;
+        r.grasp.n[c] = n;
+      }
+      if (r.grasp.p[0] == r.grasp.p[1] || r.grasp.p[1] == r.grasp.p[2] || r.grasp.p[0] == r.grasp.p[2]) continue;
+    }
+    (ok ? good : bad)++;
+    out.push_back(r);
+  }
+  if (stats) stats->good += good, stats->bad += bad, stats->tried += tried;
+  return out;
+}
+
+std::vector<Scene> scenes_from_outlines(const std::vector<std::vector<Vec2d>>& outlines,
+                                        const std::vector<std::string>& names, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Scene> out;
+  if (outlines.size() < 2) return out;
+  auto normalised = [](const std::vector<Vec2d>& p, double size, Vec2d at) {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (Vec2d v : p) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    const double s = size / std::max(x1 - x0, y1 - y0);
+    std::vector<Vec2d> q;
+    for (Vec2d v : p) q.push_back({at.x + (v.x - (x0 + x1) / 2) * s, at.y + (v.y - (y0 + y1) / 2) * s});
+    return q;
+  };
+  for (int attempt = 0; attempt < 20 * count && static_cast<int>(out.size()) < count; ++attempt) {
+    const std::size_t ia = rng() % outlines.size();
+    std::size_t ib = rng() % outlines.size();
+    if (ib == ia) ib = (ib + 1) % outlines.size();
+    const double sa = 40 + 60 * u(rng), sb = 40 + 60 * u(rng);
+    const Vec2d cb{250, 0};
+    const auto pa = normalised(outlines[ia], sa, {0, 0});
+    const auto pb = normalised(outlines[ib], sb, cb);
+    try {
+      const Polygon A = Polygon::from_points(pa, names[ia]);
+      const Polygon B = Polygon::from_points(pb, names[ib]);
+      // b rotated by theta about its centre, its centre put at distance D along u, then
+      // slid back along -u until it touches a, then `depth` further (overlap allowed).
+      const double theta = 2 * M_PI * u(rng), phi = 2 * M_PI * u(rng);
+      const Vec2d dir{std::cos(phi), std::sin(phi)};
+      const double D = sa + sb + 20;
+      const Pose2d rot{0, 0, theta};
+      const Vec2d rc = rot.apply(cb);
+      const Pose2d start{dir.x * D - rc.x, dir.y * D - rc.y, theta};
+      const Polygon Bs = Transform::from_pose(start).apply(B);
+      const std::vector<Polygon> obstacles{A};
+      const ContactResult c = translate_until_contact(Bs, obstacles, to_exact_vector(dir * -1.0));
+      if (c.status != ContactStatus::contact) continue;
+      const double depth = u(rng) < 0.5 ? 0.0 : 0.15 * std::min(sa, sb) * u(rng);
+      const double t = CGAL::to_double(c.t) + depth;
+      Scene s;
+      s.fixed.push_back(Body{"wall", {{-400, -400}, {600, -400}, {600, -385}, {-400, -385}}});
+      // Object ids are the outline names ("albano#3", "Bone-1").
+      s.objects.push_back(Body{names[ia], A.to_doubles()});
+      s.objects.push_back(Body{names[ib], B.to_doubles()});
+      s.goal = Goal{names[ia], names[ib], Pose2d{start.tx - dir.x * t, start.ty - dir.y * t, theta}, std::nullopt, true};
+      s.support = "wall";
+      s.gripper.max_opening = 20 + 50 * u(rng);
+      s.gripper.min_opening = 0;
+      s.gripper.finger_radius = 2 + 2 * u(rng);
+      // One gripper and support material for all scenes (the spec defaults), as
+      // with one robot: the labels then depend on the contact geometry only.
+      s.gripper.friction = 0.5;
+      s.support_friction = 0.4;
+      out.push_back(std::move(s));
+    } catch (const InvalidPolygon&) {
+      continue;  // an outline that is not simple once scaled: skipped
+    }
+  }
+  return out;
+}
+
+void real_outlines(const std::filesystem::path& dir, std::vector<std::vector<Vec2d>>& outlines,
+                   std::vector<std::string>& names, std::size_t max_mpeg7_per_class) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  std::vector<std::filesystem::path> files;
+  if (std::filesystem::is_directory(dir / "esicup", ec))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "esicup")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files)
+    if (f.extension() == ".json")
+      for (const Outline& o : read_esicup(f)) outlines.push_back(o.points), names.push_back(o.name);
+  files.clear();
+  if (std::filesystem::is_directory(dir / "mpeg7", ec))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "mpeg7")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const std::string stem = f.stem().string();
+    const auto dash = stem.rfind('-');
+    if (dash == std::string::npos || f.extension() != ".txt") continue;
+    const int k = std::atoi(stem.c_str() + dash + 1);
+    if (k < 1 || static_cast<std::size_t>(k) > max_mpeg7_per_class) continue;
+    const Outline o = read_mpeg7(f);
+    outlines.push_back(o.points);
+    names.push_back(o.name);
+  }
+}
+
+}  // namespace jig::grasp

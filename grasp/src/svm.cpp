@@ -1,0 +1,394 @@
+// libsvm C-SVC (RBF) on scaled grasp features; grid search inside training
+// folds; Platt probabilities; stratified k-fold cross-validation; jig-svm/1
+// model files (our own JSON, so every field is validated on load and libsvm's
+// file parser never sees user input).
+#include "jig/grasp/svm.hpp"
+
+#include <fmt/core.h>
+#include <svm.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/file_io.hpp"
+#include "jig/geometry/json_fields.hpp"
+
+namespace jig::grasp {
+
+struct SvmModel::Impl {
+  std::string features;
+  std::vector<double> lo, hi;  // scaling: x -> 2 (x - lo) / (hi - lo) - 1 (0 when hi == lo)
+  double c = 1, gamma = 1;
+  int label0 = 1;              // the class with positive decision values
+  double rho = 0;
+  std::vector<std::vector<double>> sv;  // scaled support vectors
+  std::vector<double> coef;
+  bool has_prob = false;
+  double prob_a = 0, prob_b = 0;
+
+  std::vector<double> scaled(const Grasp3& g) const {
+    std::vector<double> x = grasp_features(g, features);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = hi[i] > lo[i] ? 2 * (x[i] - lo[i]) / (hi[i] - lo[i]) - 1 : 0.0;
+    return x;
+  }
+  double decision_scaled(const std::vector<double>& x) const {
+    double s = 0;
+    for (std::size_t k = 0; k < sv.size(); ++k) {
+      double d2 = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double d = x[i] - sv[k][i];
+        d2 += d * d;
+      }
+      s += coef[k] * std::exp(-gamma * d2);
+    }
+    return s - rho;  // > 0: label0
+  }
+  // Decision value oriented so that > 0 means "good" (label 1).
+  double good_decision(const Grasp3& g) const {
+    const double d = decision_scaled(scaled(g));
+    return label0 == 1 ? d : -d;
+  }
+};
+
+namespace {
+void quiet(const char*) {}
+
+struct Problem {
+  std::vector<std::vector<svm_node>> nodes;
+  std::vector<svm_node*> x;
+  std::vector<double> y;
+  svm_problem prob{};
+};
+
+// Feature matrix (unscaled) of the rows.
+std::vector<std::vector<double>> feature_rows(const std::vector<LabelledGrasp>& data, const std::string& set) {
+  std::vector<std::vector<double>> f;
+  f.reserve(data.size());
+  for (const auto& r : data) f.push_back(grasp_features(r.grasp, set));
+  return f;
+}
+
+void make_problem(Problem& p, const std::vector<std::vector<double>>& scaled, const std::vector<int>& labels,
+                  const std::vector<std::size_t>& rows) {
+  p.nodes.clear();
+  p.nodes.reserve(rows.size());
+  for (std::size_t r : rows) {
+    std::vector<svm_node> n;
+    for (std::size_t i = 0; i < scaled[r].size(); ++i) n.push_back(svm_node{static_cast<int>(i) + 1, scaled[r][i]});
+    n.push_back(svm_node{-1, 0});
+    p.nodes.push_back(std::move(n));
+    p.y.push_back(labels[r]);
+  }
+  for (auto& n : p.nodes) p.x.push_back(n.data());
+  p.prob.l = static_cast<int>(rows.size());
+  p.prob.y = p.y.data();
+  p.prob.x = p.x.data();
+}
+
+svm_parameter params(double c, double gamma, bool probability) {
+  svm_parameter prm{};
+  prm.svm_type = C_SVC;
+  prm.kernel_type = RBF;
+  prm.gamma = gamma;
+  prm.C = c;
+  prm.cache_size = 200;
+  prm.eps = 1e-3;
+  prm.shrinking = 1;
+  prm.probability = probability ? 1 : 0;
+  return prm;
+}
+
+// Scaling from the given rows only (training data).
+void fit_scaling(const std::vector<std::vector<double>>& f, const std::vector<std::size_t>& rows, std::vector<double>& lo,
+                 std::vector<double>& hi) {
+  const std::size_t d = f.front().size();
+  lo.assign(d, INFINITY);
+  hi.assign(d, -INFINITY);
+  for (std::size_t r : rows)
+    for (std::size_t i = 0; i < d; ++i) lo[i] = std::min(lo[i], f[r][i]), hi[i] = std::max(hi[i], f[r][i]);
+}
+
+std::vector<std::vector<double>> apply_scaling(const std::vector<std::vector<double>>& f, const std::vector<double>& lo,
+                                               const std::vector<double>& hi) {
+  auto out = f;
+  for (auto& x : out)
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = hi[i] > lo[i] ? 2 * (x[i] - lo[i]) / (hi[i] - lo[i]) - 1 : 0.0;
+  return out;
+}
+
+// Trains libsvm on `rows` of the scaled matrix; returns our model.
+std::unique_ptr<SvmModel::Impl> train_rows(const std::vector<std::vector<double>>& scaled, const std::vector<int>& labels,
+                                           const std::vector<std::size_t>& rows, double c, double gamma,
+                                           bool probability, std::uint64_t seed) {
+  svm_set_print_string_function(&quiet);
+  Problem p;
+  make_problem(p, scaled, labels, rows);
+  const svm_parameter prm = params(c, gamma, probability);
+  if (const char* err = svm_check_parameter(&p.prob, &prm)) throw std::invalid_argument(fmt::format("libsvm: {}", err));
+  std::srand(static_cast<unsigned>(seed));  // libsvm's probability CV shuffles with rand()
+  svm_model* m = svm_train(&p.prob, &prm);
+  auto impl = std::make_unique<SvmModel::Impl>();
+  impl->c = c;
+  impl->gamma = gamma;
+  if (m->nr_class != 2) {
+    svm_free_and_destroy_model(&m);
+    throw InputError("training data must hold both labels (1 and -1)");
+  }
+  impl->label0 = m->label[0];
+  impl->rho = m->rho[0];
+  const std::size_t d = scaled.front().size();
+  for (int k = 0; k < m->l; ++k) {
+    std::vector<double> v(d, 0.0);
+    for (const svm_node* n = m->SV[k]; n->index != -1; ++n) v[static_cast<std::size_t>(n->index - 1)] = n->value;
+    impl->sv.push_back(std::move(v));
+    impl->coef.push_back(m->sv_coef[0][k]);
+  }
+  impl->has_prob = probability && m->probA && m->probB;
+  if (impl->has_prob) impl->prob_a = m->probA[0], impl->prob_b = m->probB[0];
+  // Self-check: our decision function equals libsvm's on a few training rows.
+  for (std::size_t k = 0; k < std::min<std::size_t>(rows.size(), 5); ++k) {
+    double dec = 0;
+    svm_predict_values(m, p.x[k], &dec);
+    const double ours = impl->decision_scaled(scaled[rows[k]]);
+    if (std::abs(dec - ours) > 1e-9 * (1 + std::abs(dec))) {
+      svm_free_and_destroy_model(&m);
+      throw std::logic_error(fmt::format("svm: decision mismatch with libsvm ({} vs {})", ours, dec));
+    }
+  }
+  svm_free_and_destroy_model(&m);
+  return impl;
+}
+
+std::vector<int> folds_of(const std::vector<int>& labels, const std::vector<std::size_t>& rows, int k, std::uint64_t seed) {
+  std::vector<std::size_t> pos, neg;
+  for (std::size_t i = 0; i < rows.size(); ++i) (labels[rows[i]] == 1 ? pos : neg).push_back(i);
+  std::mt19937_64 rng(seed);
+  std::shuffle(pos.begin(), pos.end(), rng);
+  std::shuffle(neg.begin(), neg.end(), rng);
+  std::vector<int> fold(rows.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) fold[pos[i]] = static_cast<int>(i % k);
+  for (std::size_t i = 0; i < neg.size(); ++i) fold[neg[i]] = static_cast<int>((i + pos.size()) % k);
+  return fold;
+}
+
+void check_classes(const std::vector<int>& labels, const std::vector<std::size_t>& rows, std::size_t min_each,
+                   const std::string& what) {
+  std::size_t pos = 0, neg = 0;
+  for (std::size_t r : rows) (labels[r] == 1 ? pos : neg)++;
+  if (pos < min_each || neg < min_each)
+    throw InputError(fmt::format("{}: need at least {} good and {} bad labels, got {} good and {} bad", what, min_each,
+                                 min_each, pos, neg));
+}
+
+// Grid search with an inner stratified CV on `rows`, then the final fit on all of `rows`.
+std::unique_ptr<SvmModel::Impl> train_impl(const std::vector<std::vector<double>>& f, const std::vector<int>& labels,
+                                           const std::vector<std::size_t>& rows, const TrainOptions& o) {
+  if (o.inner_folds < 2) throw InputError(fmt::format("inner folds must be >= 2 (got {})", o.inner_folds));
+  if (o.c_grid.empty() || o.gamma_grid.empty()) throw InputError("empty C or gamma grid");
+  check_classes(labels, rows, static_cast<std::size_t>(o.inner_folds), "training data");
+  std::vector<double> lo, hi;
+  fit_scaling(f, rows, lo, hi);
+  const auto scaled = apply_scaling(f, lo, hi);
+  double best_c = o.c_grid.front(), best_g = o.gamma_grid.front();
+  if (o.c_grid.size() * o.gamma_grid.size() > 1) {
+    const auto fold = folds_of(labels, rows, o.inner_folds, o.seed + 17);
+    double best = -1;
+    for (double c : o.c_grid)
+      for (double g : o.gamma_grid) {
+        std::size_t correct = 0;
+        for (int k = 0; k < o.inner_folds; ++k) {
+          std::vector<std::size_t> tr, te;
+          for (std::size_t i = 0; i < rows.size(); ++i) (fold[i] == k ? te : tr).push_back(rows[i]);
+          // Scaling inside the inner fold too (no leakage of the held-out part).
+          std::vector<double> ilo, ihi;
+          fit_scaling(f, tr, ilo, ihi);
+          const auto iscaled = apply_scaling(f, ilo, ihi);
+          const auto m = train_rows(iscaled, labels, tr, c, g, false, o.seed);
+          for (std::size_t r : te) correct += ((m->decision_scaled(iscaled[r]) > 0 ? m->label0 : -m->label0) == labels[r]);
+        }
+        const double acc = static_cast<double>(correct) / static_cast<double>(rows.size());
+        if (acc > best) best = acc, best_c = c, best_g = g;
+      }
+  }
+  auto impl = train_rows(scaled, labels, rows, best_c, best_g, o.probability, o.seed);
+  impl->lo = lo;
+  impl->hi = hi;
+  return impl;
+}
+
+double sample_std(const std::vector<double>& v, double mean) {
+  if (v.size() < 2) return 0;
+  double s = 0;
+  for (double x : v) s += (x - mean) * (x - mean);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+}  // namespace
+
+SvmModel::SvmModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SvmModel::SvmModel(SvmModel&&) noexcept = default;
+SvmModel& SvmModel::operator=(SvmModel&&) noexcept = default;
+SvmModel::~SvmModel() = default;
+
+SvmModel SvmModel::train(const std::vector<LabelledGrasp>& data, const TrainOptions& o) {
+  (void)feature_count(o.features);
+  const auto f = feature_rows(data, o.features);
+  std::vector<int> labels;
+  for (const auto& r : data) labels.push_back(r.label);
+  std::vector<std::size_t> rows(data.size());
+  std::iota(rows.begin(), rows.end(), 0);
+  auto impl = train_impl(f, labels, rows, o);
+  impl->features = o.features;
+  return SvmModel(std::move(impl));
+}
+
+SvmModel SvmModel::fit(const std::vector<LabelledGrasp>& data, const std::string& features, double c, double gamma,
+                       bool probability) {
+  TrainOptions o;
+  o.features = features;
+  o.c_grid = {c};
+  o.gamma_grid = {gamma};
+  o.probability = probability;
+  return train(data, o);
+}
+
+int SvmModel::predict(const Grasp3& g) const { return impl_->good_decision(g) > 0 ? 1 : -1; }
+double SvmModel::decision(const Grasp3& g) const { return impl_->good_decision(g); }
+double SvmModel::probability(const Grasp3& g) const {
+  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  const double dec = impl_->decision_scaled(impl_->scaled(g));
+  // libsvm's sigmoid_predict: P(label0) = 1 / (1 + exp(A dec + B)), clipped like its coupling step.
+  const double fApB = dec * impl_->prob_a + impl_->prob_b;
+  double p0 = fApB >= 0 ? std::exp(-fApB) / (1.0 + std::exp(-fApB)) : 1.0 / (1 + std::exp(fApB));
+  p0 = std::clamp(p0, 1e-7, 1 - 1e-7);
+  return impl_->label0 == 1 ? p0 : 1 - p0;
+}
+bool SvmModel::has_probability() const { return impl_->has_prob; }
+const std::string& SvmModel::feature_set() const { return impl_->features; }
+double SvmModel::c() const { return impl_->c; }
+double SvmModel::gamma() const { return impl_->gamma; }
+std::size_t SvmModel::support_vectors() const { return impl_->sv.size(); }
+
+std::string SvmModel::to_json() const {
+  const Impl& m = *impl_;
+  nlohmann::json j{{"format", "jig-svm/1"},  {"features", m.features}, {"kernel", "rbf"},
+                   {"C", m.c},                {"gamma", m.gamma},       {"scale_min", m.lo},
+                   {"scale_max", m.hi},       {"label0", m.label0},     {"rho", m.rho},
+                   {"coef", m.coef},          {"sv", m.sv}};
+  if (m.has_prob) j["probability"] = {{"A", m.prob_a}, {"B", m.prob_b}};
+  return j.dump() + "\n";
+}
+
+void SvmModel::save(const std::filesystem::path& path) const { write_file_atomic(path, to_json()); }
+
+SvmModel SvmModel::parse(const std::string& text, const std::string& source) {
+  const json::Json doc = json::parse(text, source);
+  const json::Field root(doc, source);
+  root.require_object();
+  if (root["format"].string() != "jig-svm/1")
+    root["format"].fail(fmt::format("expected \"jig-svm/1\", got \"{}\"", root["format"].string()));
+  auto m = std::make_unique<Impl>();
+  m->features = root["features"].string();
+  std::size_t d = 0;
+  try {
+    d = feature_count(m->features);
+  } catch (const InputError& e) {
+    root["features"].fail(e.what());
+  }
+  if (root["kernel"].string() != "rbf") root["kernel"].fail("only \"rbf\" is supported");
+  m->c = root["C"].positive_number();
+  m->gamma = root["gamma"].positive_number();
+  auto vec = [&](const json::Field& f, std::size_t n) {
+    if (f.array_size() != n) f.fail(fmt::format("expected {} numbers, got {}", n, f.array_size()));
+    std::vector<double> v;
+    for (std::size_t i = 0; i < n; ++i) v.push_back(f[i].number());
+    return v;
+  };
+  m->lo = vec(root["scale_min"], d);
+  m->hi = vec(root["scale_max"], d);
+  for (std::size_t i = 0; i < d; ++i)
+    if (m->lo[i] > m->hi[i]) root["scale_max"][i].fail("scale_max below scale_min");
+  const double l0 = root["label0"].number();
+  if (l0 != 1 && l0 != -1) root["label0"].fail("must be 1 or -1");
+  m->label0 = static_cast<int>(l0);
+  m->rho = root["rho"].number();
+  const json::Field sv = root["sv"];
+  const std::size_t l = sv.array_size();
+  if (l == 0) sv.fail("no support vectors");
+  m->coef = vec(root["coef"], l);
+  for (std::size_t k = 0; k < l; ++k) m->sv.push_back(vec(sv[k], d));
+  if (root.has("probability")) {
+    const json::Field p = root["probability"];
+    m->has_prob = true;
+    m->prob_a = p["A"].number();
+    m->prob_b = p["B"].number();
+  }
+  return SvmModel(std::move(m));
+}
+
+SvmModel SvmModel::load(const std::filesystem::path& path) { return parse(read_file(path), path.string()); }
+
+std::vector<int> stratified_folds(const std::vector<LabelledGrasp>& data, int folds, std::uint64_t seed) {
+  std::vector<int> labels;
+  for (const auto& r : data) labels.push_back(r.label);
+  std::vector<std::size_t> rows(data.size());
+  std::iota(rows.begin(), rows.end(), 0);
+  return folds_of(labels, rows, folds, seed);
+}
+
+CvResult cross_validate(const std::vector<LabelledGrasp>& data, int folds, const TrainOptions& o,
+                        const std::function<void(int, int)>& progress) {
+  if (folds < 2) throw InputError(fmt::format("folds must be >= 2 (got {})", folds));
+  (void)feature_count(o.features);
+  std::vector<int> labels;
+  for (const auto& r : data) labels.push_back(r.label);
+  std::vector<std::size_t> all(data.size());
+  std::iota(all.begin(), all.end(), 0);
+  check_classes(labels, all, static_cast<std::size_t>(folds), "cross-validation");
+  const auto f = feature_rows(data, o.features);
+  const auto fold = folds_of(labels, all, folds, o.seed);
+  CvResult res;
+  res.folds = folds;
+  TrainOptions inner = o;
+  inner.probability = false;  // labels only are scored
+  std::vector<double> acc, prec, rec;
+  for (int k = 0; k < folds; ++k) {
+    std::vector<std::size_t> tr, te;
+    for (std::size_t i = 0; i < all.size(); ++i) (fold[i] == k ? te : tr).push_back(i);
+    const auto m = train_impl(f, labels, tr, inner);
+    const auto scaled = apply_scaling(f, m->lo, m->hi);
+    std::size_t tp = 0, fp = 0, tn = 0, fn = 0;
+    for (std::size_t r : te) {
+      const int pred = (m->decision_scaled(scaled[r]) > 0) ? m->label0 : -m->label0;
+      if (pred == 1) (labels[r] == 1 ? tp : fp)++;
+      else (labels[r] == -1 ? tn : fn)++;
+    }
+    FoldResult fr;
+    fr.test_size = te.size();
+    fr.accuracy = static_cast<double>(tp + tn) / static_cast<double>(te.size());
+    fr.precision = tp + fp > 0 ? static_cast<double>(tp) / static_cast<double>(tp + fp) : 0.0;
+    fr.recall = tp + fn > 0 ? static_cast<double>(tp) / static_cast<double>(tp + fn) : 0.0;
+    fr.c = m->c;
+    fr.gamma = m->gamma;
+    res.per_fold.push_back(fr);
+    acc.push_back(fr.accuracy);
+    prec.push_back(fr.precision);
+    rec.push_back(fr.recall);
+    if (progress) progress(k + 1, folds);
+  }
+  auto ms = [](const std::vector<double>& v) {
+    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    return MeanStd{mean, sample_std(v, mean)};
+  };
+  res.accuracy = ms(acc);
+  res.precision = ms(prec);
+  res.recall = ms(rec);
+  return res;
+}
+
+}  // namespace jig::grasp

@@ -1,0 +1,280 @@
+// Issue 4: labels CSV, the SVM (train/predict, save/load, CV), rankers, and
+// the labelling of scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "helpers.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/file_io.hpp"
+#include "jig/grasp/closure.hpp"
+#include "jig/grasp/labelling.hpp"
+#include "jig/grasp/ranker.hpp"
+#include "jig/grasp/svm.hpp"
+
+namespace jig::grasp {
+namespace {
+
+Vec2d unit_at(double a) { return {std::cos(a), std::sin(a)}; }
+
+// Random grasps labelled by whether the finger normals oppose (n1.n2 < -0.3
+// good, > 0.3 bad; in between dropped): separable in the paper's feature 1.
+std::vector<LabelledGrasp> toy_set(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<LabelledGrasp> out;
+  while (static_cast<int>(out.size()) < n) {
+    LabelledGrasp r;
+    for (int k = 0; k < 3; ++k) {
+      r.grasp.p[k] = {100 * u(rng), 100 * u(rng)};
+      r.grasp.n[k] = unit_at(2 * M_PI * u(rng));
+    }
+    const double d = r.grasp.n[0].dot(r.grasp.n[1]);
+    if (std::abs(d) < 0.3) continue;
+    r.label = d < 0 ? 1 : -1;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::filesystem::path tmp(const std::string& name) { return std::filesystem::path(JIG_TEST_TMP) / name; }
+
+// ---- CSV ---------------------------------------------------------------------
+TEST(GraspLabels, RoundTripIsExact) {
+  const auto rows = toy_set(50, 1);
+  const auto back = parse_labels(labels_to_csv(rows), "mem.csv");
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(back[i].label, rows[i].label);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(back[i].grasp.p[k], rows[i].grasp.p[k]);
+      EXPECT_EQ(back[i].grasp.n[k], rows[i].grasp.n[k]);
+    }
+  }
+  write_labels(tmp("labels_rt.csv"), rows);
+  EXPECT_EQ(read_labels(tmp("labels_rt.csv")).size(), rows.size());
+}
+
+TEST(GraspLabels, MalformedRowsNameTheLine) {
+  const std::string h = std::string(kLabelsHeader) + "\n";
+  const std::string good = "0,0,0,1,0,10,0,-1,5,5,-1,0,1\n";
+  auto msg = [](const std::string& text) {
+    return test::error_of<InputError>([&] { (void)parse_labels(text, "l.csv"); });
+  };
+  EXPECT_NE(msg("").find("l.csv: empty file"), std::string::npos);
+  EXPECT_NE(msg(h).find("l.csv: no labelled grasps"), std::string::npos);
+  EXPECT_NE(msg("a,b,c\n" + good).find("l.csv:1: expected the header"), std::string::npos);
+  EXPECT_NE(msg(h + good + "0,0,0,1,0,10,0,-1,5,5,-1,0\n").find("l.csv:3: expected 13 fields, got 12"), std::string::npos);
+  EXPECT_NE(msg(h + good + "\n0,0,0,1,0,x,0,-1,5,5,-1,0,1\n").find("l.csv:4: column p2y is not a finite number: \"x\""),
+            std::string::npos);
+  EXPECT_NE(msg(h + "0,0,0,1,0,10,0,-1,5,5,-1,nan,1\n").find("l.csv:2: column n3y is not a finite number"), std::string::npos);
+  EXPECT_NE(msg(h + "0,0,0,1,0,10,0,-1,5,5,-1,0,0\n").find("l.csv:2: label must be 1 or -1, got \"0\""), std::string::npos);
+  EXPECT_NE(msg(h + "0,0,0,2,0,10,0,-1,5,5,-1,0,1\n").find("l.csv:2: n1 = (0, 2) is not a unit vector"), std::string::npos);
+  EXPECT_NE(msg(h + "0,0,0,1,0,0,0,-1,5,5,-1,0,1\n").find("l.csv:2: points p1 and p2 coincide"), std::string::npos);
+  // CRLF and blank lines are fine.
+  EXPECT_EQ(parse_labels(std::string(kLabelsHeader) + "\r\n\r\n" + "0,0,0,1,0,10,0,-1,5,5,-1,0,-1\r\n", "l.csv").size(), 1u);
+  EXPECT_NE(test::error_of<InputError>([] { (void)read_labels(tmp("does_not_exist.csv")); }).find("does_not_exist.csv"),
+            std::string::npos);
+}
+
+// ---- SVM ---------------------------------------------------------------------
+TEST(GraspSvm, TrainPredictRoundTripAndSaveLoadIdentical) {
+  const auto train = toy_set(300, 2), test_rows = toy_set(200, 3);
+  TrainOptions o;
+  o.c_grid = {1, 100};
+  o.gamma_grid = {0.5, 2};
+  const SvmModel m = SvmModel::train(train, o);
+  int correct = 0;
+  for (const auto& r : test_rows) correct += m.predict(r.grasp) == r.label;
+  EXPECT_GE(correct, 196) << "held-out accuracy on a separable toy set";
+  ASSERT_TRUE(m.has_probability());
+  m.save(tmp("toy.model"));
+  const SvmModel l = SvmModel::load(tmp("toy.model"));
+  EXPECT_EQ(l.feature_set(), m.feature_set());
+  EXPECT_EQ(l.c(), m.c());
+  EXPECT_EQ(l.gamma(), m.gamma());
+  for (const auto& r : test_rows) {
+    EXPECT_EQ(l.predict(r.grasp), m.predict(r.grasp));
+    EXPECT_EQ(l.decision(r.grasp), m.decision(r.grasp));  // bit-identical
+    EXPECT_EQ(l.probability(r.grasp), m.probability(r.grasp));
+    // Probability follows the decision value's side.
+    EXPECT_EQ(m.probability(r.grasp) > 0.5, m.decision(r.grasp) > 0) << m.decision(r.grasp);
+  }
+}
+
+TEST(GraspSvm, CrossValidationOnASeparableToySetReaches100) {
+  const auto data = toy_set(400, 4);
+  TrainOptions o;
+  o.c_grid = {10, 1000};
+  o.gamma_grid = {0.5};
+  int calls = 0;
+  const CvResult cv = cross_validate(data, 5, o, [&](int done, int total) {
+    ++calls;
+    EXPECT_EQ(total, 5);
+    EXPECT_EQ(done, calls);
+  });
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(cv.folds, 5);
+  EXPECT_DOUBLE_EQ(cv.accuracy.mean, 1.0);
+  EXPECT_DOUBLE_EQ(cv.precision.mean, 1.0);
+  EXPECT_DOUBLE_EQ(cv.recall.mean, 1.0);
+  EXPECT_EQ(cv.accuracy.std, 0.0);
+}
+
+TEST(GraspSvm, RandomLabelsGiveChanceAccuracy) {
+  // The same toy set with labels shuffled: CV must not find signal (guards leakage).
+  auto data = toy_set(400, 5);
+  std::mt19937_64 rng(9);
+  for (auto& r : data) r.label = (rng() & 1) ? 1 : -1;
+  TrainOptions o;
+  o.c_grid = {1, 100};
+  o.gamma_grid = {0.5, 4};
+  const CvResult cv = cross_validate(data, 5, o);
+  EXPECT_LT(cv.accuracy.mean, 0.62);
+  EXPECT_GT(cv.accuracy.mean, 0.38);
+}
+
+TEST(GraspSvm, StratifiedFoldsKeepTheClassRatio) {
+  auto data = toy_set(200, 6);
+  const auto folds = stratified_folds(data, 10, 1);
+  std::array<int, 10> pos{}, all{};
+  int total_pos = 0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    all[folds[i]]++;
+    pos[folds[i]] += data[i].label == 1;
+    total_pos += data[i].label == 1;
+  }
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_NEAR(all[k], 20, 1);
+    EXPECT_NEAR(pos[k], total_pos / 10.0, 1.0);
+  }
+}
+
+TEST(GraspSvm, BadTrainingDataAndModelFilesAreClearErrors) {
+  auto one_class = toy_set(40, 7);
+  for (auto& r : one_class) r.label = 1;
+  std::string msg = test::error_of<InputError>([&] { (void)SvmModel::train(one_class, TrainOptions{}); });
+  EXPECT_NE(msg.find("need at least 3 good and 3 bad labels, got 40 good and 0 bad"), std::string::npos) << msg;
+  msg = test::error_of<InputError>([&] { (void)cross_validate(toy_set(8, 8), 10, TrainOptions{}); });
+  EXPECT_NE(msg.find("cross-validation: need at least 10"), std::string::npos) << msg;
+  TrainOptions bad;
+  bad.features = "nine";
+  msg = test::error_of<InputError>([&] { (void)SvmModel::train(toy_set(40, 9), bad); });
+  EXPECT_NE(msg.find("unknown feature set \"nine\""), std::string::npos) << msg;
+
+  const SvmModel m = SvmModel::fit(toy_set(60, 10), "paper9", 10, 0.5, true);
+  const std::string good = m.to_json();
+  auto model_msg = [](const std::string& text) {
+    return test::error_of<InputError>([&] { (void)SvmModel::parse(text, "m.model"); });
+  };
+  EXPECT_NE(model_msg("").find("m.model"), std::string::npos);
+  EXPECT_NE(model_msg("{not json").find("m.model: not JSON"), std::string::npos);
+  EXPECT_NE(model_msg("[1,2]").find("m.model"), std::string::npos);
+  std::string wrong = good;
+  wrong.replace(wrong.find("jig-svm/1"), 9, "jig-svm/9");
+  EXPECT_NE(model_msg(wrong).find("expected \"jig-svm/1\""), std::string::npos) << model_msg(wrong);
+  auto j = nlohmann::json::parse(good);
+  j["scale_min"].erase(0);
+  EXPECT_NE(model_msg(j.dump()).find("scale_min: expected 9 numbers, got 8"), std::string::npos) << model_msg(j.dump());
+  j = nlohmann::json::parse(good);
+  j["sv"][0][3] = "x";
+  EXPECT_NE(model_msg(j.dump()).find("sv[0][3]"), std::string::npos) << model_msg(j.dump());
+  j = nlohmann::json::parse(good);
+  j.erase("rho");
+  EXPECT_NE(model_msg(j.dump()).find("rho"), std::string::npos) << model_msg(j.dump());
+  j = nlohmann::json::parse(good);
+  j["gamma"] = -1;
+  EXPECT_NE(model_msg(j.dump()).find("gamma"), std::string::npos) << model_msg(j.dump());
+  j = nlohmann::json::parse(good);
+  j["coef"] = nlohmann::json::array();
+  EXPECT_NE(model_msg(j.dump()).find("coef: expected"), std::string::npos) << model_msg(j.dump());
+  // Truncated file.
+  EXPECT_NE(model_msg(good.substr(0, good.size() / 2)).find("m.model: not JSON"), std::string::npos);
+}
+
+// ---- rankers -----------------------------------------------------------------
+TEST(GraspRanker, QualityRandomAndSvm) {
+  Scene s = test::pair_scene(test::rect(0, 0, 60, 10), test::rect(0, 0, 30, 14), {50, -2, 0});
+  const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{2.0, true, 0.0}});
+  const auto c = g.candidates(1);
+  ASSERT_FALSE(c.empty());
+  const auto q = make_ranker("quality")->score(g, 1, c);
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(q[i], g.epsilon(1, c[i]));
+  const auto r1 = make_ranker("random", 5)->score(g, 1, c), r2 = make_ranker("random", 5)->score(g, 1, c);
+  const auto r3 = make_ranker("random", 6)->score(g, 1, c);
+  EXPECT_EQ(r1, r2);
+  EXPECT_NE(r1, r3);
+  for (double v : r1) EXPECT_TRUE(v >= 0 && v < 1);
+  SvmModel::fit(toy_set(100, 11), "paper9", 10, 0.5, true).save(tmp("rank.model"));
+  const auto svm = make_ranker("svm:" + tmp("rank.model").string());
+  EXPECT_EQ(svm->name(), "svm:" + tmp("rank.model").string());
+  const auto p = svm->score(g, 1, c);
+  const SvmModel m = SvmModel::load(tmp("rank.model"));
+  for (std::size_t i = 0; i < c.size(); i += 7) EXPECT_EQ(p[i], m.probability(g.grasp(1, c[i])));
+  EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("best"); }).find("unknown ranker \"best\""), std::string::npos);
+  EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("svm:"); }).find("needs a model file"), std::string::npos);
+  SvmModel::fit(toy_set(100, 11), "paper9", 10, 0.5, false).save(tmp("noprob.model"));
+  EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("svm:" + tmp("noprob.model").string()); })
+                .find("no probability estimates"),
+            std::string::npos);
+}
+
+// ---- labelling ---------------------------------------------------------------
+TEST(GraspLabelling, BalancedAndGoodMeansClosed) {
+  const Scene s = read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json");
+  LabelOptions o;
+  o.per_scene = 200;
+  LabelStats st;
+  const auto rows = label_scene(s, o, &st);
+  EXPECT_EQ(st.good, 100u);
+  EXPECT_EQ(st.bad, 100u);
+  ASSERT_EQ(rows.size(), 200u);
+  for (const auto& r : rows) {
+    const std::array<PointContact, 3> c{PointContact{r.grasp.p[0], r.grasp.n[0], s.gripper.friction},
+                                        PointContact{r.grasp.p[1], r.grasp.n[1], s.gripper.friction},
+                                        PointContact{r.grasp.p[2], r.grasp.n[2], s.support_friction}};
+    if (r.label == 1) {
+      EXPECT_TRUE(force_closed(c));
+    }
+  }
+  // Same seed, same rows; noise changes features, not labels.
+  const auto again = label_scene(s, o);
+  ASSERT_EQ(again.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(again[i].grasp.p[2], rows[i].grasp.p[2]);
+  o.noise_sigma = 0.3;
+  const auto noisy = label_scene(s, o);
+  ASSERT_EQ(noisy.size(), rows.size());
+  double moved = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(noisy[i].label, rows[i].label);
+    moved += (noisy[i].grasp.p[0] - rows[i].grasp.p[0]).norm();
+  }
+  EXPECT_GT(moved / static_cast<double>(rows.size()), 0.05);
+  EXPECT_LT(moved / static_cast<double>(rows.size()), 1.5);
+}
+
+TEST(GraspLabelling, ScenesFromRealOutlines) {
+  std::vector<std::vector<Vec2d>> outlines;
+  std::vector<std::string> names;
+  real_outlines(test::shared_datasets(), outlines, names);
+  if (outlines.empty()) GTEST_SKIP() << "real datasets not found at " << test::shared_datasets() << ": skipped";
+  EXPECT_GT(outlines.size(), 100u);
+  const auto scenes = scenes_from_outlines(outlines, names, 8, 3);
+  ASSERT_EQ(scenes.size(), 8u);
+  const auto again = scenes_from_outlines(outlines, names, 8, 3);
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    EXPECT_EQ(scenes[i].goal.a, again[i].goal.a);
+    EXPECT_EQ(*scenes[i].goal.relative, *again[i].goal.relative);
+    EXPECT_NE(scenes[i].goal.a, scenes[i].goal.b);
+    // Assemblable, and the round trip through the scene file format works.
+    const Scene back = parse_scene(scene_to_json(scenes[i]), "gen.json");
+    const GraspProblem g = GraspProblem::from_scene(back, GraspOptions{{2.0, false, 0.0}});
+    EXPECT_GT(g.samples(0).size(), 10u);
+  }
+}
+
+}  // namespace
+}  // namespace jig::grasp
