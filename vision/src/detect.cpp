@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <opencv2/imgproc.hpp>
 
 #include "jig/geometry/error.hpp"
@@ -22,6 +24,8 @@ constexpr double kRefineRange = 0.6;    // [px] search for the iso-line along th
 constexpr double kRefineStep = 0.1;     // [px]
 constexpr int kMergeErode = 3;          // [px] erosion that splits touching objects at a neck
 constexpr double kMergePartFraction = 0.15;  // each split part at least this fraction of the component
+constexpr double kNeckRatio = 0.5;      // waist narrower than half its depth: touching objects
+constexpr double kNeckMinDepth = 4.0;   // [px] defects shallower than this are noise
 constexpr double kIsoCoverage = 0.85;   // the iso-region's main piece must hold this much of the object
 constexpr double kPreDecimatePx = 0.03; // [px] lossless-in-practice decimation before CGAL
 
@@ -155,6 +159,38 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
   return out;
 }
 
+// Two convexity defects facing each other across a short cut (a waist, as where
+// two convex objects touch): cut length / smaller depth; large when there is none.
+double neck_ratio(const std::vector<Vec2d>& outline) {
+  std::vector<cv::Point> c;
+  for (const auto& p : outline) {
+    const cv::Point q(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+    if (c.empty() || q != c.back()) c.push_back(q);
+  }
+  while (c.size() > 1 && c.front() == c.back()) c.pop_back();
+  if (c.size() < 8) return 1e9;
+  std::vector<int> hull;
+  cv::convexHull(c, hull, false, false);
+  if (hull.size() < 4) return 1e9;
+  std::sort(hull.begin(), hull.end());  // convexityDefects wants a monotonic hull
+  std::vector<cv::Vec4i> defects;
+  try {
+    cv::convexityDefects(c, hull, defects);
+  } catch (const cv::Exception&) {
+    return 1e9;  // self-touching pixel contours can upset OpenCV; no warning then
+  }
+  std::vector<std::pair<cv::Point, double>> deep;
+  for (const auto& d : defects)
+    if (d[3] / 256.0 >= kNeckMinDepth) deep.emplace_back(c[static_cast<std::size_t>(d[2])], d[3] / 256.0);
+  double best = 1e9;
+  for (std::size_t i = 0; i < deep.size(); ++i)
+    for (std::size_t j = i + 1; j < deep.size(); ++j) {
+      const cv::Point e = deep[i].first - deep[j].first;
+      best = std::min(best, std::hypot(e.x, e.y) / std::min(deep[i].second, deep[j].second));
+    }
+  return best;
+}
+
 std::vector<Vec2d> pixel_contour(const cv::Mat& labels, int label, const cv::Rect& roi) {
   const cv::Mat comp = labels(roi) == label;
   const auto c = largest_contour(comp);
@@ -251,7 +287,7 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
   const int n = cv::connectedComponentsWithStats(fg, det.labels, stats, centroids, 8, CV_32S);
   const double max_area = p.max_area_px > 0 ? p.max_area_px : 0.25 * bgr.total();
   if (n <= 1) {
-    det.warnings.push_back("no foreground in the image (nothing differs from the background model)");
+    det.warnings.push_back("no objects: no foreground in the image (nothing differs from the background model)");
     return det;
   }
   int small = 0;
@@ -278,7 +314,8 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
     o.box = {box.x, box.y, box.width, box.height};
     o.touches_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
     const cv::Rect roi = cv::Rect(box.x - kRoiPad, box.y - kRoiPad, box.width + 2 * kRoiPad, box.height + 2 * kRoiPad) & whole;
-    // Touching objects merge into one component: a neck that an erosion cuts shows it.
+    // Touching objects merge into one component: a neck that an erosion cuts shows it ...
+    bool merge_warned = false;
     {
       cv::Mat comp = det.labels(roi) == l, er, lab2, st2, c2;
       cv::erode(comp, er, disk(kMergeErode));
@@ -286,15 +323,23 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
       int big = 0;  // parts of comparable size (thin appendages such as straps do not count)
       for (int j = 1; j < m; ++j)
         if (st2.at<int>(j, cv::CC_STAT_AREA) >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
-      if (big >= 2)
+      merge_warned = big >= 2;
+      if (big >= 2) {
         det.warnings.push_back(fmt::format(
             "component {} at ({:.0f}, {:.0f}) px looks like {} touching objects merged into one (it splits when eroded "
             "by {} px); separate them",
             l, c.x, c.y, big, kMergeErode));
+      }
     }
     o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.upsample)
                               : pixel_contour(det.labels, l, roi);
     if (o.contour_px.size() < 3) o.contour_px = pixel_contour(det.labels, l, roi);
+    // ... or a waist in the outline (shadows excluded: the sub-pixel outline).
+    if (const double neck = neck_ratio(o.contour_px); neck < kNeckRatio && !merge_warned)
+      det.warnings.push_back(fmt::format(
+          "component {} at ({:.0f}, {:.0f}) px looks like 2 touching objects merged into one (a waist {:.2f} times "
+          "as wide as it is deep); separate them",
+          l, c.x, c.y, neck));
     if (calib) {
       o.polygon_mm = to_polygon_mm(o.contour_px, *calib, p.simplify_mm);
       if (o.polygon_mm.empty() && p.subpixel) o.polygon_mm = to_polygon_mm(pixel_contour(det.labels, l, roi), *calib, p.simplify_mm);

@@ -103,6 +103,7 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
     // 24 coins: 22 found alone, one dim coin (bottom left) in 2 pieces, two close coins (bottom) as one.
     c.count = 24;
     c.min_area = 300, c.max_area = 3700;
+    c.merged_warning = true;  // the two close coins at the bottom are reported as merged
     out.push_back(c);
   }
   return out;
