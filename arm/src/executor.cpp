@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -101,9 +102,18 @@ ExecReport execute(const Trajectory& traj, const ArmConfig& arm, Bus& bus, ExecL
     auto r = bus.ping(id);
     if (!r.ok()) return failed(r);
     r = bus.read(id, reg::model_number, 2);
-    if (!r.ok()) return failed(r);
+    if (!r.ok()) {
+      if (r.status == BusStatus::timeout) r.cause += " (it answers PING: status return level 0? jig needs 1 or 2)";
+      return failed(r);
+    }
     const int model = word(r.data[0], r.data[1]);
     if (model != kAx12aModelNumber) emit({{"type", "warning"}, {"id", id}, {"what", fmt::format("model number {} is not an AX-12 (12)", model)}});
+    r = bus.read(id, reg::status_return_level, 1);
+    if (!r.ok()) return failed(r);
+    if (r.data[0] < 2) {  // level 1: only READ and PING answer; the bus must not wait for WRITE replies
+      emit({{"type", "warning"}, {"id", id}, {"what", fmt::format("status return level {}", r.data[0])}});
+      bus.options().status_return_level = std::min<int>(bus.options().status_return_level, r.data[0]);
+    }
     r = bus.read(id, kPollAddress, kPollLength);
     if (!r.ok()) return failed(r);
     if (r.error & kStopErrors) return alarm(r, "before the first motion");
@@ -208,6 +218,7 @@ std::vector<std::string> dry_run_lines(const Trajectory& traj, const ArmConfig& 
   for (auto id : ids) {
     packet(encode_ping(id));
     packet(encode_read(id, reg::model_number, 2));
+    packet(encode_read(id, reg::status_return_level, 1));
     packet(encode_read(id, kPollAddress, kPollLength));
   }
   out.push_back("# torque on");

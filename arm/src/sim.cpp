@@ -197,7 +197,7 @@ std::vector<SimReply> BusSim::receive(std::span<const std::uint8_t> bytes) {
     if (frame->checksum_ok) ++stats_.packets;
     else ++stats_.bad_checksums;
     if (log) {
-      nlohmann::json j{{"t", sim_time_s_}, {"rx", hex(encode(p))}, {"checksum_ok", frame->checksum_ok}};
+      nlohmann::json j{{"sim_t", sim_time_s_}, {"rx", hex(encode(p))}, {"checksum_ok", frame->checksum_ok}};
       if (frame->checksum_ok) j["desc"] = describe_instruction(p);
       log(j.dump());
     }
@@ -235,7 +235,7 @@ std::vector<SimReply> BusSim::receive(std::span<const std::uint8_t> bytes) {
       reply.bytes[at(rng_)] ^= static_cast<std::uint8_t>(mask(rng_));
     }
     if (log)
-      log(nlohmann::json{{"t", sim_time_s_}, {"tx", hex(reply.bytes)}, {"dropped", dropped}, {"corrupted", corrupted}}
+      log(nlohmann::json{{"sim_t", sim_time_s_}, {"tx", hex(reply.bytes)}, {"dropped", dropped}, {"corrupted", corrupted}}
               .dump());
     if (dropped) {
       ++stats_.dropped;

@@ -123,6 +123,20 @@ std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path) {
   return out;
 }
 
+// The default arm with a 100 ms reply timeout: the test machine is shared and
+// loaded (sanitizers, parallel builds); a real AX-12 answers within 1 ms.
+std::string patient_arm() {
+  static const std::string path = [] {
+    std::string text = jig::read_file(test::arm_json());
+    const std::string from = "\"timeout_ms\": 20";
+    text.replace(text.find(from), from.size(), "\"timeout_ms\": 100");
+    const auto p = test::tmp("arm-patient.json");
+    std::ofstream(p) << text;
+    return p.string();
+  }();
+  return path;
+}
+
 Trajectory fixture_trajectory() {
   auto r = plan_trajectory(jig::read_plan(test::fixture_plan()), test::default_arm());
   EXPECT_TRUE(r.trajectory) << r.error;
@@ -163,7 +177,7 @@ TEST(Cli, ExecOfTheFixtureAgainstSimEndsWithEveryServoAtItsTarget) {
   ASSERT_EQ(sim.pty.rfind("/dev/pts/", 0), 0u) << "first stdout line: " << sim.pty;
   const auto log = test::tmp("e2e.jsonl");
   std::string out, err;
-  const int code = run({"exec", test::fixture_plan().string(), "--port", sim.pty, "--log", log.string(), "--json"},
+  const int code = run({"exec", test::fixture_plan().string(), "--port", sim.pty, "--arm", patient_arm(), "--log", log.string(), "--json"},
                        "exec-e2e", &out, &err);
   ASSERT_EQ(code, 0) << err;
   const auto summary = nlohmann::json::parse(out);
@@ -199,7 +213,7 @@ TEST(Cli, DroppedAndCorruptedRepliesCompleteOrStopSafelyWithinLimits) {
           "sim-faults");
   const auto log = test::tmp("faults.jsonl");
   std::string out, err;
-  const int code = run({"exec", test::fixture_plan().string(), "--port", sim.pty, "--log", log.string(), "--json"},
+  const int code = run({"exec", test::fixture_plan().string(), "--port", sim.pty, "--arm", patient_arm(), "--log", log.string(), "--json"},
                        "exec-faults", &out, &err);
   EXPECT_TRUE(code == 0 || code == 3) << code << ": " << err;
   ASSERT_EQ(sim.stop(), 0);
@@ -258,7 +272,7 @@ TEST(Cli, SimKilledMidPlanGivesExit3AndACompleteLog) {
 TEST(Cli, OverloadedServoStopsWithExit3NamingIt) {
   Sim sim({"--time-scale", "20", "--fault", "3:overload@5"}, "sim-overload");
   std::string err;
-  const int code = run({"exec", test::fixture_plan().string(), "--port", sim.pty, "--log", test::tmp("ov.jsonl").string()},
+  const int code = run({"exec", test::fixture_plan().string(), "--port", sim.pty, "--arm", patient_arm(), "--log", test::tmp("ov.jsonl").string()},
                        "exec-overload", nullptr, &err);
   EXPECT_EQ(code, 3) << err;
   EXPECT_NE(err.find("jig: stopped: servo 3: overload"), std::string::npos) << err;

@@ -222,6 +222,23 @@ TEST(Executor, LostPortStopsWithACompleteLog) {
   EXPECT_FALSE(std::filesystem::exists(log_path.string() + ".partial"));
 }
 
+TEST(Executor, StatusReturnLevel1IsDetectedAndHonoured) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimOptions o;
+  o.time_scale = kFastTime;
+  SimTransport t(o);
+  Bus bus(t, bus_options(arm));
+  for (auto id : arm.servo_ids()) {
+    const std::uint8_t one[] = {1};
+    ASSERT_TRUE(bus.write(id, reg::status_return_level, one).ok());
+  }
+  const auto rep = execute(traj, arm, bus, nullptr);
+  ASSERT_EQ(rep.status, ExecStatus::done) << rep.reason;
+  EXPECT_EQ(bus.options().status_return_level, 1);
+  EXPECT_EQ(rep.bus.timeouts, 0) << "no waiting for WRITE replies that never come";
+}
+
 TEST(Executor, DryRunListsEveryPacket) {
   const ArmConfig arm = test::default_arm();
   const Trajectory traj = fixture_trajectory(arm);

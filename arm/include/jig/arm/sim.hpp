@@ -100,7 +100,7 @@ class BusSim {
   std::vector<ServoSim>& servos() { return servos_; }
   const SimStats& stats() const { return stats_; }
   double simulated_time_s() const { return sim_time_s_; }
-  // Optional observer: every received packet and every reply (JSON lines).
+  // Optional observer: every received packet and every reply (JSON lines, "sim_t" = simulated time [s]).
   std::function<void(const std::string& jsonl)> log;
 
  private:
