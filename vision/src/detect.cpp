@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,27 @@
 
 namespace jig::vision {
 namespace {
+
+// Accumulates wall time per phase into Detection::timings_ms.
+class PhaseClock {
+ public:
+  explicit PhaseClock(Detection& d) : d_(d), t_(std::chrono::steady_clock::now()) {}
+  void lap(const char* phase) {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - t_).count();
+    t_ = now;
+    for (auto& [name, v] : d_.timings_ms)
+      if (name == phase) {
+        v += ms;
+        return;
+      }
+    d_.timings_ms.emplace_back(phase, ms);
+  }
+
+ private:
+  Detection& d_;
+  std::chrono::steady_clock::time_point t_;
+};
 
 constexpr int kRoiPad = 7;              // [px] around a component's box
 constexpr int kInnerErode = 2;          // [px] inside the edge: object level
@@ -27,7 +49,8 @@ constexpr double kMergePartFraction = 0.15;  // each split part at least this fr
 constexpr double kNeckRatio = 0.5;      // waist narrower than half its depth: touching objects
 constexpr double kNeckMinDepth = 4.0;   // [px] defects shallower than this are noise
 constexpr double kIsoCoverage = 0.85;   // the iso-region's main piece must hold this much of the object
-constexpr double kPreDecimatePx = 0.03; // [px] lossless-in-practice decimation before CGAL
+constexpr double kPreDecimatePx = 0.05; // [px] at least this decimation before CGAL ...
+constexpr double kPreDecimateFraction = 0.3;  // ... or this fraction of the mm tolerance
 
 cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
@@ -213,7 +236,10 @@ std::vector<Vec2d> decimate(const std::vector<Vec2d>& pts, double eps) {
 
 // Polygon in mm from a pixel contour; empty when no simple polygon results.
 std::vector<Vec2d> to_polygon_mm(const std::vector<Vec2d>& contour, const calib::Calibration& calib, double tol) {
-  for (double eps : {kPreDecimatePx, 0.0}) {
+  // Decimate in pixels well inside the tolerance first: CGAL's simplification then has few points.
+  const double mm_px = contour.empty() ? 1.0 : calib.mm_per_px(contour.front());
+  const double pre = std::max(kPreDecimatePx, kPreDecimateFraction * tol / mm_px);
+  for (double eps : {pre, 0.0}) {
     std::vector<Vec2d> mm;
     for (const auto& p : decimate(contour, eps)) mm.push_back(calib.to_table(p));
     try {
@@ -271,7 +297,9 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
     throw InputError(fmt::format("region mask is {}x{}, the image is {}x{}", p.region.cols, p.region.rows, bgr.cols,
                                  bgr.rows));
   Detection det;
+  PhaseClock clock(det);
   cv::Mat fg = model.foreground(bgr, p.threshold_sigma);
+  clock.lap("foreground");
   if (!p.region.empty()) fg &= (p.region != 0);
   if (p.open_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_OPEN, disk(p.open_radius));
   if (p.close_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, disk(p.close_radius));
@@ -283,8 +311,10 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
     fg = pad(cv::Rect(1, 1, fg.cols, fg.rows)) != 128;
   }
   det.foreground = fg;
+  clock.lap("morphology");
   cv::Mat stats, centroids;
-  const int n = cv::connectedComponentsWithStats(fg, det.labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(fg, det.labels, stats, centroids, 8, CV_32S, cv::CCL_BBDT);  // 3x faster here than the default
+  clock.lap("components");
   const double max_area = p.max_area_px > 0 ? p.max_area_px : 0.25 * bgr.total();
   if (n <= 1) {
     det.warnings.push_back("no objects: no foreground in the image (nothing differs from the background model)");
@@ -331,6 +361,7 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
             l, c.x, c.y, big, kMergeErode));
       }
     }
+    clock.lap("merge checks");
     o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.upsample)
                               : pixel_contour(det.labels, l, roi);
     if (o.contour_px.size() < 3) o.contour_px = pixel_contour(det.labels, l, roi);
@@ -340,6 +371,7 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
           "component {} at ({:.0f}, {:.0f}) px looks like 2 touching objects merged into one (a waist {:.2f} times "
           "as wide as it is deep); separate them",
           l, c.x, c.y, neck));
+    clock.lap("contours");
     if (calib) {
       o.polygon_mm = to_polygon_mm(o.contour_px, *calib, p.simplify_mm);
       if (o.polygon_mm.empty() && p.subpixel) o.polygon_mm = to_polygon_mm(pixel_contour(det.labels, l, roi), *calib, p.simplify_mm);
@@ -350,9 +382,16 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
       o.area_mm2 = std::abs(signed_area(o.polygon_mm));
       o.centroid_mm = centroid_of(o.polygon_mm);
     }
-    o.normals_px = contour_normals(o.contour_px,
-                                   p.normals == NormalSource::mask_gradient ? cv::Mat(det.labels == l) : cv::Mat(),
-                                   p.normals);
+    clock.lap("polygons");
+    {  // Normals on the component's ROI only (the mask gradient needs a few pixels around it).
+      const Vec2d off{static_cast<double>(roi.x), static_cast<double>(roi.y)};
+      std::vector<Vec2d> local;
+      local.reserve(o.contour_px.size());
+      for (const auto& q : o.contour_px) local.push_back(q - off);
+      o.normals_px = contour_normals(local, p.normals == NormalSource::mask_gradient ? cv::Mat(det.labels(roi) == l) : cv::Mat(),
+                                     p.normals);
+    }
+    clock.lap("normals");
     det.objects.push_back(std::move(o));
   }
   if (small > 0 && det.objects.empty())

@@ -32,7 +32,7 @@ struct DetectParams {
   double min_area_px = 150.0;    // components smaller are dropped [px^2]
   double max_area_px = 0.0;      // larger are dropped (warning); 0 = a quarter of the image [px^2]
   bool subpixel = true;          // false: whole-pixel contours of the mask
-  int upsample = 4;              // grid refinement for the iso-line (1..8)
+  int upsample = 4;              // grid refinement for tracing the iso-line (1..8); points are then moved onto it
   double simplify_mm = 0.1;      // polygon simplification tolerance [mm]; 0 = none
   NormalSource normals = NormalSource::mask_gradient;
   cv::Mat region;                // optional CV_8U, image size: where to look (non-zero)
@@ -60,6 +60,9 @@ struct Detection {
   cv::Mat labels;                      // CV_32S component labels (0 = background)
   std::vector<DetectedObject> objects; // sorted by label
   std::vector<std::string> warnings;   // merged components, no foreground, dropped components...
+  // Wall time per phase [ms]: foreground, morphology, components, merge checks,
+  // contours, polygons, normals (summed over objects).
+  std::vector<std::pair<std::string, double>> timings_ms;
 };
 
 // Runs the pipeline on an 8-bit BGR image. With `calib` (may be null) the

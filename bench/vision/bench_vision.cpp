@@ -1,0 +1,123 @@
+// Image-to-polygons on a 1280x800 frame (jig::vision::detect: foreground,
+// morphology, components, sub-pixel contours, polygons in mm) against one
+// cv::BackgroundSubtractorMOG2::apply on the same frame, in one run. The
+// ratio jig / MOG2 is printed at the end (target: <= 1).
+#include <benchmark/benchmark.h>
+#include <fmt/core.h>
+
+#include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/video/background_segm.hpp>
+
+#include "jig/vision/detect.hpp"
+#include "jig/vision/render.hpp"
+#include "synthetic_cases.hpp"
+
+using namespace jig;
+using namespace jig::vision;
+
+namespace {
+
+struct Fixture {
+  cv::Mat frame, bg1, bg2;
+  BackgroundModel model;
+  calib::Calibration cal;
+  Fixture() {
+    RenderParams p;
+    frame = render(testing::parts(), p);
+    RenderParams q = p;
+    q.seed = 101;
+    bg1 = render({}, q);
+    q.seed = 102;
+    bg2 = render({}, q);
+    model = BackgroundModel::learn({bg1, bg2}, {});
+    cal = calib::Calibration::fit(calibration_pairs(p.camera, 3, 0, 500, 0, 320));
+  }
+};
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+// Arg: OpenCV threads (0 = OpenCV's default, 1 = single thread for a like-for-like CPU comparison).
+struct Threads {
+  int saved;
+  explicit Threads(int n) : saved(cv::getNumThreads()) {
+    if (n > 0) cv::setNumThreads(n);
+  }
+  ~Threads() { cv::setNumThreads(saved); }
+};
+
+void BM_JigImageToPolygons(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  std::size_t n = 0;
+  for (auto _ : st) {
+    const Detection d = detect(f.frame, f.model, &f.cal);
+    n = d.objects.size();
+    benchmark::DoNotOptimize(n);
+  }
+  st.counters["objects"] = static_cast<double>(n);
+  // One more run for the breakdown per phase.
+  const Detection d = detect(f.frame, f.model, &f.cal);
+  for (const auto& [name, ms] : d.timings_ms) st.counters[name] = ms;
+}
+BENCHMARK(BM_JigImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_JigImageToPolygonsWholePixel(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  DetectParams p;
+  p.subpixel = false;
+  for (auto _ : st) benchmark::DoNotOptimize(detect(f.frame, f.model, &f.cal, p).objects.size());
+}
+BENCHMARK(BM_JigImageToPolygonsWholePixel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_JigForegroundOnly(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  for (auto _ : st) benchmark::DoNotOptimize(f.model.foreground(f.frame, 4.0).data);
+}
+BENCHMARK(BM_JigForegroundOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Mog2Apply(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  auto mog = cv::createBackgroundSubtractorMOG2();  // OpenCV defaults (history 500, shadows on)
+  cv::Mat fg;
+  for (int i = 0; i < 20; ++i) mog->apply(i % 2 ? f.bg1 : f.bg2, fg);
+  for (auto _ : st) {
+    mog->apply(f.frame, fg);
+    benchmark::DoNotOptimize(fg.data);
+  }
+}
+BENCHMARK(BM_Mog2Apply)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Records each benchmark's real time per iteration for the ratio line.
+class Recorder : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> ms;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs)
+      if (r.aggregate_name.empty() || r.aggregate_name == "median") ms[r.run_name.str()] = r.GetAdjustedRealTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  Recorder rec;
+  benchmark::RunSpecifiedBenchmarks(&rec);
+  for (const char* arg : {"0", "1"}) {
+    const auto a = rec.ms.find(std::string("BM_JigImageToPolygons/") + arg + "/real_time");
+    const auto b = rec.ms.find(std::string("BM_Mog2Apply/") + arg + "/real_time");
+    if (a != rec.ms.end() && b != rec.ms.end())
+      fmt::print("1280x800 frame, {}: jig image-to-polygons {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f}\n",
+                 arg[0] == '1' ? "1 OpenCV thread" : fmt::format("{} OpenCV threads", cv::getNumThreads()), a->second,
+                 b->second, a->second / b->second);
+  }
+  benchmark::Shutdown();
+  return 0;
+}
