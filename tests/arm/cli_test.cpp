@@ -123,13 +123,13 @@ std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path) {
   return out;
 }
 
-// The default arm with a 100 ms reply timeout: the test machine is shared and
+// The default arm with a 150 ms reply timeout and 4 retries: the test machine is shared and
 // loaded (sanitizers, parallel builds); a real AX-12 answers within 1 ms.
 std::string patient_arm() {
   static const std::string path = [] {
     std::string text = jig::read_file(test::arm_json());
-    const std::string from = "\"timeout_ms\": 20";
-    text.replace(text.find(from), from.size(), "\"timeout_ms\": 100");
+    const std::string from = "\"timeout_ms\": 20, \"retries\": 3";
+    text.replace(text.find(from), from.size(), "\"timeout_ms\": 150, \"retries\": 4");
     const auto p = test::tmp("arm-patient.json");
     std::ofstream(p) << text;
     return p.string();
