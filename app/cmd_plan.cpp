@@ -1,0 +1,61 @@
+// `jig plan SCENE -o PLAN [--svg FILE] [--png FILE] [--ranker R] [--seed N]
+// [--time-limit S] [--brute] [--json]`: plans (spec section 5), writes a
+// jig-plan/1 file; exit 1 when infeasible (the file then says why).
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "jig/geometry/check.hpp"
+#include "jig/geometry/draw.hpp"
+#include "jig/grasp/planner.hpp"
+#include "plan_output.hpp"
+
+namespace {
+struct Options {
+  std::string scene, out, svg, png, ranker = "quality";
+  std::uint64_t seed = 1;
+  double time_limit = 60;
+  double spacing = 2.0;
+  bool brute = false, json = false;
+};
+
+const bool registered = jig::app::add_command(
+    "plan", "Plan the assembly of the scene's goal pair; writes a jig-plan/1 file (exit 1 when infeasible)",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("SCENE", o->scene, "Scene file (jig-scene/1)")->required();
+      sub.add_option("-o,--out", o->out, "Plan file to write (jig-plan/1)")->required();
+      sub.add_option("--svg", o->svg, "Also draw the plan as SVG");
+      sub.add_option("--png", o->png, "Also draw the plan as PNG");
+      sub.add_option("--ranker", o->ranker, "quality | svm:MODEL | random")->capture_default_str();
+      sub.add_option("--seed", o->seed, "Seed (random ranker, tie-breaking)")->capture_default_str();
+      sub.add_option("--time-limit", o->time_limit, "Time limit [s]")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--spacing", o->spacing, "Contact sample spacing [mm]")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_flag("--brute", o->brute, "Enumerate grasps with the brute-force reference");
+      sub.add_flag("--json", o->json, "Print a one-line JSON summary on stdout");
+      return [o]() {
+        std::vector<std::string> warnings;
+        const jig::Scene scene = jig::read_scene(o->scene, &warnings);
+        for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+        jig::grasp::PlannerOptions po;
+        po.ranker = o->ranker;
+        po.seed = o->seed;
+        po.time_limit_s = o->time_limit;
+        po.brute = o->brute;
+        po.grasp.sampling.spacing = o->spacing;
+        const jig::Plan plan = jig::grasp::plan_assembly(scene, po);
+        jig::app::write_plan_outputs(scene, plan, o->out, o->svg, o->png);
+        if (plan.solved)
+          fmt::print(stderr, "solved: {} moves, {} candidates, {} backtracks, {:.1f} ms -> {}\n", plan.moves.size(),
+                     plan.stats.candidates, plan.stats.backtracks, plan.stats.time_ms, o->out);
+        else
+          fmt::print(stderr, "infeasible: {} ({:.1f} ms) -> {}\n", *plan.reason, plan.stats.time_ms, o->out);
+        if (o->json)
+          fmt::print("{}\n", nlohmann::json{{"status", plan.solved ? "solved" : "infeasible"},
+                                            {"moves", plan.moves.size()},
+                                            {"time_ms", plan.stats.time_ms}}
+                                 .dump());
+        return plan.solved ? 0 : 1;
+      };
+    });
+}  // namespace

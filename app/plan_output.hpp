@@ -1,0 +1,14 @@
+#pragma once
+// Writes a plan file and its pictures (SVG text, PNG through OpenCV), atomically.
+#include <string>
+
+#include "jig/geometry/plan.hpp"
+#include "jig/geometry/scene.hpp"
+
+namespace jig::app {
+
+// `svg`/`png` empty: not written.
+void write_plan_outputs(const Scene& scene, const Plan& plan, const std::string& plan_path, const std::string& svg,
+                        const std::string& png);
+
+}  // namespace jig::app

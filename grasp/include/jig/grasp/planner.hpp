@@ -1,0 +1,34 @@
+#pragma once
+// The recursive assembly planner (source paper section IV-D, spec
+// planning-model.md sections 3-7): for each role choice, place the assembled
+// pair against the support at a ranked 3-contact grasp's support contact, bring
+// the supported object there (a 2-finger grasp and a slide into contact), then
+// slide the held object into it; backtrack over grasps, placements, slide
+// directions and roles; clear a blocking object out of the way when needed.
+// No CGAL here.
+#include <cstdint>
+#include <string>
+
+#include "jig/geometry/plan.hpp"
+#include "jig/geometry/scene.hpp"
+#include "jig/grasp/enumerate.hpp"
+
+namespace jig::grasp {
+
+struct PlannerOptions {
+  std::string ranker = "quality";  // quality | svm:MODEL | random (ranker.hpp)
+  std::uint64_t seed = 1;          // for the random ranker and tie-breaking
+  double time_limit_s = 60.0;      // [s] wall clock; infeasible "time limit" past it
+  bool brute = false;              // enumerate candidates with the brute-force reference
+  bool allow_clear = true;         // relocate a blocking object (beyond the paper)
+  GraspOptions grasp;              // contact sampling
+  int max_grasps_per_role = 400;   // ranked candidates tried per role before giving up on it
+};
+
+// Plans the scene's goal. Always returns a plan: `solved`, or infeasible with
+// a reason ("no closed grasp", "no support placement", "blocked",
+// "unreachable", "time limit"). Throws InputError for a scene the planner
+// cannot take (e.g. assembled pair overlapping with overlap = false).
+Plan plan_assembly(const Scene& scene, const PlannerOptions& options = {});
+
+}  // namespace jig::grasp

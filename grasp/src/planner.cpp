@@ -1,0 +1,500 @@
+// The recursive assembly planner. See planner.hpp; the steps follow the
+// source paper's section IV-D:
+//   for each role (fingers on a / on b), for each ranked 3-contact grasp:
+//     for each support edge and position along it: place the assembled pair
+//       against the support by an exact slide (translate_until_contact); the
+//       grasp is viable when its support contact then touches the support;
+//       sub-problem: bring the supported object S there (2-finger grasp, slide);
+//       then slide the held object H into S (insertion direction search).
+//   A step that fails moves on to the next position, edge, grasp, role; an
+//   object that blocks S's place or path is first moved out of the way
+//   (`clear`, beyond the paper). Each complete plan is validated by the
+//   independent checker before it is returned.
+#include "jig/grasp/planner.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <boost/math/constants/constants.hpp>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+
+#include "jig/geometry/check.hpp"
+#include "jig/geometry/contact.hpp"
+#include "jig/geometry/predicates.hpp"
+#include "jig/geometry/transform.hpp"
+#include "jig/grasp/ranker.hpp"
+
+namespace jig::grasp {
+
+namespace {
+
+constexpr double kPi = boost::math::constants::pi<double>();
+// How close (exactly) the support contact must be to the support's boundary
+// after the placement slide for the grasp to count as viable [mm].
+constexpr double kViableTolerance = 1e-9;
+const FT kTolFT = FT(kGraspTolerance);
+
+using Clock = std::chrono::steady_clock;
+
+// Failure stages, in the order a search gets further; the deepest names the reason.
+enum class Stage { none = 0, no_grasp, no_placement, blocked, unreachable };
+const char* reason(Stage s) {
+  switch (s) {
+    case Stage::no_grasp: return "no closed grasp";
+    case Stage::no_placement: return "no support placement";
+    case Stage::blocked: return "blocked";
+    case Stage::unreachable: return "unreachable";
+    default: return "no closed grasp";
+  }
+}
+
+Vec2d unit(Vec2d v) { return v * (1.0 / v.norm()); }
+
+struct BodyState {
+  std::string id;
+  bool fixed = false;
+  Polygon base;                // as written in the scene
+  Transform X;                 // current placement
+  Polygon now;                 // X(base)
+};
+
+struct Finger {
+  Vec2d point;   // contact point at pick [mm]
+  Vec2d centre;  // finger centre at pick [mm]
+};
+
+struct Planner {
+  const Scene& scene;
+  const PlannerOptions& opt;
+  const GraspProblem& gp;
+  Clock::time_point start;
+  std::vector<BodyState> bodies;  // fixed first, then objects
+  PlanStats stats;
+  Stage deepest = Stage::none;
+  bool timed_out = false;
+
+  void reach(Stage s) { deepest = std::max(deepest, s); }
+  bool expired() {
+    if (std::chrono::duration<double>(Clock::now() - start).count() > opt.time_limit_s) timed_out = true;
+    return timed_out;
+  }
+
+  int index(const std::string& id) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].id == id) return static_cast<int>(i);
+    return -1;
+  }
+  void set_pose(int i, const Transform& X) {
+    bodies[i].X = X;
+    bodies[i].now = X.apply(bodies[i].base);
+  }
+
+  bool in_workspace(Vec2d p) const {
+    if (!scene.workspace) return true;
+    const double d = (p - scene.workspace->center).norm();
+    return d >= scene.workspace->min_radius + kGraspTolerance && d <= scene.workspace->max_radius - kGraspTolerance;
+  }
+
+  // Disk (finger) of radius r at c is clear of every body except `skip`.
+  bool disk_clear(Vec2d c, int skip) const {
+    const FT r = FT(scene.gripper.finger_radius) - kTolFT;
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (static_cast<int>(i) != skip && disk_overlaps(bodies[i].now, to_exact(c), r)) return false;
+    return true;
+  }
+  int capsule_blocker(Vec2d c0, Vec2d c1, int skip) const {
+    const FT r = FT(scene.gripper.finger_radius) - kTolFT;
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (static_cast<int>(i) != skip && swept_disk_overlaps(bodies[i].now, to_exact(c0), to_exact(c1), r))
+        return static_cast<int>(i);
+    return -1;
+  }
+
+  // The first body (other than `skip`, and other than `exempt`) that polygon
+  // p overlaps, or that p sweeps over when translated by v; -1 if none.
+  int polygon_blocker(const Polygon& p, const Vector& v, int skip, int exempt = -1) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const int k = static_cast<int>(i);
+      if (k == skip || k == exempt) continue;
+      if (v == CGAL::NULL_VECTOR ? interiors_overlap(p, bodies[i].now) : swept_polygon_overlaps(p, v, bodies[i].now))
+        return k;
+    }
+    return -1;
+  }
+
+  // A closed 2-finger grasp of body `o` for a move from its current pose to
+  // pre (X_pre) and on to `to` (X_to) by the exact slide v. Fingers come from
+  // the grasp problem's samples of goal object `go` (-1: sample the body's own
+  // boundary is not supported; such bodies use their polygon vertices' edges).
+  // Returns the pick contact points, or the blocking body through `blocker`.
+  std::optional<std::array<Vec2d, 2>> two_finger(int o, int go, const Transform& X_pre, const Vector& v, int& blocker) {
+    blocker = -1;
+    const BodyState& b = bodies[o];
+    // Candidate contacts in the body frame (scene coordinates at identity).
+    std::vector<Vec2d> pts, nin;
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    if (go >= 0) {
+      const Transform asm_inv = Transform::from_pose(gp.pose(go)).inverse();
+      const auto& s = gp.samples(go);
+      for (const ContactSample& c : s) {
+        pts.push_back(to_double(asm_inv.apply(to_exact(c.point))));
+        nin.push_back(to_double(asm_inv.apply(to_exact_vector(c.normal_in))));
+      }
+      for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = i + 1; j < s.size(); ++j)
+          if (gp.finger_pair_ok(go, i, j)) pairs.emplace_back(i, j);
+    } else {
+      // A distractor: edge midpoints, antipodal pairs by the same Nguyen test.
+      for (std::size_t e = 0; e < b.base.size(); ++e) {
+        const Vec2d p = to_double(CGAL::midpoint(b.base.vertex(e), b.base.vertex(e + 1)));
+        const Vec2d n = unit(to_double(edge_outward_normal(b.base, e))) * -1.0;
+        pts.push_back(p);
+        nin.push_back(n);
+      }
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        for (std::size_t j = i + 1; j < pts.size(); ++j) {
+          const PointContact ci{pts[i], nin[i], scene.gripper.friction}, cj{pts[j], nin[j], scene.gripper.friction};
+          const Vec2d ctr_i = pts[i] - nin[i] * scene.gripper.finger_radius, ctr_j = pts[j] - nin[j] * scene.gripper.finger_radius;
+          const double w = (ctr_i - ctr_j).norm();
+          if (w < scene.gripper.min_opening || w > scene.gripper.max_opening) continue;
+          if (two_finger_closed(ci, cj)) pairs.emplace_back(i, j);
+        }
+    }
+    if (pairs.empty()) return std::nullopt;
+    // Prefer grasps whose midpoint is near the body's vertex centroid (stable, central).
+    Vec2d ctr{0, 0};
+    for (const Vec2d& p : b.base.to_doubles()) ctr = ctr + p;
+    ctr = ctr * (1.0 / static_cast<double>(b.base.size()));
+    std::vector<double> key(pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k) key[k] = ((pts[pairs[k].first] + pts[pairs[k].second]) * 0.5 - ctr).norm();
+    std::vector<std::size_t> order(pairs.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return key[x] < key[y]; });
+    const double r = scene.gripper.finger_radius;
+    const Pose2d now_pose = b.X.to_pose();
+    int tried = 0;
+    for (std::size_t k : order) {
+      if (++tried > 400 || expired()) break;
+      const auto [i, j] = pairs[k];
+      bool ok = true;
+      std::array<Vec2d, 2> pick{};
+      for (int f = 0; f < 2 && ok; ++f) {
+        const std::size_t s = f == 0 ? i : j;
+        const Vec2d c_body = pts[s] - nin[s] * r;  // finger centre, body frame
+        const Vec2d c_pick = to_double(b.X.apply(to_exact(c_body)));
+        const Vec2d c_pre = to_double(X_pre.apply(to_exact(c_body)));
+        const Vec2d c_to = c_pre + to_double(v);
+        pick[f] = to_double(b.X.apply(to_exact(pts[s])));
+        // Clear of its own body (concave places) and of every other body.
+        if (disk_overlaps(b.now, to_exact(c_pick), FT(r) - kTolFT)) ok = false;
+        else if (!disk_clear(c_pick, o) || !disk_clear(c_pre, o)) ok = false;
+        else if (const int k2 = capsule_blocker(c_pre, c_to, o); k2 >= 0) {
+          ok = false;
+          if (!bodies[k2].fixed) blocker = k2;
+        }
+      }
+      (void)now_pose;
+      if (!ok) continue;
+      const Vec2d mid_pick = (pick[0] + pick[1]) * 0.5;
+      const Vec2d mid_to = to_double(X_pre.compose(b.X.inverse()).apply(to_exact(mid_pick))) + to_double(v);
+      if (!in_workspace(mid_pick) || !in_workspace(mid_to)) {
+        reach(Stage::unreachable);
+        continue;
+      }
+      return pick;
+    }
+    return std::nullopt;
+  }
+
+  Move make_move(int o, MoveRole role, const std::array<Vec2d, 2>& fingers, const Transform& X_to, const Vector& v,
+                 const std::optional<PlanContact>& contact) const {
+    Move m;
+    m.object = bodies[o].id;
+    m.role = role;
+    m.fingers = fingers;
+    m.from = bodies[o].X.to_pose();
+    m.to = X_to.to_pose();
+    const Vec2d vd = to_double(v);
+    m.distance = vd.norm();
+    m.direction = m.distance > 0 ? vd * (1.0 / m.distance) : Vec2d{1, 0};
+    m.pre = {m.to.tx - m.distance * m.direction.x, m.to.ty - m.distance * m.direction.y, m.to.theta};
+    m.contact = contact;
+    return m;
+  }
+
+  // Relocates movable body `o` out of the way of `keep_out` polygons: a clear
+  // move (pick and place, no slide). Appends the move and updates the state.
+  bool clear(int o, const std::vector<Polygon>& keep_out, std::vector<Move>& moves) {
+    const BodyState& b = bodies[o];
+    const CGAL::Bbox_2 bb = b.now.bbox();
+    const double size = std::hypot(bb.xmax() - bb.xmin(), bb.ymax() - bb.ymin());
+    for (double dist : {1.5, 2.5, 4.0})
+      for (int k = 0; k < 8; ++k) {
+        if (expired()) return false;
+        const double ang = k * kPi / 4;
+        const Vector shift(std::round(std::cos(ang) * dist * size), std::round(std::sin(ang) * dist * size));
+        const Transform X_spot = Transform::translation(shift).compose(b.X);
+        const Polygon spot = X_spot.apply(b.base);
+        if (polygon_blocker(spot, CGAL::NULL_VECTOR, o) >= 0) continue;
+        bool free = true;
+        for (const Polygon& p : keep_out) free = free && !interiors_overlap(spot, p);
+        if (!free) continue;
+        int blocker = -1;
+        const int go = b.id == scene.goal.a ? 0 : (b.id == scene.goal.b ? 1 : -1);
+        const auto fingers = two_finger(o, go, X_spot, Vector(0, 0), blocker);
+        if (!fingers) continue;
+        moves.push_back(make_move(o, MoveRole::clear, *fingers, X_spot, Vector(0, 0), std::nullopt));
+        set_pose(o, X_spot);
+        return true;
+      }
+    return false;
+  }
+
+  // Candidate insertion directions (unit) for H at X_H towards S at X_S.
+  std::vector<Vec2d> insertion_directions(const Polygon& h, const Polygon& s) const {
+    std::vector<Vec2d> dirs;
+    auto centroid = [](const Polygon& p) {
+      Vec2d c{0, 0};
+      for (const Vec2d& v : p.to_doubles()) c = c + v;
+      return c * (1.0 / static_cast<double>(p.size()));
+    };
+    const Vec2d towards = centroid(s) - centroid(h);
+    if (towards.norm() > 1e-9) dirs.push_back(unit(towards));
+    // H's longest edges, both ways (a pen's axis).
+    std::vector<std::pair<double, Vec2d>> edges;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const Vec2d e = to_double(h.vertex(i + 1)) - to_double(h.vertex(i));
+      edges.emplace_back(-e.norm(), e);
+    }
+    std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t i = 0; i < std::min<std::size_t>(2, edges.size()); ++i) {
+      const Vec2d e = unit(edges[i].second);
+      dirs.push_back(e.dot(towards) >= 0 ? e : e * -1.0);
+    }
+    for (int k = 0; k < 16; ++k) dirs.push_back({std::cos(k * kPi / 8), std::sin(k * kPi / 8)});
+    return dirs;
+  }
+
+  // The insert move of held object h to X_H with fingers at pick `fingers`.
+  std::optional<Move> insert(int h, int s, const Transform& X_H, const std::array<Vec2d, 2>& fingers,
+                             const PlanContact& contact) {
+    const BodyState& hb = bodies[h];
+    const double r = scene.gripper.finger_radius;
+    const Polygon goal = X_H.apply(hb.base);
+    const Transform carry = X_H.compose(hb.X.inverse());  // pick frame -> goal frame
+    std::array<Vec2d, 2> c_goal{};
+    for (int f = 0; f < 2; ++f) {
+      const Vec2d n_out = outward_normal(hb.now, fingers[f]);
+      const Vec2d c_pick = fingers[f] + n_out * r;
+      if (!disk_clear(c_pick, h) || disk_overlaps(hb.now, to_exact(c_pick), FT(r) - kTolFT)) return std::nullopt;
+      c_goal[f] = to_double(carry.apply(to_exact(c_pick)));
+    }
+    const Vec2d mid_goal = to_double(carry.apply(to_exact((fingers[0] + fingers[1]) * 0.5)));
+    if (!in_workspace((fingers[0] + fingers[1]) * 0.5) || !in_workspace(mid_goal)) {
+      reach(Stage::unreachable);
+      return std::nullopt;
+    }
+    const CGAL::Bbox_2 hb_box = goal.bbox(), sb = bodies[s].now.bbox();
+    const double far = std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
+                       std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + 1;
+    const std::vector<Polygon> partner{bodies[s].now};
+    for (const Vec2d& dd : insertion_directions(goal, bodies[s].now)) {
+      if (expired()) return std::nullopt;
+      const Vector d(dd.x, dd.y);
+      const ContactResult rc = translate_until_contact(goal.translated(-FT(far) * d), partner, d);
+      if (rc.status == ContactStatus::overlap_at_start) continue;
+      FT depth = 0;  // how far H is inside S's reach along -d at the goal
+      if (rc.status == ContactStatus::contact) {
+        if (!scene.goal.overlap && rc.t < FT(far)) continue;  // would hit S before the goal
+        if (scene.goal.overlap && rc.t < FT(far)) depth = FT(far) - rc.t;
+      }
+      const FT len = depth + FT(scene.clearance);
+      const Vector v = len * d;
+      const Polygon pre = goal.translated(-v);
+      if (polygon_blocker(pre, CGAL::NULL_VECTOR, h) >= 0) continue;
+      if (polygon_blocker(pre, v, h, scene.goal.overlap ? s : -1) >= 0) continue;
+      bool fingers_ok = true;
+      for (int f = 0; f < 2 && fingers_ok; ++f) {
+        const Vec2d c0 = c_goal[f] - to_double(v);
+        fingers_ok = disk_clear(c0, h) && capsule_blocker(c0, c_goal[f], h) < 0;
+      }
+      if (!fingers_ok) continue;
+      return make_move(h, MoveRole::insert, fingers, X_H, v, contact);
+    }
+    return std::nullopt;
+  }
+
+  // One placement X of the assembled pair (S touching support at sX): the
+  // support move of S (with a clear move first if needed), then the insert.
+  std::optional<std::vector<Move>> at_placement(int role, const Triple& t, const Grasp3& g, const Transform& X,
+                                                const Vector& slide, int support, const Point& sX) {
+    const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
+    const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
+    const Transform X_S = X.compose(Transform::from_pose(gp.pose(sup_go)));
+    const Transform X_H = X.compose(Transform::from_pose(gp.pose(held_go)));
+    const Transform X_S_pre = Transform::translation(-slide).compose(X_S);
+    const std::vector<BodyState> saved = bodies;
+    std::vector<Move> moves;
+    const PlanContact contact{bodies[support].id, to_double(sX)};
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      // Support move of S: pre, slide, and fingers.
+      const Polygon s_pre = X_S_pre.apply(bodies[s].base);
+      int blocker = polygon_blocker(s_pre, CGAL::NULL_VECTOR, s);
+      if (blocker < 0) blocker = polygon_blocker(s_pre, slide, s);
+      std::optional<std::array<Vec2d, 2>> fingers;
+      if (blocker < 0) {
+        int finger_blocker = -1;
+        fingers = two_finger(s, sup_go, X_S_pre, slide, finger_blocker);
+        if (!fingers) blocker = finger_blocker;
+      }
+      if (fingers) {
+        moves.push_back(make_move(s, MoveRole::support, *fingers, X_S, slide, contact));
+        set_pose(s, X_S);
+        break;
+      }
+      reach(Stage::blocked);
+      if (blocker < 0 || bodies[blocker].fixed || !opt.allow_clear || blocker == s) {
+        bodies = saved;
+        return std::nullopt;
+      }
+      // Clear the blocker out of S's way (and out of H's goal when it is not H).
+      std::vector<Polygon> keep_out{s_pre, X_S.apply(bodies[s].base)};
+      if (blocker != h) keep_out.push_back(X_H.apply(bodies[h].base));
+      if (!clear(blocker, keep_out, moves)) {
+        bodies = saved;
+        return std::nullopt;
+      }
+    }
+    if (moves.empty() || moves.back().role != MoveRole::support) {
+      bodies = saved;
+      return std::nullopt;
+    }
+    // Insert move of H with the grasp's fingers, mapped to H's pick pose.
+    const Transform pick = bodies[h].X.compose(X_H.inverse());  // goal frame -> pick frame
+    const std::array<Vec2d, 2> fingers_pick{to_double(pick.apply(X.apply(to_exact(g.p[0])))),
+                                            to_double(pick.apply(X.apply(to_exact(g.p[1]))))};
+    auto ins = insert(h, s, X_H, fingers_pick, contact);
+    if (!ins) {
+      reach(Stage::blocked);
+      bodies = saved;
+      return std::nullopt;
+    }
+    (void)t;
+    moves.push_back(*ins);
+    set_pose(h, X_H);
+    return moves;
+  }
+
+  // All viable placements of the pair for grasp g, tried in order.
+  std::optional<std::vector<Move>> try_grasp(int role, const Triple& t, double score) {
+    const Grasp3 g = gp.grasp(role, t);
+    const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
+    const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
+    const Polygon h_asm = Transform::from_pose(gp.pose(held_go)).apply(bodies[h].base);
+    const Polygon s_asm = Transform::from_pose(gp.pose(sup_go)).apply(bodies[s].base);
+    std::vector<Polygon> obstacles;
+    for (const BodyState& b : bodies)
+      if (b.id != bodies[h].id && b.id != bodies[s].id) obstacles.push_back(b.now);
+    for (std::size_t bi = 0; bi < bodies.size(); ++bi) {
+      const BodyState& sup = bodies[bi];
+      if (!sup.fixed || (scene.support && sup.id != *scene.support)) continue;
+      for (std::size_t e = 0; e < sup.now.size(); ++e) {
+        const Vec2d n_e = unit(to_double(edge_outward_normal(sup.now, e)));
+        const double theta = std::atan2(n_e.y, n_e.x) - std::atan2(g.n[2].y, g.n[2].x);
+        const Transform R = Transform::from_pose({0, 0, theta});
+        const Point Rs = R.apply(to_exact(g.p[2]));
+        const Vector d(-n_e.x, -n_e.y);
+        for (double u : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+          if (expired()) return std::nullopt;
+          const Point q = sup.now.vertex(e) + FT(u) * (sup.now.vertex(e + 1) - sup.now.vertex(e));
+          const Vector lift(n_e.x * scene.clearance, n_e.y * scene.clearance);
+          const Transform X0 = Transform::translation((q + lift) - Rs).compose(R);
+          const Polygon s0 = X0.apply(s_asm), h0 = X0.apply(h_asm);
+          const ContactResult rs = translate_until_contact(s0, obstacles, d);
+          const ContactResult rh = translate_until_contact(h0, obstacles, d);
+          if (rs.status == ContactStatus::overlap_at_start || rh.status == ContactStatus::overlap_at_start) continue;
+          if (rs.status != ContactStatus::contact) continue;
+          FT tt = rs.t;
+          if (rh.status == ContactStatus::contact && rh.t < tt) tt = rh.t;
+          const Transform X = Transform::translation(tt * d).compose(X0);
+          const Point sX = X.apply(to_exact(g.p[2]));
+          if (squared_distance_to_boundary(sup.now, sX) > FT(kViableTolerance) * FT(kViableTolerance)) continue;
+          reach(Stage::blocked);
+          auto moves = at_placement(role, t, g, X, tt * d, static_cast<int>(bi), sX);
+          if (moves) {
+            moves->back().score = score;
+            return moves;
+          }
+          ++stats.backtracks;
+        }
+      }
+    }
+    return std::nullopt;
+  }
+};
+
+}  // namespace
+
+Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
+  const auto start = Clock::now();
+  const GraspProblem gp = GraspProblem::from_scene(scene, options.grasp);
+  const auto ranker = make_ranker(options.ranker, options.seed);
+  Planner p{scene, options, gp, start, {}, {}, Stage::none, false};
+  for (const Body& b : scene.fixed) {
+    BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};
+    s.now = s.base;
+    p.bodies.push_back(std::move(s));
+  }
+  for (const Body& b : scene.objects) {
+    BodyState s{b.id, false, Polygon::from_points(b.polygon, b.id), Transform(), {}};
+    s.now = s.base;
+    p.bodies.push_back(std::move(s));
+  }
+  const std::vector<BodyState> initial = p.bodies;
+  Plan plan;
+  auto finish = [&](Plan& out) {
+    out.stats = p.stats;
+    out.stats.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return out;
+  };
+  p.reach(Stage::no_grasp);
+  for (int role : {0, 1}) {
+    const std::vector<Triple> cands = options.brute ? gp.candidates_brute(role) : gp.candidates(role);
+    p.stats.candidates += static_cast<long long>(cands.size());
+    if (cands.empty()) continue;
+    p.reach(Stage::no_placement);
+    const std::vector<double> scores = ranker->score(gp, role, cands);
+    p.stats.ranked += static_cast<long long>(scores.size());
+    std::vector<std::size_t> order(cands.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return scores[x] > scores[y]; });
+    int tried = 0;
+    for (std::size_t k : order) {
+      if (tried++ >= options.max_grasps_per_role || p.expired()) break;
+      p.bodies = initial;
+      auto moves = p.try_grasp(role, cands[k], scores[k]);
+      if (!moves) continue;
+      Plan candidate;
+      candidate.solved = true;
+      candidate.moves = *moves;
+      for (const BodyState& b : p.bodies)
+        if (!b.fixed) candidate.final_poses[b.id] = b.X.to_pose();
+      if (check_plan(scene, candidate).valid()) {
+        plan = std::move(candidate);
+        return finish(plan);
+      }
+      ++p.stats.backtracks;  // rejected by the independent checker after rounding: try on
+    }
+    if (p.timed_out) break;
+  }
+  plan.solved = false;
+  plan.reason = p.timed_out ? "time limit" : reason(p.deepest);
+  return finish(plan);
+}
+
+}  // namespace jig::grasp
