@@ -24,10 +24,10 @@ class SvmRanker final : public Ranker {
  public:
   SvmRanker(SvmModel m, std::string path) : model_(std::move(m)), path_(std::move(path)) {}
   std::vector<double> score(const GraspProblem& p, int role, std::span<const Triple> t) const override {
-    std::vector<double> s;
-    s.reserve(t.size());
-    for (const Triple& x : t) s.push_back(model_.probability(p.grasp(role, x)));
-    return s;
+    std::vector<Grasp3> g;
+    g.reserve(t.size());
+    for (const Triple& x : t) g.push_back(p.grasp(role, x));
+    return model_.probabilities(g);
   }
   std::string name() const override { return "svm:" + path_; }
 

@@ -7,6 +7,8 @@
 #include <fmt/core.h>
 #include <svm.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -31,6 +33,24 @@ struct SvmModel::Impl {
   std::vector<double> coef;
   bool has_prob = false;
   double prob_a = 0, prob_b = 0;
+  // Batch evaluation (Eigen): SVs as rows, their squared norms, coefficients.
+  Eigen::MatrixXd sv_mat;
+  Eigen::VectorXd sv_norm2, coef_vec;
+  void finalize() {
+    const auto l = static_cast<Eigen::Index>(sv.size()), d = static_cast<Eigen::Index>(lo.size());
+    sv_mat.resize(l, d);
+    for (Eigen::Index k = 0; k < l; ++k)
+      for (Eigen::Index i = 0; i < d; ++i) sv_mat(k, i) = sv[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
+    sv_norm2 = sv_mat.rowwise().squaredNorm();
+    coef_vec = Eigen::Map<const Eigen::VectorXd>(coef.data(), l);
+  }
+  double p_good(double dec) const {
+    // libsvm's sigmoid_predict: P(label0) = 1 / (1 + exp(A dec + B)), clipped like its coupling step.
+    const double fApB = dec * prob_a + prob_b;
+    double p0 = fApB >= 0 ? std::exp(-fApB) / (1.0 + std::exp(-fApB)) : 1.0 / (1 + std::exp(fApB));
+    p0 = std::clamp(p0, 1e-7, 1 - 1e-7);
+    return label0 == 1 ? p0 : 1 - p0;
+  }
 
   std::vector<double> scaled(const Grasp3& g) const {
     std::vector<double> x = grasp_features(g, features);
@@ -244,6 +264,7 @@ SvmModel SvmModel::train(const std::vector<LabelledGrasp>& data, const TrainOpti
   std::iota(rows.begin(), rows.end(), 0);
   auto impl = train_impl(f, labels, rows, o);
   impl->features = o.features;
+  impl->finalize();
   return SvmModel(std::move(impl));
 }
 
@@ -261,12 +282,32 @@ int SvmModel::predict(const Grasp3& g) const { return impl_->good_decision(g) > 
 double SvmModel::decision(const Grasp3& g) const { return impl_->good_decision(g); }
 double SvmModel::probability(const Grasp3& g) const {
   if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
-  const double dec = impl_->decision_scaled(impl_->scaled(g));
-  // libsvm's sigmoid_predict: P(label0) = 1 / (1 + exp(A dec + B)), clipped like its coupling step.
-  const double fApB = dec * impl_->prob_a + impl_->prob_b;
-  double p0 = fApB >= 0 ? std::exp(-fApB) / (1.0 + std::exp(-fApB)) : 1.0 / (1 + std::exp(fApB));
-  p0 = std::clamp(p0, 1e-7, 1 - 1e-7);
-  return impl_->label0 == 1 ? p0 : 1 - p0;
+  return impl_->p_good(impl_->decision_scaled(impl_->scaled(g)));
+}
+
+std::vector<double> SvmModel::probabilities(std::span<const Grasp3> grasps) const {
+  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  const Impl& m = *impl_;
+  const auto d = static_cast<Eigen::Index>(m.lo.size());
+  std::vector<double> out;
+  out.reserve(grasps.size());
+  constexpr std::size_t kBatch = 256;
+  Eigen::MatrixXd x(static_cast<Eigen::Index>(kBatch), d);
+  for (std::size_t b = 0; b < grasps.size(); b += kBatch) {
+    const std::size_t n = std::min(kBatch, grasps.size() - b);
+    for (std::size_t r = 0; r < n; ++r) {
+      const auto f = m.scaled(grasps[b + r]);
+      for (Eigen::Index i = 0; i < d; ++i) x(static_cast<Eigen::Index>(r), i) = f[static_cast<std::size_t>(i)];
+    }
+    const auto xb = x.topRows(static_cast<Eigen::Index>(n));
+    // |x - sv|^2 = |x|^2 + |sv|^2 - 2 x.sv, then the kernel and the decision values.
+    Eigen::MatrixXd d2 = -2.0 * (xb * m.sv_mat.transpose());
+    d2.colwise() += xb.rowwise().squaredNorm();
+    d2.rowwise() += m.sv_norm2.transpose();
+    const Eigen::VectorXd dec = (-m.gamma * d2.array().max(0.0)).exp().matrix() * m.coef_vec;
+    for (std::size_t r = 0; r < n; ++r) out.push_back(m.p_good(dec(static_cast<Eigen::Index>(r)) - m.rho));
+  }
+  return out;
 }
 bool SvmModel::has_probability() const { return impl_->has_prob; }
 const std::string& SvmModel::feature_set() const { return impl_->features; }
@@ -328,6 +369,7 @@ SvmModel SvmModel::parse(const std::string& text, const std::string& source) {
     m->prob_a = p["A"].number();
     m->prob_b = p["B"].number();
   }
+  m->finalize();
   return SvmModel(std::move(m));
 }
 

@@ -213,7 +213,7 @@ TEST(GraspRanker, QualityRandomAndSvm) {
   EXPECT_EQ(svm->name(), "svm:" + tmp("rank.model").string());
   const auto p = svm->score(g, 1, c);
   const SvmModel m = SvmModel::load(tmp("rank.model"));
-  for (std::size_t i = 0; i < c.size(); i += 7) EXPECT_EQ(p[i], m.probability(g.grasp(1, c[i])));
+  for (std::size_t i = 0; i < c.size(); i += 7) EXPECT_NEAR(p[i], m.probability(g.grasp(1, c[i])), 1e-12);
   EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("best"); }).find("unknown ranker \"best\""), std::string::npos);
   EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("svm:"); }).find("needs a model file"), std::string::npos);
   SvmModel::fit(toy_set(100, 11), "paper9", 10, 0.5, false).save(tmp("noprob.model"));

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ class SvmModel {
   double decision(const Grasp3& g) const;         // signed decision value (> 0: good)
   // P(good) from Platt scaling. Precondition: trained with probability (else throws std::logic_error).
   double probability(const Grasp3& g) const;
+  // P(good) of many grasps at once (Eigen batches; equal to probability() up to
+  // rounding, ~1e-12). Same precondition.
+  std::vector<double> probabilities(std::span<const Grasp3> grasps) const;
   bool has_probability() const;
   const std::string& feature_set() const;
   double c() const;
