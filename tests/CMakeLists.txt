@@ -18,3 +18,7 @@ foreach(module ${JIG_MODULES} app)
     add_subdirectory(${module})
   endif()
 endforeach()
+# The planner (part of jig::grasp) has its own suite.
+if("grasp" IN_LIST JIG_MODULES)
+  add_subdirectory(planner)
+endif()

@@ -233,11 +233,15 @@ struct Planner {
     const BodyState& b = bodies[o];
     const CGAL::Bbox_2 bb = b.now.bbox();
     const double size = std::hypot(bb.xmax() - bb.xmin(), bb.ymax() - bb.ymin());
-    for (double dist : {1.5, 2.5, 4.0})
+    Vec2d ctr{0, 0};
+    for (const Vec2d& v : b.now.to_doubles()) ctr = ctr + v;
+    ctr = ctr * (1.0 / static_cast<double>(b.now.size()));
+    for (int step = 1; step <= 8; ++step)
       for (int k = 0; k < 8; ++k) {
         if (expired()) return false;
-        const double ang = k * kPi / 4;
-        const Vector shift(std::round(std::cos(ang) * dist * size), std::round(std::sin(ang) * dist * size));
+        const double ang = k * kPi / 4, dist = step * 0.5 * size;
+        const Vector shift(std::round(std::cos(ang) * dist), std::round(std::sin(ang) * dist));
+        if (scene.workspace && !in_workspace(ctr + to_double(shift))) continue;  // its grasp would be out of reach
         const Transform X_spot = Transform::translation(shift).compose(b.X);
         const Polygon spot = X_spot.apply(b.base);
         if (polygon_blocker(spot, CGAL::NULL_VECTOR, o) >= 0) continue;
@@ -329,10 +333,57 @@ struct Planner {
     return std::nullopt;
   }
 
+  // The support phase at one placement does not depend on the held object's
+  // fingers: it is computed once per (role, support sample, edge, position).
+  struct SupportPhase {
+    bool ok = false;
+    std::vector<Move> moves;
+    std::vector<BodyState> after;
+  };
+  std::map<std::tuple<int, std::uint32_t, std::size_t, std::size_t, int>, SupportPhase> phase_cache;
+
   // One placement X of the assembled pair (S touching support at sX): the
   // support move of S (with a clear move first if needed), then the insert.
   std::optional<std::vector<Move>> at_placement(int role, const Triple& t, const Grasp3& g, const Transform& X,
-                                                const Vector& slide, int support, const Point& sX) {
+                                                const Vector& slide, int support, const Point& sX,
+                                                std::tuple<int, std::uint32_t, std::size_t, std::size_t, int> key) {
+    const std::vector<BodyState> initial = bodies;
+    auto [it, fresh] = phase_cache.try_emplace(key);
+    if (fresh) {
+      auto moves = support_phase(role, X, slide, support, sX);
+      it->second.ok = moves.has_value();
+      if (moves) {
+        it->second.moves = *moves;
+        it->second.after = bodies;
+      }
+      bodies = initial;
+    }
+    if (!it->second.ok) return std::nullopt;
+    bodies = it->second.after;
+    std::vector<Move> moves = it->second.moves;
+    const int held_go = GraspProblem::held_object(role);
+    const int h = index(gp.object_id(held_go));
+    const Transform X_H = X.compose(Transform::from_pose(gp.pose(held_go)));
+    const PlanContact contact{bodies[support].id, to_double(sX)};
+    // Insert move of H with the grasp's fingers, mapped to H's pick pose.
+    const Transform pick = bodies[h].X.compose(X_H.inverse());  // goal frame -> pick frame
+    const std::array<Vec2d, 2> fingers_pick{to_double(pick.apply(X.apply(to_exact(g.p[0])))),
+                                            to_double(pick.apply(X.apply(to_exact(g.p[1]))))};
+    auto ins = insert(h, index(gp.object_id(GraspProblem::supported_object(role))), X_H, fingers_pick, contact);
+    (void)t;
+    if (!ins) {
+      reach(Stage::blocked);
+      bodies = initial;
+      return std::nullopt;
+    }
+    moves.push_back(*ins);
+    set_pose(h, X_H);
+    return moves;
+  }
+
+  // The support move of S to X_S (after clearing what lies in the pair's way).
+  std::optional<std::vector<Move>> support_phase(int role, const Transform& X, const Vector& slide, int support,
+                                                 const Point& sX) {
     const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
     const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
     const Transform X_S = X.compose(Transform::from_pose(gp.pose(sup_go)));
@@ -341,6 +392,18 @@ struct Planner {
     const std::vector<BodyState> saved = bodies;
     std::vector<Move> moves;
     const PlanContact contact{bodies[support].id, to_double(sX)};
+    // Other objects lying where the assembled pair goes are cleared first.
+    const Polygon s_goal = X_S.apply(bodies[s].base), h_goal = X_H.apply(bodies[h].base);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const int k = static_cast<int>(i);
+      if (bodies[i].fixed || k == s || k == h) continue;
+      if (!interiors_overlap(bodies[i].now, s_goal) && !interiors_overlap(bodies[i].now, h_goal)) continue;
+      reach(Stage::blocked);
+      if (!opt.allow_clear || !clear(k, {s_goal, h_goal, X_S_pre.apply(bodies[s].base)}, moves)) {
+        bodies = saved;
+        return std::nullopt;
+      }
+    }
     for (int attempt = 0; attempt < 3; ++attempt) {
       // Support move of S: pre, slide, and fingers.
       const Polygon s_pre = X_S_pre.apply(bodies[s].base);
@@ -374,19 +437,6 @@ struct Planner {
       bodies = saved;
       return std::nullopt;
     }
-    // Insert move of H with the grasp's fingers, mapped to H's pick pose.
-    const Transform pick = bodies[h].X.compose(X_H.inverse());  // goal frame -> pick frame
-    const std::array<Vec2d, 2> fingers_pick{to_double(pick.apply(X.apply(to_exact(g.p[0])))),
-                                            to_double(pick.apply(X.apply(to_exact(g.p[1]))))};
-    auto ins = insert(h, s, X_H, fingers_pick, contact);
-    if (!ins) {
-      reach(Stage::blocked);
-      bodies = saved;
-      return std::nullopt;
-    }
-    (void)t;
-    moves.push_back(*ins);
-    set_pose(h, X_H);
     return moves;
   }
 
@@ -397,9 +447,11 @@ struct Planner {
     const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
     const Polygon h_asm = Transform::from_pose(gp.pose(held_go)).apply(bodies[h].base);
     const Polygon s_asm = Transform::from_pose(gp.pose(sup_go)).apply(bodies[s].base);
+    // The pair is placed against fixed bodies only: movable objects in the way
+    // are cleared afterwards (at_placement).
     std::vector<Polygon> obstacles;
     for (const BodyState& b : bodies)
-      if (b.id != bodies[h].id && b.id != bodies[s].id) obstacles.push_back(b.now);
+      if (b.fixed) obstacles.push_back(b.now);
     for (std::size_t bi = 0; bi < bodies.size(); ++bi) {
       const BodyState& sup = bodies[bi];
       if (!sup.fixed || (scene.support && sup.id != *scene.support)) continue;
@@ -425,7 +477,8 @@ struct Planner {
           const Point sX = X.apply(to_exact(g.p[2]));
           if (squared_distance_to_boundary(sup.now, sX) > FT(kViableTolerance) * FT(kViableTolerance)) continue;
           reach(Stage::blocked);
-          auto moves = at_placement(role, t, g, X, tt * d, static_cast<int>(bi), sX);
+          auto moves = at_placement(role, t, g, X, tt * d, static_cast<int>(bi), sX,
+                                    {role, t.s, bi, e, static_cast<int>(u * 100)});
           if (moves) {
             moves->back().score = score;
             return moves;
@@ -444,7 +497,7 @@ Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
   const auto start = Clock::now();
   const GraspProblem gp = GraspProblem::from_scene(scene, options.grasp);
   const auto ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, gp, start, {}, {}, Stage::none, false};
+  Planner p{scene, options, gp, start, {}, {}, Stage::none, false, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};
     s.now = s.base;

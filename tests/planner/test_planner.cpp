@@ -1,0 +1,203 @@
+// The planner on hand-made scenes with known answers; every plan goes through
+// the independent checker. Also the `jig plan` exit codes and plan files.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <sys/wait.h>
+
+#include "jig/geometry/check.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/file_io.hpp"
+#include "jig/geometry/random_polygon.hpp"
+#include "jig/grasp/planner.hpp"
+
+namespace jig::grasp {
+namespace {
+
+Scene load(const std::string& name) { return read_scene(std::string(JIG_PLANNER_DATA) + "/" + name); }
+
+// Plans, asserts the plan passes the checker, returns it.
+Plan plan_checked(const Scene& scene, PlannerOptions o = {}) {
+  o.time_limit_s = 60;
+  const Plan plan = plan_assembly(scene, o);
+  if (plan.solved) {
+    const CheckReport r = check_plan(scene, plan);
+    std::string lines;
+    for (const auto& v : r.violations) lines += to_string(v, plan) + "\n";
+    EXPECT_TRUE(r.valid()) << lines;
+  }
+  return plan;
+}
+
+std::vector<std::pair<std::string, MoveRole>> moves_of(const Plan& p) {
+  std::vector<std::pair<std::string, MoveRole>> out;
+  for (const Move& m : p.moves) out.emplace_back(m.object, m.role);
+  return out;
+}
+
+TEST(Planner, PenIntoCapAgainstAWall) {
+  const Plan p = plan_checked(read_scene(std::string(JIG_GEOMETRY_DATA) + "/pen_cap_scene.json"));
+  ASSERT_TRUE(p.solved) << p.reason.value_or("");
+  ASSERT_EQ(p.moves.size(), 2u);
+  EXPECT_EQ(p.moves[0].role, MoveRole::support);
+  EXPECT_EQ(p.moves[1].role, MoveRole::insert);
+  EXPECT_GT(p.stats.candidates, 0);
+  ASSERT_TRUE(p.moves[1].score);
+}
+
+TEST(Planner, LShapesIntoACorner) {
+  const Plan p = plan_checked(load("l_corner.json"));
+  ASSERT_TRUE(p.solved) << p.reason.value_or("");
+  EXPECT_EQ(p.moves.size(), 2u);
+}
+
+TEST(Planner, NeedsTheRoleSwap) {
+  // The block sits 3 mm proud of the holder's slot once assembled: no finger
+  // pair on it is free, so the fingers must hold the holder (role 1).
+  const Plan p = plan_checked(load("role_swap.json"));
+  ASSERT_TRUE(p.solved) << p.reason.value_or("");
+  const auto m = moves_of(p);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0], std::make_pair(std::string("block"), MoveRole::support));
+  EXPECT_EQ(m[1], std::make_pair(std::string("holder"), MoveRole::insert));
+}
+
+TEST(Planner, ClearsABlockingObject) {
+  // The only reachable support face is covered by a box: it is moved away first.
+  const Plan p = plan_checked(load("needs_clear.json"));
+  ASSERT_TRUE(p.solved) << p.reason.value_or("");
+  const auto m = moves_of(p);
+  ASSERT_GE(m.size(), 3u);
+  EXPECT_EQ(m[0], std::make_pair(std::string("box"), MoveRole::clear));
+  // Without clear moves the same scene is infeasible.
+  PlannerOptions o;
+  o.allow_clear = false;
+  const Plan q = plan_checked(load("needs_clear.json"), o);
+  EXPECT_FALSE(q.solved);
+}
+
+TEST(Planner, ProvablyInfeasibleEnclosedSupport) {
+  // The support post is enclosed by fixed bodies with 2 mm gaps: nothing of
+  // either object can touch it.
+  const Plan p = plan_checked(load("enclosed_support.json"));
+  EXPECT_FALSE(p.solved);
+  EXPECT_EQ(p.reason, "no support placement");
+  EXPECT_TRUE(p.moves.empty());
+}
+
+TEST(Planner, DeterministicForASeed) {
+  PlannerOptions o;
+  o.ranker = "random";
+  o.seed = 7;
+  const Scene s = load("l_corner.json");
+  const Plan a = plan_checked(s, o), b = plan_checked(s, o);
+  ASSERT_TRUE(a.solved);
+  Plan a2 = a, b2 = b;
+  a2.stats.time_ms = b2.stats.time_ms = 0;
+  EXPECT_EQ(plan_to_json(a2), plan_to_json(b2));
+}
+
+TEST(Planner, TimeLimitGivesInfeasibleWithReason) {
+  PlannerOptions o;
+  o.time_limit_s = 1e-9;
+  const Plan p = plan_assembly(load("enclosed_support.json"), o);
+  EXPECT_FALSE(p.solved);
+  EXPECT_EQ(p.reason, "time limit");
+}
+
+TEST(Planner, BruteForceEnumerationGivesAValidPlanToo) {
+  PlannerOptions o;
+  o.brute = true;
+  const Plan p = plan_checked(read_scene(std::string(JIG_GEOMETRY_DATA) + "/pen_cap_scene.json"), o);
+  EXPECT_TRUE(p.solved);
+}
+
+// Random scenes: two star polygons (a cap-like and a peg-like part) in a
+// random relation next to a wall, at random poses. Every solved plan must pass
+// the checker; a good share must be solved.
+TEST(PlannerRandom, EverySolvedPlanPassesTheChecker) {
+  std::mt19937_64 rng(31337);
+  std::uniform_real_distribution<double> u(0, 1);
+  int solved = 0, n = 0;
+#if defined(__SANITIZE_ADDRESS__)
+  const int cases = 6;
+#else
+  const int cases = 40;
+#endif
+  for (int i = 0; i < cases; ++i) {
+    StarPolygonOptions oa, ob;
+    oa.radius = 12 + 8 * u(rng);
+    oa.jitter = 0.25;
+    oa.smooth = true;
+    oa.center = {60 + 80 * u(rng), 80 + 40 * u(rng)};
+    ob = oa;
+    ob.radius = 10 + 6 * u(rng);
+    ob.center = {180 + 60 * u(rng), 90 + 40 * u(rng)};
+    Scene s;
+    s.fixed.push_back({"wall", {{0, 0}, {300, 0}, {300, 10}, {0, 10}}});
+    s.objects.push_back({"a", random_star_polygon(rng, 8 + static_cast<int>(u(rng) * 24), oa)});
+    s.objects.push_back({"b", random_star_polygon(rng, 8 + static_cast<int>(u(rng) * 24), ob)});
+    // b placed next to a (touching or slightly overlapping) once assembled.
+    s.goal.a = "a";
+    s.goal.b = "b";
+    s.goal.relative = Pose2d{oa.center.x - ob.center.x + oa.radius + ob.radius * 0.8, oa.center.y - ob.center.y, u(rng) * 6.28};
+    s.goal.overlap = true;
+    s.support = "wall";
+    s.gripper = {60, 0, 3, 0.5};
+    const Scene parsed = parse_scene(scene_to_json(s), "random");
+    ++n;
+    PlannerOptions o;
+    o.time_limit_s = 20;
+    o.max_grasps_per_role = 60;
+    const Plan p = plan_assembly(parsed, o);
+    if (!p.solved) continue;
+    ++solved;
+    const CheckReport r = check_plan(parsed, p);
+    ASSERT_TRUE(r.valid()) << "case " << i << ": " << (r.violations.empty() ? "" : to_string(r.violations[0], p));
+  }
+  EXPECT_GE(solved, n / 3) << solved << " of " << n << " solved";
+  RecordProperty("solved", solved);
+}
+
+// --- the command ---
+
+int run(const std::string& cmd) {
+  const int status = std::system((cmd + " 2>/dev/null >/dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(PlanCommand, ExitCodesAndFiles) {
+  const std::filesystem::path dir = std::filesystem::path(JIG_TEST_TMP) / "plan_cmd";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string jig = JIG_BINARY;
+  const std::string ok = std::string(JIG_GEOMETRY_DATA) + "/pen_cap_scene.json";
+  EXPECT_EQ(run(jig + " plan " + ok + " -o " + (dir / "p.json").string() + " --svg " + (dir / "p.svg").string() +
+                " --png " + (dir / "p.png").string()),
+            0);
+  EXPECT_EQ(run(jig + " check " + ok + " " + (dir / "p.json").string()), 0);
+  EXPECT_TRUE(std::filesystem::file_size(dir / "p.png") > 1000);
+  EXPECT_NE(read_file(dir / "p.svg").find("<svg"), std::string::npos);
+  // Infeasible: exit 1 and a plan file saying why.
+  EXPECT_EQ(run(jig + " plan " + std::string(JIG_PLANNER_DATA) + "/enclosed_support.json -o " + (dir / "i.json").string()), 1);
+  const Plan inf = read_plan(dir / "i.json");
+  EXPECT_FALSE(inf.solved);
+  EXPECT_EQ(inf.reason, "no support placement");
+  // Bad input: exit 2, one line, and no output file.
+  write_file_atomic(dir / "bad.json", "{\"format\": \"jig-scene/1\"}");
+  const std::string cmd = jig + " plan " + (dir / "bad.json").string() + " -o " + (dir / "b.json").string() + " 2>&1";
+  FILE* f = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[256];
+  while (fgets(buf, sizeof buf, f)) out += buf;
+  const int st = pclose(f);
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  EXPECT_EQ(out, "jig: " + (dir / "bad.json").string() + ": missing required field 'fixed'\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "b.json"));
+}
+
+}  // namespace
+}  // namespace jig::grasp
