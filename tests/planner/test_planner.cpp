@@ -11,7 +11,9 @@
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/file_io.hpp"
+#include "jig/geometry/outlines.hpp"
 #include "jig/geometry/random_polygon.hpp"
+#include "jig/geometry/simplify.hpp"
 #include "jig/grasp/planner.hpp"
 
 namespace jig::grasp {
@@ -115,51 +117,108 @@ TEST(Planner, BruteForceEnumerationGivesAValidPlanToo) {
   EXPECT_TRUE(p.solved);
 }
 
-// Random scenes: two star polygons (a cap-like and a peg-like part) in a
-// random relation next to a wall, at random poses. Every solved plan must pass
-// the checker; a good share must be solved.
-TEST(PlannerRandom, EverySolvedPlanPassesTheChecker) {
+// A scene with outlines a and b (mm, around their own centroids) apart next to
+// a wall; once assembled, b sits against a's side, rotated, slightly inside
+// (overlap allowed).
+Scene random_scene(std::mt19937_64& rng, std::vector<Vec2d> pa, std::vector<Vec2d> pb) {
+  std::uniform_real_distribution<double> u(0, 1);
+  auto centre = [](std::vector<Vec2d>& pts, Vec2d at) {
+    Vec2d c{0, 0};
+    for (Vec2d p : pts) c = c + p;
+    c = c * (1.0 / static_cast<double>(pts.size()));
+    double r = 0;
+    for (Vec2d& p : pts) {
+      p = p - c + at;
+      r = std::max(r, (p - at).norm());
+    }
+    return r;
+  };
+  const Vec2d ca{60 + 80 * u(rng), 80 + 40 * u(rng)}, cb{200 + 60 * u(rng), 90 + 40 * u(rng)};
+  const double ra = centre(pa, ca), rb = centre(pb, cb);
+  Scene s;
+  s.fixed.push_back({"wall", {{0, 0}, {320, 0}, {320, 10}, {0, 10}}});
+  s.objects.push_back({"a", pa});
+  s.objects.push_back({"b", pb});
+  s.goal.a = "a";
+  s.goal.b = "b";
+  const double theta = u(rng) * 6.28, dir = u(rng) * 6.28;
+  const Vec2d target = ca + Vec2d{std::cos(dir), std::sin(dir)} * (0.5 * ra + 0.5 * rb);
+  const Vec2d rcb = Pose2d{0, 0, theta}.apply(cb);
+  s.goal.relative = Pose2d{target.x - rcb.x, target.y - rcb.y, theta};
+  s.goal.overlap = true;
+  s.support = "wall";
+  s.gripper = {60, 0, 3, 0.5};
+  return parse_scene(scene_to_json(s), "random");
+}
+
+// Plans every scene; every solved plan must pass the checker. Returns solved count.
+int plan_all(const std::vector<Scene>& scenes) {
+  int solved = 0;
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    PlannerOptions o;
+    o.time_limit_s = 20;
+    o.max_grasps_per_role = 60;
+    const Plan p = plan_assembly(scenes[i], o);
+    if (!p.solved) continue;
+    ++solved;
+    const CheckReport r = check_plan(scenes[i], p);
+    EXPECT_TRUE(r.valid()) << "scene " << i << ": " << (r.violations.empty() ? "" : to_string(r.violations[0], p));
+  }
+  return solved;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRandomScenes = 8;
+#else
+constexpr int kRandomScenes = 200;
+#endif
+
+TEST(PlannerRandom, StarPolygonScenesAllCheck) {
   std::mt19937_64 rng(31337);
   std::uniform_real_distribution<double> u(0, 1);
-  int solved = 0, n = 0;
-#if defined(__SANITIZE_ADDRESS__)
-  const int cases = 6;
-#else
-  const int cases = 40;
-#endif
-  for (int i = 0; i < cases; ++i) {
+  std::vector<Scene> scenes;
+  for (int i = 0; i < kRandomScenes; ++i) {
     StarPolygonOptions oa, ob;
     oa.radius = 12 + 8 * u(rng);
     oa.jitter = 0.25;
     oa.smooth = true;
-    oa.center = {60 + 80 * u(rng), 80 + 40 * u(rng)};
     ob = oa;
     ob.radius = 10 + 6 * u(rng);
-    ob.center = {180 + 60 * u(rng), 90 + 40 * u(rng)};
-    Scene s;
-    s.fixed.push_back({"wall", {{0, 0}, {300, 0}, {300, 10}, {0, 10}}});
-    s.objects.push_back({"a", random_star_polygon(rng, 8 + static_cast<int>(u(rng) * 24), oa)});
-    s.objects.push_back({"b", random_star_polygon(rng, 8 + static_cast<int>(u(rng) * 24), ob)});
-    // b placed next to a (touching or slightly overlapping) once assembled.
-    s.goal.a = "a";
-    s.goal.b = "b";
-    s.goal.relative = Pose2d{oa.center.x - ob.center.x + oa.radius + ob.radius * 0.8, oa.center.y - ob.center.y, u(rng) * 6.28};
-    s.goal.overlap = true;
-    s.support = "wall";
-    s.gripper = {60, 0, 3, 0.5};
-    const Scene parsed = parse_scene(scene_to_json(s), "random");
-    ++n;
-    PlannerOptions o;
-    o.time_limit_s = 20;
-    o.max_grasps_per_role = 60;
-    const Plan p = plan_assembly(parsed, o);
-    if (!p.solved) continue;
-    ++solved;
-    const CheckReport r = check_plan(parsed, p);
-    ASSERT_TRUE(r.valid()) << "case " << i << ": " << (r.violations.empty() ? "" : to_string(r.violations[0], p));
+    const auto pa = random_star_polygon(rng, 8 + static_cast<int>(u(rng) * 24), oa);
+    const auto pb = random_star_polygon(rng, 8 + static_cast<int>(u(rng) * 24), ob);
+    scenes.push_back(random_scene(rng, pa, pb));
   }
-  EXPECT_GE(solved, n / 3) << solved << " of " << n << " solved";
+  const int solved = plan_all(scenes);
+  EXPECT_GE(solved, kRandomScenes * 3 / 4) << solved << " of " << kRandomScenes;
   RecordProperty("solved", solved);
+}
+
+TEST(PlannerRandom, RealOutlineScenesAllCheck) {
+  const std::filesystem::path dir = shared_datasets_dir(JIG_SHARED_DATASETS);
+  if (dir.empty()) GTEST_SKIP() << "../shared/datasets not found at " << JIG_SHARED_DATASETS;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "mpeg7")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::mt19937_64 rng(2718);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Scene> scenes;
+  while (static_cast<int>(scenes.size()) < kRandomScenes / 2) {
+    std::array<std::vector<Vec2d>, 2> parts;
+    bool ok = true;
+    for (auto& part : parts) {
+      const Outline o = read_mpeg7(files[rng() % files.size()], 25 + 15 * u(rng));  // unit box -> mm
+      try {
+        part = simplify_polygon(o.points, 0.3);
+      } catch (const InvalidPolygon&) {
+        ok = false;
+      }
+    }
+    if (ok) scenes.push_back(random_scene(rng, parts[0], parts[1]));
+  }
+  const int solved = plan_all(scenes);
+  EXPECT_GE(solved, static_cast<int>(scenes.size()) / 2) << solved << " of " << scenes.size();
+  RecordProperty("solved", solved);
+  RecordProperty("scenes", static_cast<int>(scenes.size()));
 }
 
 // --- the command ---
