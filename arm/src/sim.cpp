@@ -282,9 +282,12 @@ void PtySim::serve(const std::atomic<bool>& stop) {
     if (r <= 0 || !(pfd.revents & POLLIN)) continue;
     const ssize_t n = ::read(master_, buf, sizeof buf);
     if (n <= 0) continue;
+    const auto received = clock::now();
     for (auto& reply : bus_.receive(std::span(buf, static_cast<std::size_t>(n)))) {
+      // The delay runs from the end of the instruction packet, as on the servo.
       if (return_delay_ && reply.delay_s > 0)
-        std::this_thread::sleep_for(std::chrono::duration<double>(reply.delay_s));
+        std::this_thread::sleep_until(received + std::chrono::duration_cast<clock::duration>(
+                                                     std::chrono::duration<double>(reply.delay_s)));
       std::size_t off = 0;
       while (off < reply.bytes.size()) {
         const ssize_t w = ::write(master_, reply.bytes.data() + off, reply.bytes.size() - off);
