@@ -6,7 +6,7 @@
 
 #include "command.hpp"
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/draw.hpp"
+#include "jig/arm/config.hpp"
 #include "jig/grasp/planner.hpp"
 #include "plan_output.hpp"
 
@@ -16,6 +16,7 @@ struct Options {
   std::uint64_t seed = 1;
   double time_limit = 60;
   double spacing = 2.0;
+  std::string arm;
   bool brute = false, json = false;
 };
 
@@ -31,6 +32,7 @@ const bool registered = jig::app::add_command(
       sub.add_option("--seed", o->seed, "Seed (random ranker, tie-breaking)")->capture_default_str();
       sub.add_option("--time-limit", o->time_limit, "Time limit [s]")->capture_default_str()->check(CLI::PositiveNumber);
       sub.add_option("--spacing", o->spacing, "Contact sample spacing [mm]")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--arm", o->arm, "Only grasps this arm (jig-arm/1, no wrist roll) can turn its fingers to");
       sub.add_flag("--brute", o->brute, "Enumerate grasps with the brute-force reference");
       sub.add_flag("--json", o->json, "Print a one-line JSON summary on stdout");
       return [o]() {
@@ -43,6 +45,10 @@ const bool registered = jig::app::add_command(
         po.time_limit_s = o->time_limit;
         po.brute = o->brute;
         po.grasp.sampling.spacing = o->spacing;
+        if (!o->arm.empty()) {
+          const jig::arm::ArmConfig arm = jig::arm::read_arm_config(o->arm);
+          po.arm = jig::grasp::ArmReach{{arm.X_WB.tx, arm.X_WB.ty}, arm.motion.yaw_tolerance};
+        }
         const jig::Plan plan = jig::grasp::plan_assembly(scene, po);
         jig::app::write_plan_outputs(scene, plan, o->out, o->svg, o->png);
         if (plan.solved)

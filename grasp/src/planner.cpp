@@ -100,6 +100,13 @@ struct Planner {
     return d >= scene.workspace->min_radius + kGraspTolerance && d <= scene.workspace->max_radius - kGraspTolerance;
   }
 
+  // The arm can turn its fingers to the line c1-c2 (ArmReach).
+  bool yaw_ok(Vec2d c1, Vec2d c2) const {
+    if (!opt.arm) return true;
+    const Vec2d u = c2 - c1, r = (c1 + c2) * 0.5 - opt.arm->base;
+    return std::abs(u.dot(r)) <= std::sin(opt.arm->yaw_tolerance) * u.norm() * r.norm();
+  }
+
   // Disk (finger) of radius r at c is clear of every body except `skip`.
   bool disk_clear(Vec2d c, int skip) const {
     const FT r = FT(scene.gripper.finger_radius) - kTolFT;
@@ -201,8 +208,15 @@ struct Planner {
       (void)now_pose;
       if (!ok) continue;
       const Vec2d mid_pick = (pick[0] + pick[1]) * 0.5;
-      const Vec2d mid_to = to_double(X_pre.compose(b.X.inverse()).apply(to_exact(mid_pick))) + to_double(v);
-      if (!in_workspace(mid_pick) || !in_workspace(mid_to)) {
+      const Transform pick_to_pre = X_pre.compose(b.X.inverse());
+      const Vec2d mid_to = to_double(pick_to_pre.apply(to_exact(mid_pick))) + to_double(v);
+      if (!yaw_ok(pick[0], pick[1]) ||
+          !yaw_ok(to_double(pick_to_pre.apply(to_exact(pick[0]))), to_double(pick_to_pre.apply(to_exact(pick[1]))))) {
+        reach(Stage::unreachable);
+        continue;
+      }
+      // With an arm, its fingers must also reach the pre-placement.
+      if (!in_workspace(mid_pick) || !in_workspace(mid_to) || (opt.arm && !in_workspace(mid_to - to_double(v)))) {
         reach(Stage::unreachable);
         continue;
       }
@@ -299,7 +313,8 @@ struct Planner {
       c_goal[f] = to_double(carry.apply(to_exact(c_pick)));
     }
     const Vec2d mid_goal = to_double(carry.apply(to_exact((fingers[0] + fingers[1]) * 0.5)));
-    if (!in_workspace((fingers[0] + fingers[1]) * 0.5) || !in_workspace(mid_goal)) {
+    if (!in_workspace((fingers[0] + fingers[1]) * 0.5) || !in_workspace(mid_goal) || !yaw_ok(fingers[0], fingers[1]) ||
+        !yaw_ok(to_double(carry.apply(to_exact(fingers[0]))), to_double(carry.apply(to_exact(fingers[1]))))) {
       reach(Stage::unreachable);
       return std::nullopt;
     }
@@ -319,6 +334,10 @@ struct Planner {
       }
       const FT len = depth + FT(scene.clearance);
       const Vector v = len * d;
+      if (opt.arm && !in_workspace(mid_goal - to_double(v))) {
+        reach(Stage::unreachable);
+        continue;
+      }
       const Polygon pre = goal.translated(-v);
       if (polygon_blocker(pre, CGAL::NULL_VECTOR, h) >= 0) continue;
       if (polygon_blocker(pre, v, h, scene.goal.overlap ? s : -1) >= 0) continue;
@@ -445,6 +464,15 @@ struct Planner {
     const Grasp3 g = gp.grasp(role, t);
     const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
     const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
+    {
+      // Cheap early test: the held object's fingers at pick must be reachable.
+      const Transform pick = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
+      const Vec2d f0 = to_double(pick.apply(to_exact(g.p[0]))), f1 = to_double(pick.apply(to_exact(g.p[1])));
+      if (!yaw_ok(f0, f1) || !in_workspace((f0 + f1) * 0.5)) {
+        reach(Stage::unreachable);
+        return std::nullopt;
+      }
+    }
     const Polygon h_asm = Transform::from_pose(gp.pose(held_go)).apply(bodies[h].base);
     const Polygon s_asm = Transform::from_pose(gp.pose(sup_go)).apply(bodies[s].base);
     // The pair is placed against fixed bodies only: movable objects in the way

@@ -7,6 +7,7 @@
 // directions and roles; clear a blocking object out of the way when needed.
 // No CGAL here.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "jig/geometry/plan.hpp"
@@ -14,6 +15,15 @@
 #include "jig/grasp/enumerate.hpp"
 
 namespace jig::grasp {
+
+// An arm without wrist roll (like the AX-12 Pincher): its finger line is
+// always perpendicular to the vertical plane through the arm's base, so a
+// grasp is usable only when c1-c2 is perpendicular to the line from `base` to
+// the fingers' midpoint, within `yaw_tolerance`, at pick and at `to`.
+struct ArmReach {
+  Vec2d base;                   // [mm] arm base in the table frame
+  double yaw_tolerance = 0.087; // [rad]
+};
 
 struct PlannerOptions {
   std::string ranker = "quality";  // quality | svm:MODEL | random (ranker.hpp)
@@ -23,6 +33,7 @@ struct PlannerOptions {
   bool allow_clear = true;         // relocate a blocking object (beyond the paper)
   GraspOptions grasp;              // contact sampling
   int max_grasps_per_role = 400;   // ranked candidates tried per role before giving up on it
+  std::optional<ArmReach> arm;     // restrict finger yaw to what such an arm can do
 };
 
 // Plans the scene's goal. Always returns a plan: `solved`, or infeasible with
