@@ -12,14 +12,16 @@
 #include "jig/arm/config.hpp"
 #include "jig/arm/exec_log.hpp"
 #include "jig/arm/executor.hpp"
+#include "jig/arm/svg.hpp"
 #include "jig/arm/trajectory.hpp"
 #include "jig/arm/transport.hpp"
 #include "jig/geometry/error.hpp"
+#include "jig/geometry/file_io.hpp"
 #include "jig/geometry/plan.hpp"
 
 namespace {
 struct ExecArgs {
-  std::string plan, port, arm, log = "jig-exec.jsonl";
+  std::string plan, port, arm, log = "jig-exec.jsonl", svg;
   unsigned baud = 0;
   bool dry_run = false, json = false;
 };
@@ -34,6 +36,7 @@ const bool registered = jig::app::add_command(
       sub.add_option("--arm", a->arm, "Arm description (default datasets/arm/arm.json)");
       sub.add_flag("--dry-run", a->dry_run, "Print the packet sequence; no port");
       sub.add_option("--log", a->log, "Execution log, JSONL: every command and reply")->capture_default_str();
+      sub.add_option("--svg", a->svg, "Top-down picture of the trajectory (written before any motion)");
       sub.add_flag("--json", a->json, "Print the summary as one JSON object on stdout");
       return [a]() {
         std::vector<std::string> warnings;
@@ -48,6 +51,7 @@ const bool registered = jig::app::add_command(
           return 1;
         }
         const auto& traj = *tr.trajectory;
+        if (!a->svg.empty()) jig::write_file_atomic(a->svg, jig::arm::trajectory_svg(traj, arm));
         if (a->dry_run) {
           for (const auto& line : jig::arm::dry_run_lines(traj, arm)) fmt::print("{}\n", line);
           return 0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "jig/arm/svg.hpp"
 #include "jig/arm/trajectory.hpp"
 #include "test_util.hpp"
 
@@ -94,4 +95,16 @@ TEST(Trajectory, SpeedsMakeEveryJointArriveTogether) {
       EXPECT_NEAR(std::abs(b[i] - a[i]) / units_per_s, t, 0.02 * t + 0.01) << i;
     }
   }
+}
+
+TEST(Trajectory, SvgShowsBaseReachPicksAndReleases) {
+  const ArmConfig arm = test::default_arm();
+  const auto r = plan_trajectory(fixture(), arm);
+  ASSERT_TRUE(r.trajectory);
+  const std::string svg = trajectory_svg(*r.trajectory, arm);
+  EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
+  EXPECT_NE(svg.find("reach 198 mm at z 6, 187 mm at z 30"), std::string::npos);
+  for (const char* label : {"move 1 pick", "move 1 release", "move 2 pick", "move 2 release"})
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
 }
