@@ -11,15 +11,17 @@
 #include "jig/geometry/json_fields.hpp"
 #include "jig/geometry/scene.hpp"
 #include "jig/vision/detect.hpp"
+#include "jig/geometry/file_io.hpp"
 #include "jig/vision/image_io.hpp"
+#include "jig/vision/interactive.hpp"
 #include "jig/vision/scene_from_image.hpp"
 
 namespace {
 struct SceneOptions {
-  std::string image, background, calib, goal, out, overlay, region, normals = "gradient";
+  std::string image, background, calib, goal, goal_out, out, overlay, region, normals = "gradient";
   double threshold = 4.0, min_area = 150, max_area = 0, simplify = 0.1, overlay_scale = 1.0;
   int open = 1, close = 1;
-  bool json = false, whole_pixel = false, fill_holes = false;
+  bool json = false, whole_pixel = false, fill_holes = false, interactive = false;
 };
 
 const bool registered = jig::app::add_command(
@@ -30,7 +32,10 @@ const bool registered = jig::app::add_command(
       sub.add_option("--background", o->background, "Background model from `jig bg learn`")->required();
       sub.add_option("--calib", o->calib, "CALIB file from `jig calib fit`")->required();
       sub.add_option("--goal", o->goal, "GOAL.json: support, a, b and two point pairs (px or mm)");
-      sub.add_option("-o,--out", o->out, "Output scene file (needs --goal)");
+      sub.add_option("-o,--out", o->out, "Output scene file (needs --goal or --interactive)");
+      sub.add_flag("--interactive", o->interactive,
+                   "Click the support, a, b and two point pairs in a window (OpenCV HighGUI) instead of --goal");
+      sub.add_option("--goal-out", o->goal_out, "With --interactive: also write the clicks as GOAL.json");
       sub.add_option("--overlay", o->overlay, "PNG: mask, component ids and polygons on the image");
       sub.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay picture")->check(CLI::Range(0.1, 4.0));
       sub.add_option("--mask", o->region, "Where to look (8-bit image, non-zero = look), same size as the image");
@@ -47,8 +52,10 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--json", o->json, "Print the objects found as one JSON object on stdout");
       return [o]() {
         using namespace jig::vision;
-        if (!o->out.empty() && o->goal.empty())
-          throw jig::InputError("-o needs --goal GOAL.json (which objects are the support, a and b)");
+        if (o->interactive && !o->goal.empty()) throw jig::InputError("give --goal or --interactive, not both");
+        if (!o->out.empty() && o->goal.empty() && !o->interactive)
+          throw jig::InputError("-o needs --goal GOAL.json or --interactive (which objects are the support, a and b)");
+        if (o->interactive && o->out.empty()) throw jig::InputError("--interactive needs -o SCENE");
         const cv::Mat img = read_image(o->image);
         const BackgroundModel model = BackgroundModel::load(o->background);
         const jig::calib::Calibration calib = jig::calib::load(o->calib);
@@ -87,11 +94,21 @@ const bool registered = jig::app::add_command(
         }
         if (!o->overlay.empty()) write_image(o->overlay, draw_overlay(img, det, &calib, o->overlay_scale));
         if (o->json) fmt::print("{}\n", nlohmann::json{{"objects", list}, {"warnings", det.warnings}}.dump());
-        if (o->goal.empty()) return 0;
-        std::vector<std::string> warnings;
-        const GoalSpec goal = read_goal(o->goal, &warnings);
-        for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-        const jig::Scene scene = build_scene(det, calib, goal, o->goal);
+        if (o->goal.empty() && !o->interactive) return 0;
+        GoalSpec goal;
+        std::string goal_source = o->goal;
+        if (o->interactive) {
+          const auto picked = pick_goal_interactively(img, det, calib);
+          if (!picked) throw jig::InputError("--interactive: cancelled (Esc); no scene written");
+          goal = *picked;
+          goal_source = "clicks";
+          if (!o->goal_out.empty()) jig::write_file_atomic(o->goal_out, goal_to_json(goal));
+        } else {
+          std::vector<std::string> warnings;
+          goal = read_goal(o->goal, &warnings);
+          for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+        }
+        const jig::Scene scene = build_scene(det, calib, goal, goal_source);
         if (o->out.empty()) throw jig::InputError("--goal needs -o SCENE (where to write the scene)");
         jig::write_scene(o->out, scene);
         fmt::print(stderr, "scene: support {}, a, b, {} other bodies -> {}\n", scene.support ? "yes" : "none",

@@ -6,7 +6,7 @@ add_library(jig::vision ALIAS jig_vision)
 jig_target(jig_vision)
 target_include_directories(jig_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jig_vision PUBLIC jig::calib jig::geometry opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_highgui fmt::fmt nlohmann_json::nlohmann_json)
 
 # Generator of the project's own images (datasets/vision): synthetic scenes and the demo.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_datasets.cpp)

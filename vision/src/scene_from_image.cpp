@@ -78,6 +78,26 @@ GoalSpec parse_goal(const std::string& text, const std::string& source, std::vec
   return g;
 }
 
+std::string goal_to_json(const GoalSpec& g) {
+  json::Json j;
+  j["units"] = g.units_mm ? "mm" : "px";
+  if (g.support) j["support"] = json::to_json(*g.support);
+  j["a"] = json::to_json(g.a);
+  j["b"] = json::to_json(g.b);
+  j["point_pairs"] = {{json::to_json(g.point_pairs[0][0]), json::to_json(g.point_pairs[0][1])},
+                      {json::to_json(g.point_pairs[1][0]), json::to_json(g.point_pairs[1][1])}};
+  j["overlap"] = g.overlap;
+  if (g.clearance) j["clearance"] = *g.clearance;
+  if (g.support_friction) j["support_friction"] = *g.support_friction;
+  if (g.gripper)
+    j["gripper"] = {{"max_opening", g.gripper->max_opening}, {"min_opening", g.gripper->min_opening},
+                    {"finger_radius", g.gripper->finger_radius}, {"friction", g.gripper->friction}};
+  if (g.workspace)
+    j["workspace"] = {{"center", json::to_json(g.workspace->center)}, {"min_radius", g.workspace->min_radius},
+                      {"max_radius", g.workspace->max_radius}};
+  return j.dump(2) + "\n";
+}
+
 GoalSpec read_goal(const std::filesystem::path& path, std::vector<std::string>* warnings) {
   return parse_goal(read_file(path), path.string(), warnings);
 }

@@ -29,6 +29,9 @@ struct GoalSpec {
 GoalSpec read_goal(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
 GoalSpec parse_goal(const std::string& text, const std::string& source, std::vector<std::string>* warnings = nullptr);
 
+// GOAL.json text of a goal (round-trips through parse_goal).
+std::string goal_to_json(const GoalSpec& g);
+
 // Builds the scene: `support` (fixed), `a`, `b` (objects), every other
 // component as a fixed obstacle `obj1`, `obj2`... Point pairs in mm.
 // Throws InputError (naming `source` and the field) when a point picks no
