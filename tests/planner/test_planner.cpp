@@ -196,29 +196,51 @@ TEST(PlannerRandom, StarPolygonScenesAllCheck) {
 TEST(PlannerRandom, RealOutlineScenesAllCheck) {
   const std::filesystem::path dir = shared_datasets_dir(JIG_SHARED_DATASETS);
   if (dir.empty()) GTEST_SKIP() << "../shared/datasets not found at " << JIG_SHARED_DATASETS;
+  // Outlines: every MPEG-7 contour and every ESICUP part, in file order.
+  std::vector<Outline> outlines;
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir / "mpeg7")) files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  for (const auto& f : files) outlines.push_back(read_mpeg7(f));
+  const std::size_t n_mpeg7 = outlines.size();
+  files.clear();
+  for (const auto& e : std::filesystem::directory_iterator(dir / "esicup")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files)
+    for (Outline& o : read_esicup(f)) outlines.push_back(std::move(o));
   std::mt19937_64 rng(2718);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Scene> scenes;
-  while (static_cast<int>(scenes.size()) < kRandomScenes / 2) {
+  int esicup = 0;
+  while (static_cast<int>(scenes.size()) < kRandomScenes) {
     std::array<std::vector<Vec2d>, 2> parts;
     bool ok = true;
     for (auto& part : parts) {
-      const Outline o = read_mpeg7(files[rng() % files.size()], 25 + 15 * u(rng));  // unit box -> mm
+      // Even scenes from ESICUP parts (after the MPEG-7 contours in the list), odd from MPEG-7.
+      const std::size_t k = (scenes.size() % 2 == 0) ? n_mpeg7 + rng() % (outlines.size() - n_mpeg7) : rng() % n_mpeg7;
+      const Outline& o = outlines[k];
+      double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+      for (Vec2d p : o.points) {
+        xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+      }
+      const double scale = (25 + 15 * u(rng)) / std::max(xmax - xmin, ymax - ymin);  // to 25..40 mm
+      std::vector<Vec2d> pts;
+      for (Vec2d p : o.points) pts.push_back(p * scale);
       try {
-        part = simplify_polygon(o.points, 0.3);
+        part = simplify_polygon(pts, 0.3);
       } catch (const InvalidPolygon&) {
         ok = false;
       }
     }
-    if (ok) scenes.push_back(random_scene(rng, parts[0], parts[1]));
+    if (!ok) continue;
+    esicup += scenes.size() % 2 == 0;
+    scenes.push_back(random_scene(rng, parts[0], parts[1]));
   }
   const int solved = plan_all(scenes);
   EXPECT_GE(solved, static_cast<int>(scenes.size()) / 2) << solved << " of " << scenes.size();
   RecordProperty("solved", solved);
   RecordProperty("scenes", static_cast<int>(scenes.size()));
+  RecordProperty("esicup_scenes", esicup);
 }
 
 // --- the command ---
