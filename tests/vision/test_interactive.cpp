@@ -109,9 +109,9 @@ TEST(Interactive, HighGuiUnderXvfb) {
   std::string clicks;
   for (const Vec2d q : {*want.support, want.a, want.b, want.point_pairs[0][0], want.point_pairs[0][1],
                         want.point_pairs[1][0], want.point_pairs[1][1]})
-    clicks += fmt::format(" mousemove --window %1 {} {} sleep 0.3 click --window %1 1 sleep 0.3",
+    clicks += fmt::format(" mousemove --window %1 {} {} sleep 0.1 click --window %1 1 sleep 0.15",
                           static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)));
-  const int xd = std::system(fmt::format("{} timeout 60 xdotool search --sync --name 'jig scene' sleep 1 {} > /dev/null 2>&1", env, clicks).c_str());
+  const int xd = std::system(fmt::format("{} timeout 60 xdotool search --sync --name 'jig scene' sleep 0.5 {} > /dev/null 2>&1", env, clicks).c_str());
   int status = 0;
   for (int i = 0; i < 200 && ::waitpid(app, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   if (::waitpid(app, &status, WNOHANG) == 0) {

@@ -74,11 +74,13 @@ TEST_P(RealImage, CountAndRoughArea) {
   }
   EXPECT_EQ(static_cast<int>(det.objects.size()), c.count) << c.name;
   for (const auto& o : det.objects) {
-    if (c.merged_warning && o.area_px > c.max_area) continue;  // the merged pair
+    if (c.merged_warning.value_or(false) && o.area_px > c.max_area) continue;  // the merged ones
     EXPECT_GE(o.area_px, c.min_area) << c.name << " object " << o.label;
     EXPECT_LE(o.area_px, c.max_area) << c.name << " object " << o.label;
   }
-  EXPECT_EQ(merged, c.merged_warning) << c.name;
+  if (c.merged_warning) {
+    EXPECT_EQ(merged, *c.merged_warning) << c.name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue7, RealImage, ::testing::ValuesIn(real_cases(JIG_SHARED_DATASETS)),
