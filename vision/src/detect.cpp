@@ -50,7 +50,7 @@ constexpr double kNeckRatio = 0.5;      // waist narrower than half its depth: t
 constexpr double kNeckMinDepth = 4.0;   // [px] defects shallower than this are noise
 constexpr double kIsoCoverage = 0.85;   // the iso-region's main piece must hold this much of the object
 constexpr double kPreDecimatePx = 0.05; // [px] at least this decimation before CGAL ...
-constexpr double kPreDecimateFraction = 0.3;  // ... or this fraction of the mm tolerance
+constexpr double kPreDecimateFraction = 0.5;  // ... or this fraction of the mm tolerance
 
 cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
@@ -139,10 +139,28 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
   cv::dilate(comp, allowed, disk(kAllowedDilate));
   allowed &= ~others_grown;
 
-  cv::Mat fU, allowedU;
-  cv::resize(f, fU, {}, U, U, cv::INTER_LINEAR);
-  cv::resize(allowed, allowedU, fU.size(), 0, 0, cv::INTER_NEAREST);
-  const cv::Mat bin = (fU > level) & allowedU;
+  // (f > level) on the U-times finer grid of the bilinear f. Only pixels with both
+  // states among their 3x3 neighbours can change inside (a bilinear value is a convex
+  // combination of the 4 nearest centres), so only that band is interpolated.
+  const cv::Mat b0 = (f > level) & allowed;
+  cv::Mat hi, lo, bin;
+  cv::dilate(b0, hi, cv::Mat());
+  cv::erode(b0, lo, cv::Mat());
+  cv::resize(b0, bin, {}, U, U, cv::INTER_NEAREST);
+  for (int y = 0; y < f.rows; ++y) {
+    const uchar* h = hi.ptr<uchar>(y);
+    const uchar* l = lo.ptr<uchar>(y);
+    const uchar* a = allowed.ptr<uchar>(y);
+    for (int x = 0; x < f.cols; ++x) {
+      if (h[x] == l[x]) continue;
+      for (int j = 0; j < U; ++j) {
+        uchar* row = bin.ptr<uchar>(y * U + j);
+        const double sy = (y * U + j + 0.5) / U - 0.5;
+        for (int i = 0; i < U; ++i)
+          row[x * U + i] = (a[x] && sample(f, (x * U + i + 0.5) / U - 0.5, sy) > level) ? 255 : 0;
+      }
+    }
+  }
   const auto c = largest_contour(bin);
   if (c.size() < 3) return {};
   // Textured or many-coloured objects break into pieces at the mid level: then

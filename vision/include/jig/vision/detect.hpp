@@ -65,15 +65,20 @@ struct Detection {
   std::vector<std::pair<std::string, double>> timings_ms;
 };
 
-// Runs the pipeline on an 8-bit BGR image. With `calib` (may be null) the
-// polygons are mapped to the table frame and simplified to params.simplify_mm.
+// Runs the pipeline on an 8-bit image (grey is converted). With `calib` (may be
+// null) the polygons are mapped to the table frame and simplified to
+// params.simplify_mm; without, polygon_mm stays empty. Objects whose iso-line
+// breaks into pieces (textured, many-coloured) fall back to the mask's outline.
+// Warnings: no foreground, only specks, oversized components, merged objects
+// (a neck that an erosion cuts, or a waist in the outline), non-simple outlines.
 // Throws InputError when params.region has the wrong size or params are out of range.
 // An image without foreground gives no objects and a warning.
 Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::Calibration* calib,
                  const DetectParams& params = {});
 
 // Outward unit normals of a closed contour [px]: from the gradient of the
-// Gaussian-smoothed mask at each point, or from the contour polygon itself.
+// Gaussian-smoothed mask (CV_8U, same pixel frame as the contour) at each
+// point, or from the contour polygon itself (then `mask` is unused).
 std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& contour_px, const cv::Mat& mask, NormalSource source);
 
 // Overlay: foreground tinted, component ids, contours/polygons drawn on the image.
