@@ -489,7 +489,12 @@ struct Planner {
         const Transform R = Transform::from_pose({0, 0, theta});
         const Point Rs = R.apply(to_exact(g.p[2]));
         const Vector d(-n_e.x, -n_e.y);
-        for (double u : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+        // Five positions along a long edge; the middle only on a short one (a
+        // traced outline has many).
+        const double edge_len = std::sqrt(CGAL::to_double(CGAL::squared_distance(sup.now.vertex(e), sup.now.vertex(e + 1))));
+        const std::vector<double> positions =
+            edge_len < 4 * scene.gripper.finger_radius ? std::vector<double>{0.5} : std::vector<double>{0.5, 0.3, 0.7, 0.15, 0.85};
+        for (double u : positions) {
           if (expired()) return std::nullopt;
           const Point q = sup.now.vertex(e) + FT(u) * (sup.now.vertex(e + 1) - sup.now.vertex(e));
           const Vector lift(n_e.x * scene.clearance, n_e.y * scene.clearance);
