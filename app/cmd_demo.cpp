@@ -34,7 +34,7 @@ const bool registered = jig::app::add_command(
         const jig::Scene scene = jig::read_scene(scene_path, &warnings);
         const jig::arm::ArmConfig arm = jig::arm::read_arm_config(jig::arm::default_arm_config_path(), &warnings);
         for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-        fmt::print("scene   {}: {} fixed, {} objects; goal {} + {}\n", scene_path.string(), scene.fixed.size(),
+        fmt::print(stderr, "scene   {}: {} fixed, {} objects; goal {} + {}\n", scene_path.string(), scene.fixed.size(),
                    scene.objects.size(), scene.goal.a, scene.goal.b);
 
         jig::grasp::PlannerOptions po;
@@ -43,25 +43,25 @@ const bool registered = jig::app::add_command(
         const fs::path plan_path = dir / "plan.json", svg = dir / "plan.svg", png = dir / "plan.png";
         jig::app::write_plan_outputs(scene, plan, plan_path, svg, png);
         if (!plan.solved) {
-          fmt::print("plan    infeasible: {} ({:.0f} ms) -> {}\n", *plan.reason, plan.stats.time_ms, plan_path.string());
+          fmt::print(stderr, "plan    infeasible: {} ({:.0f} ms) -> {}\n", *plan.reason, plan.stats.time_ms, plan_path.string());
           return 1;
         }
-        fmt::print("plan    solved: {} moves, {} candidates, {} backtracks, {:.0f} ms -> {}\n", plan.moves.size(),
+        fmt::print(stderr, "plan    solved: {} moves, {} candidates, {} backtracks, {:.0f} ms -> {}\n", plan.moves.size(),
                    plan.stats.candidates, plan.stats.backtracks, plan.stats.time_ms, plan_path.string());
         for (std::size_t i = 0; i < plan.moves.size(); ++i) {
           const jig::Move& m = plan.moves[i];
-          fmt::print("        {}. {} {}: slide {:.1f} mm{}\n", i + 1, jig::to_string(m.role), m.object, m.distance,
+          fmt::print(stderr, "        {}. {} {}: slide {:.1f} mm{}\n", i + 1, jig::to_string(m.role), m.object, m.distance,
                      m.contact ? fmt::format(" to touch {}", m.contact->body) : "");
         }
         const jig::CheckReport report = jig::check_plan(scene, plan);
-        for (const auto& v : report.violations) fmt::print("        {}\n", jig::to_string(v, plan));
-        fmt::print("check   {}\n", report.valid() ? "valid (independent checker, spec section 5)" : "INVALID");
-        fmt::print("picture {} and {}\n", svg.string(), png.string());
+        for (const auto& v : report.violations) fmt::print(stderr, "        {}\n", jig::to_string(v, plan));
+        fmt::print(stderr, "check   {}\n", report.valid() ? "valid (independent checker, spec section 5)" : "INVALID");
+        fmt::print(stderr, "picture {} and {}\n", svg.string(), png.string());
         if (!report.valid()) return 1;
 
         const jig::arm::TrajectoryResult traj = jig::arm::plan_trajectory(plan, arm);
         if (!traj.trajectory) {
-          fmt::print("arm     not executable on {}: {}\n", arm.name, traj.error);
+          fmt::print(stderr, "arm     not executable on {}: {}\n", arm.name, traj.error);
           return 1;
         }
         jig::arm::SimOptions so;
@@ -77,10 +77,10 @@ const bool registered = jig::app::add_command(
         const jig::arm::ExecReport er = jig::arm::execute(*traj.trajectory, arm, bus, &log);
         log.finish();
         if (er.status != jig::arm::ExecStatus::done) {
-          fmt::print("arm     stopped at step {}/{}: {}\n", er.steps_done, er.steps_total, er.reason);
+          fmt::print(stderr, "arm     stopped at step {}/{}: {}\n", er.steps_done, er.steps_total, er.reason);
           return 3;
         }
-        fmt::print("arm     executed on the simulated AX-12 bus: {} moves, {} steps, {:.1f} s of motion, {} sync writes -> {}\n",
+        fmt::print(stderr, "arm     executed on the simulated AX-12 bus: {} moves, {} steps, {:.1f} s of motion, {} sync writes -> {}\n",
                    er.moves, er.steps_done, er.nominal_motion_s, er.sync_writes, log_path.string());
         return 0;
       };
