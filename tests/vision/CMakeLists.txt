@@ -2,8 +2,9 @@ jig_test(test_vision
   SOURCES test_synthetic.cpp test_background.cpp test_real.cpp test_scene.cpp test_render_metrics.cpp test_interactive.cpp
   LIBS jig::vision jig::calib jig::geometry opencv_core opencv_imgproc opencv_imgcodecs opencv_video fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(test_vision PRIVATE ${PROJECT_SOURCE_DIR}/vision/tools)
-# The command-line tests run the `jig` binary (bad input: one line, exit 2).
+# The command-line tests run the `jig` binary (bad input: one line, exit 2); they
+# skip when it is not built (no build dependency, so a broken other subcommand
+# does not stop these tests from building).
 if(TARGET jig)
   target_compile_definitions(test_vision PRIVATE JIG_EXE="$<TARGET_FILE:jig>")
-  add_dependencies(test_vision jig)
 endif()

@@ -79,6 +79,7 @@ TEST(GoalPicker, NoSupport) {
 
 #ifdef JIG_EXE
 TEST(Interactive, HighGuiUnderXvfb) {
+  if (!fs::exists(JIG_EXE)) GTEST_SKIP() << JIG_EXE << " not built";
   if (std::system("command -v Xvfb > /dev/null 2>&1 && command -v xdotool > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "Xvfb or xdotool not installed (apt-get install xvfb xdotool)";
   const fs::path tmp = fs::path(JIG_TEST_TMP) / "interactive";

@@ -72,6 +72,27 @@ TEST(Demo, ImageToSceneMatchesTruth) {
   EXPECT_NO_THROW(goal_relative(s));
 }
 
+TEST(Demo, GoalInMillimetresPicksTheSameBodies) {
+  const BackgroundModel model = BackgroundModel::learn({read_image(kDemo / "background1.jpg")}, {});
+  const auto cal = calib::Calibration::fit(calib::read_point_pairs(kDemo / "points.json"));
+  const Detection det = detect(read_image(kDemo / "image.jpg"), model, &cal);
+  const GoalSpec px = read_goal(kDemo / "goal.json");
+  GoalSpec mm = px;
+  mm.units_mm = true;
+  mm.support = cal.to_table(*px.support);
+  mm.a = cal.to_table(px.a);
+  mm.b = cal.to_table(px.b);
+  for (auto& pair : mm.point_pairs)
+    for (auto& q : pair) q = cal.to_table(q);
+  const Scene s1 = build_scene(det, cal, px, "px"), s2 = build_scene(det, cal, parse_goal(goal_to_json(mm), "mm"), "mm");
+  ASSERT_EQ(s1.objects.size(), s2.objects.size());
+  for (std::size_t i = 0; i < s1.objects.size(); ++i) EXPECT_EQ(s1.objects[i].polygon, s2.objects[i].polygon);
+  EXPECT_EQ(s1.fixed[0].polygon, s2.fixed[0].polygon);
+  const Pose2d r1 = goal_relative(s1), r2 = goal_relative(s2);
+  EXPECT_NEAR(r1.tx, r2.tx, 1e-6);
+  EXPECT_NEAR(r1.theta, r2.theta, 1e-9);
+}
+
 TEST(Demo, GoalErrorsNameTheField) {
   const BackgroundModel model = BackgroundModel::learn({read_image(kDemo / "background1.jpg")}, {});
   const auto cal = calib::Calibration::fit(calib::read_point_pairs(kDemo / "points.json"));
@@ -113,7 +134,11 @@ std::string p(const fs::path& x) { return x.string(); }
 
 class Cli : public ::testing::Test {
  protected:
+  void SetUp() override {
+    if (!fs::exists(JIG_EXE)) GTEST_SKIP() << JIG_EXE << " not built";
+  }
   static void SetUpTestSuite() {
+    if (!fs::exists(JIG_EXE)) return;
     fs::create_directories(kTmp);
     const CliRun a = run_jig(fmt::format("bg learn {} {} -o {}", p(kDemo / "background1.jpg"), p(kDemo / "background2.jpg"), p(kTmp / "bg.yml")));
     ASSERT_EQ(a.rc, 0) << a.err;
