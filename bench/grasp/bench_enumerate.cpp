@@ -9,6 +9,8 @@
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -24,11 +26,19 @@ using jig::grasp::GraspProblem;
 using jig::grasp::Triple;
 using clock_type = std::chrono::steady_clock;
 
+// CPU time of this thread [ms]: robust to other processes on a shared machine.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 struct Row {
   std::size_t samples[2] = {0, 0};
   std::size_t candidates = 0;
   std::size_t pairs = 0;
   double prep_ms = 0, indexed_ms = INFINITY, brute_ms = 0, closure_ms = 0;
+  double indexed_cpu_ms = INFINITY, brute_cpu_ms = 0;
   int brute_stride = 1;
   bool same = false;
   std::size_t compared = 0;
@@ -63,6 +73,7 @@ void BM_Indexed(benchmark::State& state) {
   std::size_t count = 0;
   for (auto _ : state) {
     const auto t0 = clock_type::now();
+    const double c0 = thread_cpu_ms();
     count = 0;
     for (int role = 0; role < 2; ++role) {
       const auto c = g.candidates(role);
@@ -70,6 +81,7 @@ void BM_Indexed(benchmark::State& state) {
       benchmark::DoNotOptimize(c.data());
     }
     row.indexed_ms = std::min(row.indexed_ms, std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
+    row.indexed_cpu_ms = std::min(row.indexed_cpu_ms, thread_cpu_ms() - c0);
   }
   row.candidates = count;
   row.pairs = g.finger_pair_count(0) + g.finger_pair_count(1);
@@ -97,8 +109,10 @@ void BM_Brute(benchmark::State& state) {
       subset[role].push_back(k);
   for (auto _ : state) {
     const auto t0 = clock_type::now();
+    const double c0 = thread_cpu_ms();
     for (int role = 0; role < 2; ++role) out[role] = g.candidates_brute(role, subset[role]);
     row.brute_ms = std::chrono::duration<double, std::milli>(clock_type::now() - t0).count() * row.brute_stride;
+    row.brute_cpu_ms = (thread_cpu_ms() - c0) * row.brute_stride;
   }
   std::size_t count = 0;
   row.same = true;
@@ -136,18 +150,22 @@ int main(int argc, char** argv) {
 
   fmt::print("\npen/cap (datasets/grasp/pen_cap.json), both roles, one run\n");
   fmt::print("| n/object | samples cap+pen | finger pairs | candidates | indexed ms | brute ms | brute/indexed | "
-             "same set | indexed ns/(n+cand) | closure ms | sampling ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+             "indexed CPU ms | brute CPU ms | CPU ratio | same set | indexed CPU ns/(n+cand) | closure ms | sampling ms |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& [n, r] : g_rows) {
     if (!std::isfinite(r.indexed_ms)) continue;
     const double ratio = r.brute_ms > 0 ? r.brute_ms / r.indexed_ms : 0;
-    fmt::print("| {} | {}+{} | {} | {} | {:.3f} | {:.1f}{} | {:.0f}x | {}{} | {:.1f} | {:.1f} | {:.1f} |\n", n, r.samples[0],
-               r.samples[1], r.pairs, r.candidates, r.indexed_ms, r.brute_ms,
+    const double cpu_ratio = r.brute_cpu_ms > 0 ? r.brute_cpu_ms / r.indexed_cpu_ms : 0;
+    fmt::print("| {} | {}+{} | {} | {} | {:.3f} | {:.1f}{} | {:.0f}x | {:.3f} | {:.1f} | {:.0f}x | {}{} | {:.1f} | {:.1f} | {:.1f} |\n", n,
+               r.samples[0], r.samples[1], r.pairs, r.candidates, r.indexed_ms, r.brute_ms,
                r.brute_stride > 1 ? fmt::format(" (1/{} of s, x{})", r.brute_stride, r.brute_stride) : "", ratio,
-               r.same ? "yes" : "NO", r.brute_stride > 1 ? fmt::format(" ({} compared)", r.compared) : "",
-               1e6 * r.indexed_ms / static_cast<double>(2 * n + r.candidates), r.closure_ms, r.prep_ms);
+               r.indexed_cpu_ms, r.brute_cpu_ms, cpu_ratio, r.same ? "yes" : "NO",
+               r.brute_stride > 1 ? fmt::format(" ({} compared)", r.compared) : "",
+               1e6 * r.indexed_cpu_ms / static_cast<double>(2 * n + r.candidates), r.closure_ms, r.prep_ms);
     rows.push_back({{"n", n}, {"samples", {r.samples[0], r.samples[1]}}, {"finger_pairs", r.pairs},
                     {"candidates", r.candidates}, {"indexed_ms", r.indexed_ms}, {"brute_ms", r.brute_ms},
+                    {"indexed_cpu_ms", r.indexed_cpu_ms}, {"brute_cpu_ms", r.brute_cpu_ms}, {"cpu_ratio", cpu_ratio},
                     {"brute_sampled_1_in", r.brute_stride}, {"ratio", ratio}, {"same_set", r.same},
                     {"closure_ms", r.closure_ms}, {"sampling_ms", r.prep_ms}});
   }

@@ -7,6 +7,8 @@
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -21,8 +23,14 @@
 
 namespace {
 using namespace jig::grasp;
-using clock_type = std::chrono::steady_clock;
 std::map<std::string, double> g_results;
+
+// CPU time of this thread [ms]: robust to other processes on a shared machine.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 std::vector<LabelledGrasp> make_labels(std::size_t n) {
   static std::map<std::size_t, std::vector<LabelledGrasp>> cache;
@@ -53,10 +61,9 @@ void BM_FitFixed(benchmark::State& state) {
   const auto data = make_labels(static_cast<std::size_t>(state.range(0)));
   std::size_t svs = 0;
   for (auto _ : state) {
-    const auto t0 = clock_type::now();
+    const double t0 = cpu_ms();
     const SvmModel m = SvmModel::fit(data, "paper9", 100, 0.5, true);
-    g_results[fmt::format("fit_ms_{}", state.range(0))] =
-        std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+    g_results[fmt::format("fit_cpu_ms_{}", state.range(0))] = cpu_ms() - t0;
     svs = m.support_vectors();
   }
   state.counters["labels"] = static_cast<double>(data.size());
@@ -66,10 +73,9 @@ void BM_FitFixed(benchmark::State& state) {
 void BM_TrainGridSearch(benchmark::State& state) {
   const auto data = make_labels(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
-    const auto t0 = clock_type::now();
+    const double t0 = cpu_ms();
     const SvmModel m = SvmModel::train(data, TrainOptions{});
-    g_results[fmt::format("train_grid_ms_{}", state.range(0))] =
-        std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+    g_results[fmt::format("train_grid_cpu_ms_{}", state.range(0))] = cpu_ms() - t0;
     benchmark::DoNotOptimize(m.c());
   }
   state.counters["labels"] = static_cast<double>(data.size());
@@ -97,26 +103,26 @@ void BM_RankVsEnumerate(benchmark::State& state) {
   const auto ranker = make_ranker("svm:" + model_path.string());
   const auto quality = make_ranker("quality");
   const jig::Scene s = jig::read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json");
-  const auto t_prep = clock_type::now();
+  const double t_prep = cpu_ms();
   const GraspProblem g = GraspProblem::from_scene(s);
-  const double prep_ms = std::chrono::duration<double, std::milli>(clock_type::now() - t_prep).count();
+  const double prep_ms = cpu_ms() - t_prep;
   for (auto _ : state) {
-    const auto t0 = clock_type::now();
+    const double t0 = cpu_ms();
     std::array<std::vector<Triple>, 2> c{g.candidates(0), g.candidates(1)};
-    const auto t1 = clock_type::now();
+    const double t1 = cpu_ms();
     double best = 0;
     for (int role = 0; role < 2; ++role)
       for (double v : ranker->score(g, role, c[role])) best = std::max(best, v);
-    const auto t2 = clock_type::now();
+    const double t2 = cpu_ms();
     for (int role = 0; role < 2; ++role)
       for (double v : quality->score(g, role, c[role])) best = std::max(best, v);
-    const auto t3 = clock_type::now();
+    const double t3 = cpu_ms();
     benchmark::DoNotOptimize(best);
     g_results["scene_candidates"] = static_cast<double>(c[0].size() + c[1].size());
-    g_results["scene_enumerate_ms"] = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    g_results["scene_sampling_ms"] = prep_ms;
-    g_results["scene_rank_svm_ms"] = std::chrono::duration<double, std::milli>(t2 - t1).count();
-    g_results["scene_rank_quality_ms"] = std::chrono::duration<double, std::milli>(t3 - t2).count();
+    g_results["scene_enumerate_cpu_ms"] = t1 - t0;
+    g_results["scene_sampling_cpu_ms"] = prep_ms;
+    g_results["scene_rank_svm_cpu_ms"] = t2 - t1;
+    g_results["scene_rank_quality_cpu_ms"] = t3 - t2;
   }
   std::filesystem::remove(model_path);
 }

@@ -422,13 +422,25 @@ std::vector<Triple> GraspProblem::candidates(int role) const {
   // (pair, hull edge), so the work per pair is O(hull edges + its output).
   const auto& groups = m.by_hull_edge[s];
   const auto& runs = m.runs[s];
-  std::vector<char> ok(groups.size(), 0);
-  std::vector<Triple> out;
-  for (const auto& [i, j] : pairs) {
-    for (std::size_t k = 0; k < groups.size(); ++k)
-      ok[k] = !groups[k].empty() && m.clear_of_support(h, i, j, static_cast<int>(k));
+  // Two passes: condition 5 per (pair, hull edge) and the output size, then
+  // the output written once into reserved memory (no reallocation copies).
+  const std::size_t ng = groups.size();
+  std::vector<char> ok(pairs.size() * ng, 0);
+  std::size_t total = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    char* okp = ok.data() + p * ng;
+    for (std::size_t k = 0; k < ng; ++k)
+      okp[k] = !groups[k].empty() && m.clear_of_support(h, pairs[p].first, pairs[p].second, static_cast<int>(k));
     for (const auto& run : runs)
-      if (ok[run.edge])
+      if (okp[run.edge]) total += run.last - run.first + 1;
+  }
+  std::vector<Triple> out;
+  out.reserve(total);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const char* okp = ok.data() + p * ng;
+    const auto [i, j] = pairs[p];
+    for (const auto& run : runs)
+      if (okp[run.edge])
         for (std::uint32_t q = run.first; q <= run.last; ++q) out.push_back(Triple{i, j, q});
   }
   return out;  // sorted: pairs sorted, runs in index order
