@@ -40,6 +40,7 @@ TEST(Kinematics, IkThenFkRoundTripOnSeededPoints) {
       EXPECT_LE(ik.q[j], arm.joints[j].max_rad);
     }
   }
+  std::cerr << "[ ik-fk ] " << reachable << " of 20000 seeded points reachable, all round-tripped\n";
   EXPECT_GT(reachable, 2000) << "the sample must cover the workspace";
 }
 
