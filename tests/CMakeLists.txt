@@ -22,3 +22,8 @@ endforeach()
 if("grasp" IN_LIST JIG_MODULES)
   add_subdirectory(planner)
 endif()
+
+# The benchmark runner (`jig bench`) and its tests.
+if("grasp" IN_LIST JIG_MODULES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,179 @@
+// `jig bench [DATASET...] [--json FILE] [--plots DIR] [--ranker R]... [--jobs N]
+// [--generate DIR --from SRC ...]`: plans every instance, checks every plan with
+// the independent checker, prints a per-dataset and overall table (cli.md).
+// Exit 1 when a plan is invalid or fewer are solved than a dataset's expected.json.
+#ifdef JIG_HAVE_bench_runner
+#include <fmt/core.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "jig/bench/generate.hpp"
+#include "jig/bench/paths.hpp"
+#include "jig/bench/run.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/file_io.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Options {
+  std::vector<std::string> datasets;
+  std::string json, plots;
+  std::vector<std::string> rankers{"quality"};
+  int jobs = 1;
+  double time_limit = 20;
+  int max_grasps = 400;
+  double spacing = 2.0;
+  std::uint64_t seed = 1;
+  int min_solved = -1;
+  // --generate
+  std::string generate;
+  std::vector<std::string> from{"own"};
+  jig::bench::GenerateOptions gen;
+  std::vector<std::string> cuts{"straight", "stepped", "peg"}, supports{"wall", "corner", "post"};
+};
+
+// A bar redrawn in place on a terminal; on a log (not a tty), a line every 10%.
+void progress(std::size_t done, std::size_t total, const std::string& what) {
+  static const bool tty = isatty(fileno(stderr)) != 0;
+  if (!tty) {
+    if (done == total || (done * 10 / total) != ((done - 1) * 10 / total))
+      fmt::print(stderr, "{}/{} {}\n", done, total, what);
+    return;
+  }
+  const int width = 30;
+  const int fill = total ? static_cast<int>(width * done / total) : width;
+  fmt::print(stderr, "\r[{}{}] {}/{} {}", std::string(fill, '#'), std::string(width - fill, '-'), done, total, what);
+  if (done == total) fmt::print(stderr, "\n");
+}
+
+int generate(const Options& o) {
+  jig::bench::GenerateOptions g = o.gen;
+  g.cuts.clear(), g.supports.clear();
+  for (const std::string& c : o.cuts) {
+    const auto k = jig::parse_cut_kind(c);
+    if (!k) throw jig::InputError(fmt::format("--cuts: unknown cut '{}' (straight, stepped, peg)", c));
+    g.cuts.push_back(*k);
+  }
+  for (const std::string& s : o.supports) {
+    const auto k = jig::bench::parse_support_kind(s);
+    if (!k) throw jig::InputError(fmt::format("--supports: unknown support '{}' (wall, corner, post)", s));
+    g.supports.push_back(*k);
+  }
+  std::vector<jig::Outline> outlines;
+  for (const std::string& src : o.from)
+    for (jig::Outline& ol : jig::bench::load_outlines(src, jig::bench::shared_datasets(), jig::bench::project_datasets()))
+      outlines.push_back(std::move(ol));
+  fmt::print(stderr, "generating {} instances from {} outlines (seed {})\n", g.count, outlines.size(), g.seed);
+  const auto instances = jig::bench::generate(outlines, g);
+  jig::bench::write_instances(o.generate, instances, g, o.from);
+  fmt::print(stderr, "wrote {} scenes and manifest.json to {}\n", instances.size(), o.generate);
+  return 0;
+}
+
+int bench(const Options& o) {
+  std::vector<jig::bench::Dataset> sets;
+  if (o.datasets.empty()) sets.push_back(jig::bench::open_dataset(jig::bench::regression_set()));
+  for (const std::string& d : o.datasets) sets.push_back(jig::bench::open_dataset(d));
+  std::size_t total = 0;
+  for (const auto& d : sets) total += d.scenes.size();
+  std::vector<std::pair<std::string, std::vector<jig::bench::InstanceResult>>> by_ranker;
+  for (const std::string& ranker : o.rankers) {
+    jig::bench::RunOptions ro;
+    ro.planner.ranker = ranker;
+    ro.planner.seed = o.seed;
+    ro.planner.time_limit_s = o.time_limit;
+    ro.planner.max_grasps_per_role = o.max_grasps;
+    ro.planner.grasp.sampling.spacing = o.spacing;
+    ro.jobs = o.jobs;
+    const std::string what = "instances (" + ranker + ")";
+    ro.progress = [&](std::size_t done, std::size_t n) {
+      if (done == n || done % std::max<std::size_t>(1, n / 200) == 0) progress(done, n, what);
+    };
+    fmt::print(stderr, "planning {} instances with ranker {}, {} jobs\n", total, ranker, o.jobs);
+    by_ranker.emplace_back(ranker, jig::bench::run_bench(sets, ro));
+  }
+  const auto& results = by_ranker.front().second;
+  int code = 0;
+  std::vector<jig::bench::Summary> rows;
+  for (const auto& d : sets) {
+    std::vector<jig::bench::InstanceResult> mine;
+    for (const auto& r : results)
+      if (r.dataset == d.name) mine.push_back(r);
+    rows.push_back(jig::bench::summarise(d.name, mine));
+    const int expected = o.min_solved >= 0 && sets.size() == 1 ? o.min_solved : d.expected_solved;
+    if (expected >= 0 && rows.back().solved < expected) {
+      fmt::print(stderr, "REGRESSION: {}: {} solved, expected at least {}\n", d.name, rows.back().solved, expected);
+      code = 1;
+    }
+  }
+  const jig::bench::Summary overall = jig::bench::summarise("all", results);
+  for (const auto& [ranker, rs] : by_ranker) {
+    std::vector<jig::bench::Summary> table = rows;
+    if (ranker != by_ranker.front().first) {
+      table.clear();
+      for (const auto& d : sets) {
+        std::vector<jig::bench::InstanceResult> mine;
+        for (const auto& r : rs)
+          if (r.dataset == d.name) mine.push_back(r);
+        table.push_back(jig::bench::summarise(d.name, mine));
+      }
+    }
+    table.push_back(jig::bench::summarise("all", rs));
+    fmt::print(stderr, "\nranker {}:\n{}", ranker, jig::bench::format_table(table));
+  }
+  for (const auto& r : results)
+    if (r.outcome == jig::bench::Outcome::invalid || r.outcome == jig::bench::Outcome::error)
+      fmt::print(stderr, "{}: {}/{}: {}\n", jig::bench::to_string(r.outcome), r.dataset, r.file, r.reason);
+  if (overall.invalid > 0) {
+    fmt::print(stderr, "FAIL: {} invalid plans\n", overall.invalid);
+    code = 1;
+  }
+  if (!o.json.empty()) jig::write_file_atomic(o.json, jig::bench::results_json(results, rows, overall));
+  if (!o.plots.empty())
+    for (const fs::path& p : jig::bench::write_plots(o.plots, results, by_ranker)) fmt::print(stderr, "plot: {}\n", p.string());
+  return code;
+}
+
+const bool registered = jig::app::add_command(
+    "bench", "Plans and checks every instance of benchmark datasets (default: the regression set); or --generate one",
+    [](CLI::App& sub) -> jig::app::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("DATASET", o->datasets, "Folders of jig-scene/1 files (or scene files); default datasets/regression");
+      sub.add_option("--json", o->json, "Write one record per instance plus the summary (JSON)");
+      sub.add_option("--plots", o->plots, "Write SVG plots into this folder");
+      sub.add_option("--ranker", o->rankers, "quality | svm:MODEL | random; several (comma-separated) compare them, the first is reported")
+          ->delimiter(',')->capture_default_str();
+      sub.add_option("--jobs", o->jobs, "Instances planned in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--time-limit", o->time_limit, "Per-instance time limit [s]")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--max-grasps", o->max_grasps, "Ranked grasps tried per role")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--spacing", o->spacing, "Contact sample spacing [mm]")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--seed", o->seed, "Planner seed (random ranker); with --generate, the generator's seed")->capture_default_str();
+      sub.add_option("--min-solved", o->min_solved, "Exit 1 when fewer are solved (one dataset; overrides its expected.json)");
+      sub.add_option("--generate", o->generate, "Generate instances into this folder instead of benchmarking");
+      sub.add_option("--from", o->from, "--generate: outline sources: esicup, mpeg7, own, a folder or a file")
+          ->delimiter(',')->capture_default_str();
+      sub.add_option("--count", o->gen.count, "--generate: instances")->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--resample", o->gen.resample, "--generate: resample outlines to N vertices (0: simplify instead)")->capture_default_str();
+      sub.add_option("--simplify", o->gen.simplify_tolerance, "--generate: simplification tolerance [mm]")->capture_default_str();
+      sub.add_option("--min-size", o->gen.min_size, "--generate: smallest outline size [mm]")->capture_default_str();
+      sub.add_option("--max-size", o->gen.max_size, "--generate: largest outline size [mm]")->capture_default_str();
+      sub.add_option("--max-distractors", o->gen.max_distractors, "--generate: distractor objects, 0..N")->capture_default_str();
+      sub.add_option("--overlap", o->gen.overlap, "--generate: goal.overlap of the scenes")->capture_default_str();
+      sub.add_option("--cuts", o->cuts, "--generate: straight,stepped,peg")->delimiter(',')->capture_default_str();
+      sub.add_option("--supports", o->supports, "--generate: wall,corner,post")->delimiter(',')->capture_default_str();
+      return [o]() {
+        if (!o->generate.empty()) {
+          o->gen.seed = o->seed;
+          return generate(*o);
+        }
+        return bench(*o);
+      };
+    });
+}  // namespace
+#endif

@@ -1,0 +1,78 @@
+#pragma once
+// Benchmark runner: plans every instance of one or more datasets, checks every
+// solved plan with the independent checker (check_plan), and summarises.
+// Results depend only on the instances and options, not on `jobs` (except
+// time_ms and, near the time limit, which instances time out).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "jig/grasp/planner.hpp"
+
+namespace jig::bench {
+
+enum class Outcome { solved, infeasible, invalid, timeout, error };
+const char* to_string(Outcome o);
+
+struct InstanceResult {
+  std::string dataset;   // folder name
+  std::string file;      // scene file name
+  std::string ranker;
+  int vertices = 0;      // vertices of a + b
+  int objects = 0;       // movable objects
+  Outcome outcome = Outcome::error;
+  std::string reason;    // infeasible reason, first violation, or error message
+  int moves = 0;
+  double time_ms = 0;
+  long long candidates = 0, ranked = 0, backtracks = 0;
+};
+
+struct Dataset {
+  std::string name;
+  std::vector<std::filesystem::path> scenes;  // sorted
+  int expected_solved = -1;                    // from <dir>/expected.json {"solved": N}, -1 if none
+};
+
+// A folder (every *.json but manifest.json / expected.json, sorted) or one scene
+// file. Throws InputError naming the path when missing or empty.
+Dataset open_dataset(const std::filesystem::path& path);
+
+struct RunOptions {
+  grasp::PlannerOptions planner;  // ranker, seed, time limit, ...
+  int jobs = 1;                   // worker threads
+  // Called after each finished instance (from worker threads, serialised): done, total.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+// Plans and checks every scene of every dataset; results in dataset, file order.
+std::vector<InstanceResult> run_bench(const std::vector<Dataset>& datasets, const RunOptions& options);
+
+struct Summary {
+  std::string name;  // dataset name or "all"
+  int instances = 0, solved = 0, infeasible = 0, invalid = 0, timeouts = 0, errors = 0;
+  double time_median = 0, time_p95 = 0, time_max = 0;  // [ms] over all instances
+  double candidates_median = 0, backtracks_mean = 0;
+  double exponent = 0;  // least-squares slope of log(time) vs log(vertices), 0 if undefined
+};
+
+Summary summarise(const std::string& name, const std::vector<InstanceResult>& results);
+// Nearest-rank percentile (q in [0, 1]) of `v` (copied); 0 for an empty vector.
+double percentile(std::vector<double> v, double q);
+// Least-squares slope of log(y) against log(x) over pairs with x, y > 0 (0 if < 2 distinct x).
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
+
+// The table (one row per summary), for stderr.
+std::string format_table(const std::vector<Summary>& rows);
+// {"summary": {...cli.md fields..., "datasets": [...]}, "instances": [...]}.
+std::string results_json(const std::vector<InstanceResult>& results, const std::vector<Summary>& per_dataset,
+                         const Summary& overall);
+
+// SVG plots into `dir`: time_vs_vertices.svg (log-log, fitted slope), solve_rate.svg
+// (per dataset), and, when `by_ranker` has more than one entry, rankers.svg
+// (backtracks and time before success per ranker). Returns the files written.
+std::vector<std::filesystem::path> write_plots(
+    const std::filesystem::path& dir, const std::vector<InstanceResult>& results,
+    const std::vector<std::pair<std::string, std::vector<InstanceResult>>>& by_ranker);
+
+}  // namespace jig::bench

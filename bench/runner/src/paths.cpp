@@ -1,0 +1,11 @@
+#include "jig/bench/paths.hpp"
+
+#include "jig/geometry/outlines.hpp"
+
+namespace jig::bench {
+
+std::filesystem::path shared_datasets() { return shared_datasets_dir(JIG_SHARED_DATASETS); }
+std::filesystem::path project_datasets() { return JIG_DATASETS; }
+std::filesystem::path regression_set() { return project_datasets() / "regression"; }
+
+}  // namespace jig::bench

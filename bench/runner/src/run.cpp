@@ -1,0 +1,360 @@
+// Benchmark runner (run.hpp).
+#include "jig/bench/run.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "jig/geometry/check.hpp"
+#include "jig/geometry/error.hpp"
+#include "jig/geometry/file_io.hpp"
+
+namespace jig::bench {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::solved: return "solved";
+    case Outcome::infeasible: return "infeasible";
+    case Outcome::invalid: return "invalid";
+    case Outcome::timeout: return "timeout";
+    case Outcome::error: return "error";
+  }
+  return "?";
+}
+
+Dataset open_dataset(const fs::path& path) {
+  Dataset d;
+  if (fs::is_directory(path)) {
+    d.name = (path.filename().empty() ? path.parent_path() : path).filename().string();
+    for (const auto& e : fs::directory_iterator(path)) {
+      const fs::path p = e.path();
+      if (!e.is_regular_file() || p.extension() != ".json") continue;
+      if (p.filename() == "manifest.json" || p.filename() == "expected.json") continue;
+      d.scenes.push_back(p);
+    }
+    std::sort(d.scenes.begin(), d.scenes.end());
+    if (d.scenes.empty()) throw InputError(fmt::format("{}: no scene files (*.json) in the folder", path.string()));
+    if (fs::exists(path / "expected.json")) {
+      const Json j = Json::parse(read_file(path / "expected.json"), nullptr, false);
+      if (!j.is_object() || !j.contains("solved") || !j["solved"].is_number_integer())
+        throw InputError(fmt::format("{}: field 'solved' must be an integer", (path / "expected.json").string()));
+      d.expected_solved = j["solved"].get<int>();
+    }
+  } else if (fs::is_regular_file(path)) {
+    d.name = path.stem().string();
+    d.scenes.push_back(path);
+  } else {
+    throw InputError(fmt::format("{}: no such dataset (a folder of scenes or a scene file)", path.string()));
+  }
+  return d;
+}
+
+namespace {
+InstanceResult run_one(const std::string& dataset, const fs::path& file, const grasp::PlannerOptions& po) {
+  InstanceResult r;
+  r.dataset = dataset;
+  r.file = file.filename().string();
+  r.ranker = po.ranker;
+  try {
+    const Scene scene = read_scene(file);
+    r.objects = static_cast<int>(scene.objects.size());
+    for (const std::string& id : {scene.goal.a, scene.goal.b})
+      if (const Body* b = scene.find(id)) r.vertices += static_cast<int>(b->polygon.size());
+    const Plan plan = grasp::plan_assembly(scene, po);
+    r.time_ms = plan.stats.time_ms;
+    r.candidates = plan.stats.candidates;
+    r.ranked = plan.stats.ranked;
+    r.backtracks = plan.stats.backtracks;
+    r.moves = static_cast<int>(plan.moves.size());
+    if (plan.solved) {
+      const CheckReport report = check_plan(scene, plan);
+      r.outcome = report.valid() ? Outcome::solved : Outcome::invalid;
+      if (!report.valid()) r.reason = to_string(report.violations.front(), plan);
+    } else {
+      r.reason = plan.reason.value_or("");
+      r.outcome = r.reason == "time limit" ? Outcome::timeout : Outcome::infeasible;
+    }
+  } catch (const std::exception& e) {
+    r.outcome = Outcome::error;
+    r.reason = e.what();
+  }
+  return r;
+}
+}  // namespace
+
+std::vector<InstanceResult> run_bench(const std::vector<Dataset>& datasets, const RunOptions& o) {
+  std::vector<std::pair<std::string, fs::path>> work;
+  for (const Dataset& d : datasets)
+    for (const fs::path& p : d.scenes) work.emplace_back(d.name, p);
+  std::vector<InstanceResult> results(work.size());
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex m;
+  // Each instance is planned independently with the same options, into its own
+  // slot, so the result does not depend on which thread runs it.
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < work.size();) {
+      results[i] = run_one(work[i].first, work[i].second, o.planner);
+      const std::lock_guard<std::mutex> lock(m);
+      ++done;
+      if (o.progress) o.progress(done, work.size());
+    }
+  };
+  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, work.size()))));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  return results;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
+}
+
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!(x[i] > 0) || !(y[i] > 0)) continue;
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
+  }
+  const double den = n * sxx - sx * sx;
+  if (n < 2 || den <= 1e-12 * std::max(1.0, n * sxx)) return 0;
+  return (n * sxy - sx * sy) / den;
+}
+
+Summary summarise(const std::string& name, const std::vector<InstanceResult>& results) {
+  Summary s;
+  s.name = name;
+  std::vector<double> times, cands, xs;
+  double bt = 0;
+  for (const InstanceResult& r : results) {
+    ++s.instances;
+    switch (r.outcome) {
+      case Outcome::solved: ++s.solved; break;
+      case Outcome::infeasible: ++s.infeasible; break;
+      case Outcome::invalid: ++s.invalid; break;
+      case Outcome::timeout: ++s.timeouts; break;
+      case Outcome::error: ++s.errors; break;
+    }
+    times.push_back(r.time_ms);
+    cands.push_back(static_cast<double>(r.candidates));
+    xs.push_back(r.vertices);
+    bt += static_cast<double>(r.backtracks);
+  }
+  s.time_median = percentile(times, 0.5);
+  s.time_p95 = percentile(times, 0.95);
+  s.time_max = percentile(times, 1.0);
+  s.candidates_median = percentile(cands, 0.5);
+  s.backtracks_mean = results.empty() ? 0 : bt / static_cast<double>(results.size());
+  s.exponent = loglog_slope(xs, times);
+  return s;
+}
+
+std::string format_table(const std::vector<Summary>& rows) {
+  std::string out = fmt::format("{:<22} {:>6} {:>6} {:>6} {:>7} {:>6} {:>5} {:>9} {:>9} {:>9} {:>8} {:>8} {:>6}\n",
+                                "dataset", "inst", "solved", "infeas", "invalid", "tmout", "error", "med ms",
+                                "p95 ms", "max ms", "cand med", "bt mean", "exp");
+  for (const Summary& s : rows)
+    out += fmt::format("{:<22} {:>6} {:>6} {:>6} {:>7} {:>6} {:>5} {:>9.1f} {:>9.1f} {:>9.1f} {:>8.0f} {:>8.2f} {:>6.2f}\n",
+                       s.name, s.instances, s.solved, s.infeasible, s.invalid, s.timeouts, s.errors, s.time_median,
+                       s.time_p95, s.time_max, s.candidates_median, s.backtracks_mean, s.exponent);
+  return out;
+}
+
+namespace {
+Json summary_json(const Summary& s) {
+  return {{"name", s.name},
+          {"instances", s.instances},
+          {"solved", s.solved},
+          {"infeasible", s.infeasible},
+          {"invalid", s.invalid},
+          {"timeouts", s.timeouts},
+          {"errors", s.errors},
+          {"time_ms", {{"median", s.time_median}, {"p95", s.time_p95}, {"max", s.time_max}}},
+          {"candidates_median", s.candidates_median},
+          {"backtracks_mean", s.backtracks_mean},
+          {"time_exponent", s.exponent}};
+}
+}  // namespace
+
+std::string results_json(const std::vector<InstanceResult>& results, const std::vector<Summary>& per_dataset,
+                         const Summary& overall) {
+  Json summary = summary_json(overall);
+  summary["datasets"] = Json::array();
+  for (const Summary& s : per_dataset) summary["datasets"].push_back(summary_json(s));
+  Json list = Json::array();
+  for (const InstanceResult& r : results)
+    list.push_back({{"dataset", r.dataset},
+                    {"file", r.file},
+                    {"ranker", r.ranker},
+                    {"vertices", r.vertices},
+                    {"objects", r.objects},
+                    {"status", to_string(r.outcome)},
+                    {"reason", r.reason},
+                    {"moves", r.moves},
+                    {"time_ms", r.time_ms},
+                    {"candidates", r.candidates},
+                    {"ranked", r.ranked},
+                    {"backtracks", r.backtracks}});
+  return Json{{"summary", summary}, {"instances", list}}.dump(1) + "\n";
+}
+
+// --- plots (plain SVG: no plotting library among the project's dependencies) ---
+
+namespace {
+struct Svg {
+  std::string body;
+  double w, h;
+  void line(double x1, double y1, double x2, double y2, const char* color, double width = 1) {
+    body += fmt::format("<line x1='{:.1f}' y1='{:.1f}' x2='{:.1f}' y2='{:.1f}' stroke='{}' stroke-width='{}'/>\n", x1, y1,
+                        x2, y2, color, width);
+  }
+  void text(double x, double y, const std::string& s, int size = 12, const char* anchor = "middle") {
+    std::string esc;
+    for (char c : s) esc += c == '<' ? std::string("&lt;") : c == '&' ? std::string("&amp;") : std::string(1, c);
+    body += fmt::format("<text x='{:.1f}' y='{:.1f}' font-size='{}' text-anchor='{}' font-family='sans-serif'>{}</text>\n",
+                        x, y, size, anchor, esc);
+  }
+  void rect(double x, double y, double rw, double rh, const char* color) {
+    body += fmt::format("<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='{}'/>\n", x, y, rw, rh, color);
+  }
+  void circle(double x, double y, double r, const char* color) {
+    body += fmt::format("<circle cx='{:.1f}' cy='{:.1f}' r='{}' fill='{}' fill-opacity='0.6'/>\n", x, y, r, color);
+  }
+  std::string str() const {
+    return fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' viewBox='0 0 {} {}'>\n"
+                       "<rect width='100%' height='100%' fill='white'/>\n{}</svg>\n",
+                       w, h, w, h, body);
+  }
+};
+
+// Horizontal bar chart: one bar per (label, value), value axis from 0 to max.
+void bar_panel(Svg& svg, double x0, double y0, double pw, const std::string& title,
+               const std::vector<std::pair<std::string, double>>& bars, const std::string& fmt_spec) {
+  svg.text(x0 + pw / 2, y0, title, 13);
+  double vmax = 0;
+  for (const auto& b : bars) vmax = std::max(vmax, b.second);
+  if (vmax <= 0) vmax = 1;
+  const double label_w = 150, bar_h = 20;
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    const double y = y0 + 15 + static_cast<double>(i) * (bar_h + 6);
+    svg.text(x0 + label_w - 6, y + 15, bars[i].first, 12, "end");
+    const double len = (pw - label_w - 60) * bars[i].second / vmax;
+    svg.rect(x0 + label_w, y, std::max(1.0, len), bar_h, "#4a7ebb");
+    svg.text(x0 + label_w + len + 4, y + 15, fmt::format(fmt::runtime(fmt_spec), bars[i].second), 11, "start");
+  }
+}
+}  // namespace
+
+std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<InstanceResult>& results,
+                                  const std::vector<std::pair<std::string, std::vector<InstanceResult>>>& by_ranker) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("{}: cannot create folder: {}", dir.string(), ec.message()));
+  std::vector<fs::path> written;
+  {
+    // Planning time vs contour size, log-log, with the least-squares line.
+    Svg svg{"", 640, 480};
+    const double L = 70, R = 610, T = 40, B = 420;
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    std::vector<double> xs, ys;
+    for (const InstanceResult& r : results)
+      if (r.vertices > 0 && r.time_ms > 0) {
+        xs.push_back(r.vertices), ys.push_back(r.time_ms);
+        xmin = std::min(xmin, std::log10(r.vertices)), xmax = std::max(xmax, std::log10(r.vertices));
+        ymin = std::min(ymin, std::log10(r.time_ms)), ymax = std::max(ymax, std::log10(r.time_ms));
+      }
+    if (xs.empty()) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+    xmin = std::floor(xmin), xmax = std::max(xmin + 1, std::ceil(xmax)), ymin = std::floor(ymin),
+    ymax = std::max(ymin + 1, std::ceil(ymax));
+    auto px = [&](double lx) { return L + (R - L) * (lx - xmin) / (xmax - xmin); };
+    auto py = [&](double ly) { return B - (B - T) * (ly - ymin) / (ymax - ymin); };
+    svg.line(L, B, R, B, "black"), svg.line(L, B, L, T, "black");
+    for (double e = xmin; e <= xmax; ++e) svg.line(px(e), B, px(e), B + 5, "black"), svg.text(px(e), B + 20, fmt::format("1e{:.0f}", e));
+    for (double e = ymin; e <= ymax; ++e)
+      svg.line(L - 5, py(e), L, py(e), "black"), svg.text(L - 8, py(e) + 4, fmt::format("1e{:.0f}", e), 12, "end");
+    for (const InstanceResult& r : results)
+      if (r.vertices > 0 && r.time_ms > 0)
+        svg.circle(px(std::log10(r.vertices)), py(std::log10(r.time_ms)), 2.5,
+                   r.outcome == Outcome::solved ? "#2a8a2a" : r.outcome == Outcome::invalid ? "red" : "#999999");
+    const double k = loglog_slope(xs, ys);
+    if (k != 0) {
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < xs.size(); ++i) mx += std::log10(xs[i]), my += std::log10(ys[i]);
+      mx /= static_cast<double>(xs.size()), my /= static_cast<double>(xs.size());
+      svg.line(px(xmin), py(my + k * (xmin - mx)), px(xmax), py(my + k * (xmax - mx)), "#c04020", 1.5);
+    }
+    svg.text(320, 22, fmt::format("planning time vs vertices of a + b ({} instances), fitted exponent {:.2f}", xs.size(), k), 14);
+    svg.text(340, 465, "vertices (a + b), log scale");
+    svg.text(20, 230, "ms", 12);
+    svg.text(560, 60, "green: solved, grey: not", 11, "end");
+    write_file_atomic(dir / "time_vs_vertices.svg", svg.str());
+    written.push_back(dir / "time_vs_vertices.svg");
+  }
+  {
+    // Solve rate per dataset.
+    std::map<std::string, std::pair<int, int>> per;  // solved, instances
+    std::vector<std::string> order;
+    for (const InstanceResult& r : results) {
+      if (!per.count(r.dataset)) order.push_back(r.dataset);
+      per[r.dataset].first += r.outcome == Outcome::solved;
+      per[r.dataset].second += 1;
+    }
+    std::vector<std::pair<std::string, double>> bars;
+    for (const std::string& d : order)
+      bars.emplace_back(fmt::format("{} ({}/{})", d, per[d].first, per[d].second),
+                        100.0 * per[d].first / std::max(1, per[d].second));
+    Svg svg{"", 640, 60 + 26.0 * static_cast<double>(bars.size())};
+    bar_panel(svg, 10, 25, 620, "solve rate per dataset [%]", bars, "{:.1f}%");
+    write_file_atomic(dir / "solve_rate.svg", svg.str());
+    written.push_back(dir / "solve_rate.svg");
+  }
+  if (by_ranker.size() > 1) {
+    // Ranker comparison on the instances every ranker solved: backtracks (placements
+    // tried and rejected) before success, and planning time.
+    std::vector<std::pair<std::string, double>> solved, backtracks, time;
+    const std::size_t n = by_ranker.front().second.size();
+    std::vector<bool> common(n, true);
+    for (const auto& [name, rs] : by_ranker)
+      for (std::size_t i = 0; i < n && i < rs.size(); ++i) common[i] = common[i] && rs[i].outcome == Outcome::solved;
+    const auto n_common = std::count(common.begin(), common.end(), true);
+    for (const auto& [name, rs] : by_ranker) {
+      int s = 0;
+      double bt = 0;
+      std::vector<double> t;
+      for (std::size_t i = 0; i < rs.size(); ++i) {
+        s += rs[i].outcome == Outcome::solved;
+        if (i < n && common[i]) bt += static_cast<double>(rs[i].backtracks), t.push_back(rs[i].time_ms);
+      }
+      solved.emplace_back(name, s);
+      backtracks.emplace_back(name, n_common ? bt / static_cast<double>(n_common) : 0);
+      time.emplace_back(name, percentile(t, 0.5));
+    }
+    const double ph = 40 + 26.0 * static_cast<double>(by_ranker.size());
+    Svg svg{"", 640, 20 + 3 * ph};
+    bar_panel(svg, 10, 25, 620, fmt::format("instances solved (of {})", n), solved, "{:.0f}");
+    bar_panel(svg, 10, 25 + ph, 620, fmt::format("mean backtracks before success ({} solved by all)", n_common), backtracks,
+              "{:.2f}");
+    bar_panel(svg, 10, 25 + 2 * ph, 620, "median planning time on those [ms]", time, "{:.1f}");
+    write_file_atomic(dir / "rankers.svg", svg.str());
+    written.push_back(dir / "rankers.svg");
+  }
+  return written;
+}
+
+}  // namespace jig::bench
