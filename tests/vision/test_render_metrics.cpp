@@ -67,3 +67,39 @@ TEST(Metrics, ClosedFormIoUAndHausdorff) {
   EXPECT_NEAR(boundary_hausdorff(a, c), std::sqrt(2.0), 0.02);  // corners are sqrt(2) apart
   EXPECT_NEAR(polygon_iou(a, c), 100.0 / 144.0, 1e-12);
 }
+
+// Reference: area of the intersection by dense point sampling of random
+// (non-convex, star-shaped) polygon pairs.
+TEST(Metrics, IoUAgreesWithSampling) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> R(0.5, 1.0), U(-0.6, 0.6);
+  auto star = [&](Vec2d c) {
+    std::vector<Vec2d> v;
+    for (int i = 0; i < 12; ++i) {
+      const double r = R(rng), t = i * M_PI / 6;
+      v.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
+    }
+    return v;
+  };
+  auto in = [](const std::vector<Vec2d>& poly, Vec2d p) {
+    bool r = false;
+    for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++)
+      if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+          p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+        r = !r;
+    return r;
+  };
+  for (int k = 0; k < 30; ++k) {
+    const auto a = star({0, 0}), b = star({U(rng), U(rng)});
+    int ia = 0, iu = 0;
+    const int N = 400;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        const Vec2d p{-2 + 4.0 * (i + 0.5) / N, -2 + 4.0 * (j + 0.5) / N};
+        const bool x = in(a, p), y = in(b, p);
+        ia += x && y;
+        iu += x || y;
+      }
+    EXPECT_NEAR(polygon_iou(a, b), static_cast<double>(ia) / iu, 0.01) << k;
+  }
+}

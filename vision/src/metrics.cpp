@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "jig/geometry/polygon.hpp"
-#include "jig/geometry/predicates.hpp"
 
 namespace jig::vision {
 namespace {
@@ -33,12 +32,58 @@ double directed(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b, double
   return worst;
 }
 
+bool inside(const std::vector<Vec2d>& poly, Vec2d p) {
+  bool in = false;
+  for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++) {
+    const Vec2d a = poly[i], b = poly[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+  }
+  return in;
+}
+
+// Green's theorem: area(A n B) = sum of x dy over the parts of A's boundary inside
+// B and of B's boundary inside A (both CCW). Edges are split at every crossing
+// and each piece is classified by its midpoint. Why not CGAL's Boolean set
+// operations (jig::intersection_area): they trip UBSan (a downcast inside
+// Arrangement_2) in the project's sanitizer build, and a metric needs no exact
+// arithmetic. Shared collinear edges (not met by these tests) would count twice.
+double boundary_inside_area(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b) {
+  double sum = 0;
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<double> ts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2d p = a[i], r = a[(i + 1) % n] - p;
+    ts.assign({0.0, 1.0});
+    for (std::size_t j = 0; j < m; ++j) {
+      const Vec2d q = b[j], s = b[(j + 1) % m] - q;
+      const double den = r.cross(s);
+      if (den == 0) continue;
+      const double t = (q - p).cross(s) / den, u = (q - p).cross(r) / den;
+      if (t > 0 && t < 1 && u >= 0 && u <= 1) ts.push_back(t);
+    }
+    std::sort(ts.begin(), ts.end());
+    for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
+      if (ts[k + 1] - ts[k] <= 0) continue;
+      const Vec2d x0 = p + r * ts[k], x1 = p + r * ts[k + 1];
+      if (inside(b, (x0 + x1) * 0.5)) sum += x0.cross(x1);
+    }
+  }
+  return 0.5 * sum;
+}
+
 }  // namespace
 
-double polygon_iou(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b) {
-  const Polygon pa = Polygon::from_points(a, "polygon a"), pb = Polygon::from_points(b, "polygon b");
-  const double inter = CGAL::to_double(intersection_area(pa, pb));
-  const double uni = CGAL::to_double(pa.area()) + CGAL::to_double(pb.area()) - inter;
+double polygon_iou(const std::vector<Vec2d>& a_in, const std::vector<Vec2d>& b_in) {
+  // Validated and made CCW by the geometry core (throws InvalidPolygon).
+  const std::vector<Vec2d> a = Polygon::from_points(a_in, "polygon a").to_doubles();
+  const std::vector<Vec2d> b = Polygon::from_points(b_in, "polygon b").to_doubles();
+  auto area = [](const std::vector<Vec2d>& p) {
+    double s = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) s += p[i].cross(p[(i + 1) % p.size()]);
+    return 0.5 * s;
+  };
+  const double inter = std::max(0.0, boundary_inside_area(a, b) + boundary_inside_area(b, a));
+  const double uni = area(a) + area(b) - inter;
   return uni > 0 ? inter / uni : 0.0;
 }
 

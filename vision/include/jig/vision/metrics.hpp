@@ -6,8 +6,8 @@
 
 namespace jig::vision {
 
-// Intersection over union, exact (CGAL Boolean operations). Precondition:
-// both simple polygons. Throws InvalidPolygon otherwise.
+// Intersection over union (Green's theorem on the boundary pieces, doubles).
+// Precondition: both simple polygons; throws InvalidPolygon otherwise.
 double polygon_iou(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b);
 
 // Symmetric Hausdorff distance between the two boundaries [mm], boundaries
