@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+
 namespace jig::arm {
 
 const char* to_string(BusStatus s) {
@@ -70,12 +72,12 @@ BusResult Bus::transact(const Bytes& packet, std::uint8_t id, bool expects_reply
     bool corrupt = false;
     const auto deadline = sent + options_.timeout;
     for (;;) {
-      const auto now = clock::now();
-      if (now >= deadline) break;
+      // At least one read, even when this thread was descheduled past the deadline:
+      // a reply already waiting is taken, not counted as a timeout.
+      const auto left = std::max(clock::duration::zero(), deadline - clock::now());
       std::uint8_t buf[256];
-      const IoResult r =
-          transport_.read_some(buf, std::chrono::duration_cast<std::chrono::microseconds>(deadline - now) +
-                                        std::chrono::microseconds(1));
+      const IoResult r = transport_.read_some(
+          buf, std::chrono::duration_cast<std::chrono::microseconds>(left) + std::chrono::microseconds(1));
       if (r.status == IoStatus::closed) {
         result.status = BusStatus::port_error;
         result.cause = fmt::format("servo {}: port lost waiting for the reply to {} ({})", id, desc, r.cause);
@@ -112,6 +114,7 @@ BusResult Bus::transact(const Bytes& packet, std::uint8_t id, bool expects_reply
         return result;
       }
       if (corrupt && parser_.buffered() == 0) break;  // the reply was damaged: no point waiting
+      if (clock::now() >= deadline) break;
     }
     last = corrupt ? BusStatus::corrupt : BusStatus::timeout;
     if (last == BusStatus::timeout) ++stats_.timeouts;

@@ -232,7 +232,8 @@ TEST(Cli, SimKilledMidPlanGivesExit3AndACompleteLog) {
   Sim sim({"--time-scale", "2"}, "sim-killed");
   const auto log = test::tmp("killed.jsonl");
   std::filesystem::remove(log);
-  Proc exec = spawn({"exec", test::fixture_plan().string(), "--port", sim.pty, "--log", log.string()}, "exec-killed", false);
+  Proc exec = spawn({"exec", test::fixture_plan().string(), "--port", sim.pty, "--arm", patient_arm(), "--log", log.string()},
+                    "exec-killed", false);
   // Wait until a few steps have run, then kill the simulator.
   const auto partial = log.string() + ".partial";
   for (int i = 0; i < 2000; ++i) {
