@@ -81,7 +81,43 @@ class LosingTransport final : public Transport {
   Transport& inner_;
   int left_;
 };
+// A transport that loses every `every`-th SYNC_WRITE on the wire (it never reaches the servos).
+class LossyBroadcastTransport final : public Transport {
+ public:
+  LossyBroadcastTransport(Transport& inner, int every) : inner_(inner), every_(every) {}
+  IoResult write(std::span<const std::uint8_t> b) override {
+    if (b.size() > 4 && b[2] == kBroadcastId && b[4] == static_cast<std::uint8_t>(Instruction::sync_write) &&
+        ++syncs_ % every_ == 0) {
+      ++lost;
+      return {IoStatus::ok, b.size(), {}};
+    }
+    return inner_.write(b);
+  }
+  IoResult read_some(std::span<std::uint8_t> b, std::chrono::microseconds t) override { return inner_.read_some(b, t); }
+  void discard_input() override { inner_.discard_input(); }
+  int lost = 0;
+
+ private:
+  Transport& inner_;
+  int every_, syncs_ = 0;
+};
 }  // namespace
+
+TEST(Executor, LostBroadcastGoalsAreSeenInThePollAndSentAgain) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimOptions o;
+  o.time_scale = kFastTime;
+  SimTransport sim(o);
+  LossyBroadcastTransport t(sim, 5);
+  Bus bus(t, bus_options(arm));
+  const auto rep = execute(traj, arm, bus, nullptr);
+  ASSERT_EQ(rep.status, ExecStatus::done) << rep.reason;
+  EXPECT_GT(t.lost, 3);
+  EXPECT_EQ(rep.goal_resends, t.lost);
+  for (int i = 0; i < kServos; ++i)
+    EXPECT_NEAR(sim.bus().servo(arm.servo_ids()[i])->position(), traj.steps.back().goal[i], arm.motion.arrive_tolerance);
+}
 
 TEST(Executor, FixturePlanEndsWithEveryServoAtItsFinalTarget) {
   const ArmConfig arm = test::fast_arm();
