@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "jig/bench/generate.hpp"
@@ -31,6 +32,7 @@ struct Options {
   double spacing = 2.0;
   std::uint64_t seed = 1;
   int min_solved = -1;
+  bool reference = false;
   // --generate
   std::string generate;
   std::vector<std::string> from{"own"};
@@ -99,6 +101,25 @@ int bench(const Options& o) {
     by_ranker.emplace_back(ranker, jig::bench::run_bench(sets, ro));
   }
   const auto& results = by_ranker.front().second;
+  // Completeness reference: the same planner with brute-force enumeration, half
+  // the contact spacing, no cap on grasps per role and 5x the time limit.
+  std::vector<jig::bench::InstanceResult> ref;
+  if (o.reference) {
+    jig::bench::RunOptions ro;
+    ro.planner.ranker = o.rankers.front();
+    ro.planner.seed = o.seed;
+    ro.planner.time_limit_s = 5 * o.time_limit;
+    ro.planner.max_grasps_per_role = 1 << 30;
+    ro.planner.brute = true;
+    ro.planner.grasp.sampling.spacing = o.spacing / 2;
+    ro.jobs = o.jobs;
+    ro.progress = [&](std::size_t done, std::size_t n) {
+      if (done == n || done % std::max<std::size_t>(1, n / 200) == 0) progress(done, n, "instances (reference)");
+    };
+    fmt::print(stderr, "reference: brute enumeration, spacing {} mm, every grasp, {} s limit\n", o.spacing / 2,
+               5 * o.time_limit);
+    ref = jig::bench::run_bench(sets, ro);
+  }
   int code = 0;
   std::vector<jig::bench::Summary> rows;
   for (const auto& d : sets) {
@@ -130,11 +151,38 @@ int bench(const Options& o) {
   for (const auto& r : results)
     if (r.outcome == jig::bench::Outcome::invalid || r.outcome == jig::bench::Outcome::error)
       fmt::print(stderr, "{}: {}/{}: {}\n", jig::bench::to_string(r.outcome), r.dataset, r.file, r.reason);
+  nlohmann::json reference_json;
+  if (o.reference) {
+    const jig::bench::Summary rs = jig::bench::summarise("reference", ref);
+    int solvable = 0, both = 0, only_jig = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const bool r_ok = ref[i].outcome == jig::bench::Outcome::solved, j_ok = results[i].outcome == jig::bench::Outcome::solved;
+      solvable += r_ok, both += r_ok && j_ok, only_jig += j_ok && !r_ok;
+    }
+    fmt::print(stderr, "\nreference:\n{}", jig::bench::format_table({rs}));
+    fmt::print(stderr, "jig solved {} of the {} the reference solved ({:.1f}%); {} solved by jig only\n", both, solvable,
+               solvable ? 100.0 * both / solvable : 0.0, only_jig);
+    reference_json = {{"solved", solvable}, {"jig_solved_of_those", both}, {"jig_only", only_jig},
+                      {"invalid", rs.invalid}, {"timeouts", rs.timeouts},
+                      {"time_ms", {{"median", rs.time_median}, {"p95", rs.time_p95}, {"max", rs.time_max}}}};
+    if (rs.invalid > 0) code = 1;
+  }
   if (overall.invalid > 0) {
     fmt::print(stderr, "FAIL: {} invalid plans\n", overall.invalid);
     code = 1;
   }
-  if (!o.json.empty()) jig::write_file_atomic(o.json, jig::bench::results_json(results, rows, overall));
+  if (!o.json.empty()) {
+    std::string text = jig::bench::results_json(results, rows, overall);
+    if (o.reference || by_ranker.size() > 1) {
+      auto j = nlohmann::json::parse(text);
+      if (o.reference) j["summary"]["reference"] = reference_json;
+      for (std::size_t k = 1; k < by_ranker.size(); ++k)
+        j["summary"]["rankers"][by_ranker[k].first] =
+            nlohmann::json::parse(jig::bench::results_json(by_ranker[k].second, {}, jig::bench::summarise("all", by_ranker[k].second)))["summary"];
+      text = j.dump(1) + "\n";
+    }
+    jig::write_file_atomic(o.json, text);
+  }
   if (!o.plots.empty())
     for (const fs::path& p : jig::bench::write_plots(o.plots, results, by_ranker)) fmt::print(stderr, "plot: {}\n", p.string());
   return code;
@@ -155,6 +203,7 @@ const bool registered = jig::app::add_command(
       sub.add_option("--spacing", o->spacing, "Contact sample spacing [mm]")->capture_default_str()->check(CLI::PositiveNumber);
       sub.add_option("--seed", o->seed, "Planner seed (random ranker); with --generate, the generator's seed")->capture_default_str();
       sub.add_option("--min-solved", o->min_solved, "Exit 1 when fewer are solved (one dataset; overrides its expected.json)");
+      sub.add_flag("--reference", o->reference, "Also run the completeness reference (brute enumeration, denser, uncapped) and compare");
       sub.add_option("--generate", o->generate, "Generate instances into this folder instead of benchmarking");
       sub.add_option("--from", o->from, "--generate: outline sources: esicup, mpeg7, own, a folder or a file")
           ->delimiter(',')->capture_default_str();

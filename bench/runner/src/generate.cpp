@@ -204,6 +204,9 @@ std::optional<Instance> make_instance(const Outline& outline, std::mt19937_64& r
   for (Vec2d p : outline.points) ring.push_back((p - mid) * scale);
   const CutKind kind = o.cuts[rng() % o.cuts.size()];
   const SupportKind support = o.supports[rng() % o.supports.size()];
+  // Poses and distractors from their own stream, so that resampling the outline
+  // (which may change how many cut attempts are needed) keeps the same layout.
+  std::mt19937_64 place_rng(rng());
   std::optional<CutParts> parts;
   try {
     if (o.resample > 0) ring = resample_ring(ring, o.resample);
@@ -227,14 +230,14 @@ std::optional<Instance> make_instance(const Outline& outline, std::mt19937_64& r
   if (!parts) return std::nullopt;
   // Random poses: a and b rotated about their centroids and placed apart, clear of the support.
   const SupportShape sup = support_shape(support);
-  const int n_distract = o.max_distractors > 0 ? static_cast<int>(rng() % (o.max_distractors + 1)) : 0;
+  const int n_distract = o.max_distractors > 0 ? static_cast<int>(place_rng() % (o.max_distractors + 1)) : 0;
   std::vector<std::vector<Vec2d>> shapes{parts->first, parts->second};
   for (int i = 0; i < n_distract; ++i) {
     StarPolygonOptions so;
-    so.radius = uniform(rng, 7, 14);
+    so.radius = uniform(place_rng, 7, 14);
     so.jitter = 0.25;
     so.smooth = true;
-    shapes.push_back(random_star_polygon(rng, 6 + static_cast<int>(rng() % 11), so));
+    shapes.push_back(random_star_polygon(place_rng, 6 + static_cast<int>(place_rng() % 11), so));
   }
   std::vector<Circle> placed;
   std::vector<Pose2d> poses;
@@ -243,12 +246,12 @@ std::optional<Instance> make_instance(const Outline& outline, std::mt19937_64& r
     const double r = radius_about(shape, c);
     bool ok = false;
     for (int attempt = 0; attempt < kPlaceAttempts && !ok; ++attempt) {
-      const Circle k{{uniform(rng, 20 + r, 320 - r), uniform(rng, 20 + r, 260 - r)}, r};
+      const Circle k{{uniform(place_rng, 20 + r, 320 - r), uniform(place_rng, 20 + r, 260 - r)}, r};
       if (!sup.clear(k)) continue;
       ok = std::all_of(placed.begin(), placed.end(),
                        [&](const Circle& q) { return (q.c - k.c).norm() >= q.r + k.r + kGap; });
       if (!ok) continue;
-      const double theta = uniform(rng, -kPi, kPi);
+      const double theta = uniform(place_rng, -kPi, kPi);
       const Vec2d rc = Pose2d{0, 0, theta}.apply(c);
       poses.push_back({k.c.x - rc.x, k.c.y - rc.y, theta});
       placed.push_back(k);
@@ -283,12 +286,17 @@ std::optional<Instance> make_instance(const Outline& outline, std::mt19937_64& r
 
 std::vector<Instance> generate(const std::vector<Outline>& outlines, const GenerateOptions& o) {
   if (outlines.empty() || o.cuts.empty() || o.supports.empty()) throw InputError("generate: nothing to generate from");
-  std::mt19937_64 rng(o.seed);
   std::vector<Instance> out;
   constexpr int kTries = 200;
   for (int i = 0; i < o.count; ++i) {
+    // One stream per (instance, try): instance i is the same whatever the others were.
     std::optional<Instance> inst;
-    for (int t = 0; t < kTries && !inst; ++t) inst = make_instance(outlines[rng() % outlines.size()], rng, o);
+    for (int t = 0; t < kTries && !inst; ++t) {
+      std::seed_seq seq{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
+                        static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t)};
+      std::mt19937_64 rng(seq);
+      inst = make_instance(outlines[rng() % outlines.size()], rng, o);
+    }
     if (!inst) throw InputError(fmt::format("generate: no instance could be made after {} outlines", kTries));
     inst->name = fmt::format("{:04d}-{}-{}-{}", i, sanitize(inst->outline), to_string(inst->cut), to_string(inst->support));
     out.push_back(std::move(*inst));

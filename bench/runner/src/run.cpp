@@ -333,7 +333,8 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
     for (const auto& [name, rs] : by_ranker)
       for (std::size_t i = 0; i < n && i < rs.size(); ++i) common[i] = common[i] && rs[i].outcome == Outcome::solved;
     const auto n_common = std::count(common.begin(), common.end(), true);
-    for (const auto& [name, rs] : by_ranker) {
+    for (const auto& [spec, rs] : by_ranker) {
+      const std::string name = spec.substr(0, spec.find(':'));  // "svm:MODEL" -> "svm"
       int s = 0;
       double bt = 0;
       std::vector<double> t;
