@@ -134,6 +134,13 @@ int bench(const Options& o) {
     }
   }
   const jig::bench::Summary overall = jig::bench::summarise("all", results);
+  // Scaling: slope of the datasets' median time against their median size (log-log).
+  double median_exponent = 0;
+  if (rows.size() > 1) {
+    std::vector<double> xs, ys;
+    for (const auto& r : rows) xs.push_back(r.vertices_median), ys.push_back(r.time_median);
+    median_exponent = jig::bench::loglog_slope(xs, ys);
+  }
   for (const auto& [ranker, rs] : by_ranker) {
     std::vector<jig::bench::Summary> table = rows;
     if (ranker != by_ranker.front().first) {
@@ -151,6 +158,9 @@ int bench(const Options& o) {
   for (const auto& r : results)
     if (r.outcome == jig::bench::Outcome::invalid || r.outcome == jig::bench::Outcome::error)
       fmt::print(stderr, "{}: {}/{}: {}\n", jig::bench::to_string(r.outcome), r.dataset, r.file, r.reason);
+  if (median_exponent != 0)
+    fmt::print(stderr, "time exponent over the datasets' medians (log-log fit of median ms vs median vertices): {:.2f}\n",
+               median_exponent);
   nlohmann::json reference_json;
   if (o.reference) {
     const jig::bench::Summary rs = jig::bench::summarise("reference", ref);
@@ -173,8 +183,9 @@ int bench(const Options& o) {
   }
   if (!o.json.empty()) {
     std::string text = jig::bench::results_json(results, rows, overall);
-    if (o.reference || by_ranker.size() > 1) {
+    {
       auto j = nlohmann::json::parse(text);
+      j["summary"]["median_time_exponent"] = median_exponent;
       if (o.reference) j["summary"]["reference"] = reference_json;
       for (std::size_t k = 1; k < by_ranker.size(); ++k)
         j["summary"]["rankers"][by_ranker[k].first] =

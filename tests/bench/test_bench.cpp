@@ -137,6 +137,7 @@ TEST(BenchStats, PercentilesSlopeAndSummary) {
   for (double v : {64.0, 128.0, 256.0, 512.0}) x.push_back(v), y.push_back(3 * std::pow(v, 1.5));
   EXPECT_NEAR(loglog_slope(x, y), 1.5, 1e-12);
   EXPECT_EQ(loglog_slope({10, 10}, {1, 2}), 0);  // one distinct x: undefined
+  EXPECT_EQ(loglog_slope({10, 15}, {1, 2}), 0);  // sizes too close
   std::vector<InstanceResult> rs(4);
   rs[0].outcome = Outcome::solved, rs[0].time_ms = 10, rs[0].backtracks = 2;
   rs[1].outcome = Outcome::infeasible, rs[1].time_ms = 20;

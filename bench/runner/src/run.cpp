@@ -134,6 +134,9 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
   }
   const double den = n * sxx - sx * sx;
   if (n < 2 || den <= 1e-12 * std::max(1.0, n * sxx)) return 0;
+  // Sizes within a factor 2 of each other tell nothing about the exponent.
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  if (*hi < 2 * *lo) return 0;
   return (n * sxy - sx * sy) / den;
 }
 
@@ -161,6 +164,7 @@ Summary summarise(const std::string& name, const std::vector<InstanceResult>& re
   s.time_max = percentile(times, 1.0);
   s.candidates_median = percentile(cands, 0.5);
   s.backtracks_mean = results.empty() ? 0 : bt / static_cast<double>(results.size());
+  s.vertices_median = static_cast<int>(percentile(xs, 0.5));
   s.exponent = loglog_slope(xs, times);
   return s;
 }
@@ -188,6 +192,7 @@ Json summary_json(const Summary& s) {
           {"time_ms", {{"median", s.time_median}, {"p95", s.time_p95}, {"max", s.time_max}}},
           {"candidates_median", s.candidates_median},
           {"backtracks_mean", s.backtracks_mean},
+          {"vertices_median", s.vertices_median},
           {"time_exponent", s.exponent}};
 }
 }  // namespace

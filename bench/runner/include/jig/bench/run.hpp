@@ -53,13 +53,15 @@ struct Summary {
   int instances = 0, solved = 0, infeasible = 0, invalid = 0, timeouts = 0, errors = 0;
   double time_median = 0, time_p95 = 0, time_max = 0;  // [ms] over all instances
   double candidates_median = 0, backtracks_mean = 0;
+  int vertices_median = 0;
   double exponent = 0;  // least-squares slope of log(time) vs log(vertices), 0 if undefined
 };
 
 Summary summarise(const std::string& name, const std::vector<InstanceResult>& results);
 // Nearest-rank percentile (q in [0, 1]) of `v` (copied); 0 for an empty vector.
 double percentile(std::vector<double> v, double q);
-// Least-squares slope of log(y) against log(x) over pairs with x, y > 0 (0 if < 2 distinct x).
+// Least-squares slope of log(y) against log(x) over pairs with x, y > 0 (0 if < 2 distinct x
+// or the largest x is less than twice the smallest).
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
 
 // The table (one row per summary), for stderr.
