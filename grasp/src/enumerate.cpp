@@ -255,10 +255,11 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   m.polys[0] = Polygon::from_points(bodies[0]->polygon, m.ids[0]);
   m.polys[1] = Transform::from_pose(rel).apply(Polygon::from_points(bodies[1]->polygon, m.ids[1]));
   if (!scene.goal.overlap && interiors_overlap(m.polys[0], m.polys[1])) {
+    // (No intersection area in the message: CGAL's Boolean operations trip UBSan's vptr check.)
     throw InputError(fmt::format(
-        "goal: \"{}\" and \"{}\" overlap once assembled (intersection {:.6g} mm^2 at relative [{:g}, {:g}, {:g}]) "
+        "goal: \"{}\" and \"{}\" overlap once assembled (at relative [{:g}, {:g}, {:g}]) "
         "but goal.overlap is false: the pair cannot be assembled",
-        m.ids[0], m.ids[1], CGAL::to_double(intersection_area(m.polys[0], m.polys[1])), rel.tx, rel.ty, rel.theta));
+        m.ids[0], m.ids[1], rel.tx, rel.ty, rel.theta));
   }
   const Gripper& g = scene.gripper;
   const double lo = std::max(0.0, g.min_opening - kGraspTolerance), hi = g.max_opening + kGraspTolerance;

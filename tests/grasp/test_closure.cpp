@@ -193,7 +193,7 @@ TEST(GraspForceClosure, ClosedFingersImplyThreeContactClosure) {
     ++hits;
     ASSERT_TRUE(force_closed(f)) << "case " << k;
   }
-  EXPECT_GT(hits, 100);
+  EXPECT_GT(hits, test::cases(20000) / 100);  // ~3% of random pairs are closed
 }
 
 TEST(GraspFerrariCanny, SymmetricGraspScoresHigherThanSkewed) {
