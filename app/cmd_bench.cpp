@@ -136,7 +136,7 @@ int bench(const Options& o) {
   const jig::bench::Summary overall = jig::bench::summarise("all", results);
   // Scaling: slope of the datasets' median time against their median size (log-log).
   double median_exponent = 0;
-  if (rows.size() > 1) {
+  if (rows.size() >= 3) {  // a series of sizes (e.g. the same instances resampled)
     std::vector<double> xs, ys;
     for (const auto& r : rows) xs.push_back(r.vertices_median), ys.push_back(r.time_median);
     median_exponent = jig::bench::loglog_slope(xs, ys);
