@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -22,7 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kDemo = fs::path(JIG_DATASETS) / "vision" / "demo";
-const fs::path kTmp = fs::path(JIG_TEST_TMP) / "scene_tests";
+// One folder per test process: ctest runs the cases of this file in parallel.
+const fs::path kTmp = fs::path(JIG_TEST_TMP) / ("scene_tests-" + std::to_string(::getpid()));
 
 std::string message_of(const std::function<void()>& f) {
   try {
