@@ -136,8 +136,8 @@ struct Planner {
 
   // A closed 2-finger grasp of body `o` for a move from its current pose to
   // pre (X_pre) and on to `to` (X_to) by the exact slide v. Fingers come from
-  // the grasp problem's samples of goal object `go` (-1: sample the body's own
-  // boundary is not supported; such bodies use their polygon vertices' edges).
+  // the grasp problem's samples of goal object `go`; a body that is not a goal
+  // object (go = -1) is gripped at its edge midpoints.
   // Returns the pick contact points, or the blocking body through `blocker`.
   std::optional<std::array<Vec2d, 2>> two_finger(int o, int go, const Transform& X_pre, const Vector& v, int& blocker) {
     blocker = -1;
@@ -183,7 +183,6 @@ struct Planner {
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return key[x] < key[y]; });
     const double r = scene.gripper.finger_radius;
-    const Pose2d now_pose = b.X.to_pose();
     int tried = 0;
     for (std::size_t k : order) {
       if (++tried > 400 || expired()) break;
@@ -205,7 +204,6 @@ struct Planner {
           if (!bodies[k2].fixed) blocker = k2;
         }
       }
-      (void)now_pose;
       if (!ok) continue;
       const Vec2d mid_pick = (pick[0] + pick[1]) * 0.5;
       const Transform pick_to_pre = X_pre.compose(b.X.inverse());
