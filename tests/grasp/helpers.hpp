@@ -6,29 +6,13 @@
 #include <filesystem>
 #include <string>
 
+#include "../common/test_support.hpp"
 #include "jig/geometry/scene.hpp"
 
 namespace jig::grasp::test {
 
-// The message of the exception thrown by f (fails the test if none).
-template <class E = std::exception, class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return "";
-}
-
-// Fewer random cases under the sanitizers (same seeds, a prefix of the cases).
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr int kScale = 10;
-#else
-inline constexpr int kScale = 1;
-#endif
-inline int cases(int n) { return std::max(1, n / kScale); }
+using jig::test::cases;
+using jig::test::error_of;
 
 inline std::filesystem::path shared_datasets() { return JIG_SHARED_DATASETS; }
 
