@@ -47,6 +47,9 @@ const bool registered = jig::app::add_command(
           ->check(CLI::NonNegativeNumber);
       sub.add_option("--smooth", a->opt.smoothing_radius, "Normals smoothed over +-R of arc on the noisy contour [mm]")
           ->check(CLI::NonNegativeNumber);
+      sub.add_option("--simplify", a->opt.simplify_tolerance,
+                     "Noisy contour simplified to this tolerance before measuring, as vision does [mm]")
+          ->check(CLI::NonNegativeNumber);
       sub.add_option("--seed", a->opt.seed, "Random seed");
       return [a]() {
         std::vector<std::pair<std::string, jig::Scene>> scenes;

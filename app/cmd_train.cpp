@@ -28,13 +28,14 @@ const bool registered = jig::app::add_command(
       sub.add_option("--folds", a->folds, "Cross-validation folds")->check(CLI::Range(2, 1000));
       sub.add_flag("--json", a->json, "Print the cross-validation result as JSON on stdout");
       sub.add_option("--features", a->opt.features, "Feature set: paper9 or ext");
+      sub.add_option("--kernel", a->opt.kernel, "SVM kernel: rbf or poly2 (a quadratic form: fast ranking)");
       sub.add_option("--seed", a->opt.seed, "Fold assignment seed");
       return [a]() {
         const auto data = jig::grasp::read_labels(a->labels);
         std::size_t good = 0;
         for (const auto& r : data) good += r.label == 1;
-        fmt::print(stderr, "{}: {} labels ({} good, {} bad), features {}\n", a->labels, data.size(), good,
-                   data.size() - good, a->opt.features);
+        fmt::print(stderr, "{}: {} labels ({} good, {} bad), features {}, kernel {}\n", a->labels, data.size(), good,
+                   data.size() - good, a->opt.features, a->opt.kernel);
         const auto cv = jig::grasp::cross_validate(data, a->folds, a->opt, [](int done, int total) {
           const int width = 30, fill = width * done / total;
           fmt::print(stderr, "\r[{}{}] fold {}/{}", std::string(fill, '#'), std::string(width - fill, '-'), done, total);
@@ -55,7 +56,8 @@ const bool registered = jig::app::add_command(
                              {"gamma", f.gamma}, {"test_size", f.test_size}});
           const nlohmann::json j{{"folds", cv.folds},         {"accuracy", ms(cv.accuracy)},
                                  {"precision", ms(cv.precision)}, {"recall", ms(cv.recall)},
-                                 {"features", a->opt.features},   {"labels", data.size()},
+                                 {"features", a->opt.features},   {"kernel", a->opt.kernel},
+                                 {"labels", data.size()},
                                  {"per_fold", folds}};
           fmt::print("{}\n", j.dump());
         }

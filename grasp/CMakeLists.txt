@@ -10,3 +10,8 @@ target_include_directories(jig_grasp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(jig_grasp PUBLIC jig::geometry
                                 PRIVATE libsvm::svm Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+# The fast SVM ranking loops vectorise only when sqrt need not set errno nor
+# honour a changed rounding mode: ranker.cpp has no CGAL (which needs
+# -frounding-math) and nothing in jig reads errno.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/ranker.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-rounding-math")

@@ -1,6 +1,7 @@
-// The learned ranker: training time for 3,000 and 30,000 labels, prediction
-// throughput (grasps per second, one core), and ranking all candidates of a
-// scene vs enumerating them.
+// The learned ranker: training time for 3,000 and 30,000 labels (rbf and
+// poly2), prediction throughput (grasps per second, one core), and ranking
+// all candidates of a scene vs enumerating them (what each includes: see
+// BM_RankVsEnumerate).
 //   bench_grasp_svm [--jig_out=FILE.json] [Google Benchmark flags]
 // Labels: scenes paired from the real outlines of ../shared/datasets when
 // present, else the project's pen/cap and screwdriver scenes.
@@ -16,6 +17,7 @@
 
 #include "jig/geometry/file_io.hpp"
 #include "jig/geometry/scene.hpp"
+#include "jig/grasp/contacts.hpp"
 #include "jig/grasp/enumerate.hpp"
 #include "jig/grasp/labelling.hpp"
 #include "jig/grasp/ranker.hpp"
@@ -57,33 +59,38 @@ std::vector<LabelledGrasp> make_labels(std::size_t n) {
   return out;
 }
 
-void BM_FitFixed(benchmark::State& state) {
+// Kernel of the fixed fits: rbf (C 100, gamma 0.5) and poly2 (C 100, gamma 0.5).
+void BM_FitFixed(benchmark::State& state, const std::string& kernel) {
   const auto data = make_labels(static_cast<std::size_t>(state.range(0)));
   std::size_t svs = 0;
   for (auto _ : state) {
     const double t0 = cpu_ms();
-    const SvmModel m = SvmModel::fit(data, "paper9", 100, 0.5, true);
-    g_results[fmt::format("fit_cpu_ms_{}", state.range(0))] = cpu_ms() - t0;
+    const SvmModel m = SvmModel::fit(data, "paper9", 100, 0.5, true, kernel);
+    g_results[fmt::format("fit_{}_cpu_ms_{}", kernel, state.range(0))] = cpu_ms() - t0;
     svs = m.support_vectors();
   }
+  g_results[fmt::format("fit_{}_support_vectors_{}", kernel, state.range(0))] = static_cast<double>(svs);
   state.counters["labels"] = static_cast<double>(data.size());
   state.counters["support_vectors"] = static_cast<double>(svs);
 }
 
-void BM_TrainGridSearch(benchmark::State& state) {
+void BM_TrainGridSearch(benchmark::State& state, const std::string& kernel) {
   const auto data = make_labels(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
     const double t0 = cpu_ms();
-    const SvmModel m = SvmModel::train(data, TrainOptions{});
-    g_results[fmt::format("train_grid_cpu_ms_{}", state.range(0))] = cpu_ms() - t0;
+    TrainOptions o;
+    o.kernel = kernel;
+    const SvmModel m = SvmModel::train(data, o);
+    g_results[fmt::format("train_grid_{}_cpu_ms_{}", kernel, state.range(0))] = cpu_ms() - t0;
     benchmark::DoNotOptimize(m.c());
   }
   state.counters["labels"] = static_cast<double>(data.size());
 }
 
-void BM_Predict(benchmark::State& state) {
+// P(good) of one grasp (features + model + Platt), grasps cycled from the labels.
+void BM_Predict(benchmark::State& state, const std::string& kernel) {
   const auto data = make_labels(3000);
-  const SvmModel m = SvmModel::fit(data, "paper9", 100, 0.5, true);
+  const SvmModel m = SvmModel::fit(data, "paper9", 100, 0.5, true, kernel);
   std::size_t k = 0;
   double sum = 0;
   for (auto _ : state) {
@@ -94,44 +101,84 @@ void BM_Predict(benchmark::State& state) {
   state.counters["support_vectors"] = static_cast<double>(m.support_vectors());
 }
 
-// Ranking every candidate of the pen/cap scene (spacing 2 mm) with the SVM vs
-// enumerating them (indexed).
+// Ranking every candidate of the pen/cap scene (default sampling, 2 mm) vs
+// enumerating them, all in this one benchmark run, each step repeated and its
+// minimum thread CPU time kept:
+//   sampling:    sample_boundary() of both assembled outlines (doubles), the
+//                contacts both enumeration and ranking start from;
+//   from_scene:  GraspProblem::from_scene: the sampling (exact) + per-sample
+//                exact tests (finger disk free, on the hull) + hull data;
+//   candidates:  candidates(0) + candidates(1) on the built problem (pair
+//                search in the kd-tree, closure, condition 5, output);
+//   rank_*:      Ranker::score of all candidates of both roles (features from
+//                the samples + model + Platt), on the built problem.
 void BM_RankVsEnumerate(benchmark::State& state) {
   const auto data = make_labels(3000);
-  const auto model_path = std::filesystem::temp_directory_path() / "jig_bench_rank.model";
-  SvmModel::fit(data, "paper9", 100, 0.5, true).save(model_path);
-  const auto ranker = make_ranker("svm:" + model_path.string());
-  const auto quality = make_ranker("quality");
-  const jig::Scene s = jig::read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json");
-  const double t_prep = cpu_ms();
-  const GraspProblem g = GraspProblem::from_scene(s);
-  const double prep_ms = cpu_ms() - t_prep;
-  for (auto _ : state) {
-    const double t0 = cpu_ms();
-    std::array<std::vector<Triple>, 2> c{g.candidates(0), g.candidates(1)};
-    const double t1 = cpu_ms();
-    double best = 0;
-    for (int role = 0; role < 2; ++role)
-      for (double v : ranker->score(g, role, c[role])) best = std::max(best, v);
-    const double t2 = cpu_ms();
-    for (int role = 0; role < 2; ++role)
-      for (double v : quality->score(g, role, c[role])) best = std::max(best, v);
-    const double t3 = cpu_ms();
-    benchmark::DoNotOptimize(best);
-    g_results["scene_candidates"] = static_cast<double>(c[0].size() + c[1].size());
-    g_results["scene_enumerate_cpu_ms"] = t1 - t0;
-    g_results["scene_sampling_cpu_ms"] = prep_ms;
-    g_results["scene_rank_svm_cpu_ms"] = t2 - t1;
-    g_results["scene_rank_quality_cpu_ms"] = t3 - t2;
+  const auto dir = std::filesystem::temp_directory_path();
+  std::map<std::string, std::unique_ptr<Ranker>> rankers;
+  for (const std::string kernel : {"rbf", "poly2"}) {
+    const auto path = dir / fmt::format("jig_bench_rank_{}.model", kernel);
+    SvmModel::fit(data, "paper9", 100, 0.5, true, kernel).save(path);
+    rankers["rank_svm_" + kernel] = make_ranker("svm:" + path.string());
+    std::filesystem::remove(path);
   }
-  std::filesystem::remove(model_path);
+  rankers["rank_quality"] = make_ranker("quality");
+  const jig::Scene s = jig::read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json");
+  std::map<std::string, double> best;
+  auto keep = [&](const std::string& k, double v) {
+    auto it = best.find(k);
+    if (it == best.end() || v < it->second) best[k] = v;
+  };
+  std::size_t n_cand = 0;
+  double sink = 0;
+  for (auto _ : state) {
+    for (int rep = 0; rep < 20; ++rep) {
+      double t0 = cpu_ms();
+      const GraspProblem g = GraspProblem::from_scene(s);
+      keep("from_scene", cpu_ms() - t0);
+      t0 = cpu_ms();
+      for (int o = 0; o < 2; ++o) sink += static_cast<double>(sample_boundary(g.polygon(o), SamplingOptions{}).size());
+      keep("sampling", cpu_ms() - t0);
+      t0 = cpu_ms();
+      std::array<std::vector<Triple>, 2> c{g.candidates(0), g.candidates(1)};
+      keep("candidates", cpu_ms() - t0);
+      n_cand = c[0].size() + c[1].size();
+      for (const auto& [name, r] : rankers) {
+        if (name == "rank_quality" && rep >= 5) continue;  // slow and exact: 5 repetitions
+        t0 = cpu_ms();
+        for (int role = 0; role < 2; ++role)
+          for (double v : r->score(g, role, c[role])) sink += v;
+        keep(name, cpu_ms() - t0);
+      }
+    }
+  }
+  benchmark::DoNotOptimize(sink);
+  for (const auto& [k, v] : best) g_results["scene_" + k + "_cpu_ms"] = v;
+  g_results["scene_candidates"] = static_cast<double>(n_cand);
+  {
+    const GraspProblem g = GraspProblem::from_scene(s);
+    g_results["scene_finger_pairs"] = static_cast<double>(g.finger_pair_count(0) + g.finger_pair_count(1));
+  }
+  const double enumerate_all = best["from_scene"] + best["candidates"];
+  const double enumerate_no_sampling = enumerate_all - best["sampling"];
+  for (const std::string r : {"rank_svm_poly2", "rank_svm_rbf", "rank_quality"}) {
+    g_results["ratio_" + r + "_over_candidates"] = best[r] / best["candidates"];
+    g_results["ratio_" + r + "_over_from_scene_plus_candidates"] = best[r] / enumerate_all;
+    g_results["ratio_" + r + "_over_enumeration_without_sampling"] = best[r] / enumerate_no_sampling;
+    g_results["scene_" + r + "_ns_per_candidate"] = 1e6 * best[r] / static_cast<double>(n_cand);
+  }
+  g_results["scene_candidates_ns_per_candidate"] = 1e6 * best["candidates"] / static_cast<double>(n_cand);
+  state.counters["candidates"] = static_cast<double>(n_cand);
 }
 }  // namespace
 
-BENCHMARK(BM_FitFixed)->Arg(3000)->Arg(30000)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TrainGridSearch)->Arg(3000)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Predict);
-BENCHMARK(BM_RankVsEnumerate)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitFixed, rbf, std::string("rbf"))->Arg(3000)->Arg(30000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitFixed, poly2, std::string("poly2"))->Arg(3000)->Arg(30000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrainGridSearch, rbf, std::string("rbf"))->Arg(3000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrainGridSearch, poly2, std::string("poly2"))->Arg(3000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, rbf, std::string("rbf"));
+BENCHMARK_CAPTURE(BM_Predict, poly2, std::string("poly2"));
+BENCHMARK(BM_RankVsEnumerate)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   std::string out;

@@ -17,6 +17,46 @@
 namespace jig::grasp {
 namespace {
 
+// Douglas-Peucker on a closed ring: the vertices kept are within `tol` [mm]
+// of the dropped ones' chain. Hand-written because a jittered dense ring often
+// crosses itself, and CGAL's simplifier (geometry/simplify.hpp, which vision
+// uses on its contours) needs a simple polygon; measuring needs no simplicity.
+void dp_chain(const std::vector<Vec2d>& p, std::size_t i, std::size_t j, double tol, std::vector<char>& keep) {
+  const std::size_t n = p.size();
+  const Vec2d a = p[i % n], b = p[j % n];
+  const Vec2d ab = b - a;
+  const double l = ab.norm();
+  double worst = -1;
+  std::size_t w = i;
+  for (std::size_t k = i + 1; k < j; ++k) {
+    const Vec2d ak = p[k % n] - a;
+    const double d = l > 0 ? std::abs(ab.cross(ak)) / l : ak.norm();
+    if (d > worst) worst = d, w = k;
+  }
+  if (worst > tol) {
+    keep[w % n] = 1;
+    dp_chain(p, i, w, tol, keep);
+    dp_chain(p, w, j, tol, keep);
+  }
+}
+
+std::vector<Vec2d> simplify_ring(const std::vector<Vec2d>& p, double tol) {
+  const std::size_t n = p.size();
+  if (n < 4) return p;
+  // Anchors: vertex 0 and the vertex farthest from it; each half simplified.
+  std::size_t far = 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((p[k] - p[0]).norm() > (p[far] - p[0]).norm()) far = k;
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[far] = 1;
+  dp_chain(p, 0, far, tol, keep);
+  dp_chain(p, far, n, tol, keep);
+  std::vector<Vec2d> out;
+  for (std::size_t k = 0; k < n; ++k)
+    if (keep[k]) out.push_back(p[k]);
+  return out.size() >= 3 ? out : p;
+}
+
 // A noisy dense copy of a CCW boundary (as a camera contour would give):
 // resampled every `step` mm, each point moved by N(0, sigma) in x and y.
 struct NoisyContour {
@@ -25,7 +65,7 @@ struct NoisyContour {
   std::vector<Vec2d> unit_in;    // inward unit normal of each edge
   double perimeter = 0;
 
-  NoisyContour(const std::vector<Vec2d>& ccw, double step, double sigma, std::mt19937_64& rng) {
+  NoisyContour(const std::vector<Vec2d>& ccw, double step, double sigma, double simplify, std::mt19937_64& rng) {
     std::normal_distribution<double> noise(0.0, sigma);
     for (std::size_t i = 0; i < ccw.size(); ++i) {
       const Vec2d a = ccw[i], b = ccw[(i + 1) % ccw.size()];
@@ -36,6 +76,7 @@ struct NoisyContour {
         pts.push_back({p.x + noise(rng), p.y + noise(rng)});
       }
     }
+    if (simplify > 0) pts = simplify_ring(pts, simplify);
     start.assign(pts.size() + 1, 0.0);
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const Vec2d d = pts[(i + 1) % pts.size()] - pts[i];
@@ -89,7 +130,7 @@ std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o
   std::mt19937_64 noise_rng(o.seed ^ 0x6a09e667f3bcc909ULL);
   std::vector<NoisyContour> noisy;
   if (o.noise_sigma > 0)
-    for (int ob = 0; ob < 2; ++ob) noisy.emplace_back(g.polygon(ob), o.noise_step, o.noise_sigma, noise_rng);
+    for (int ob = 0; ob < 2; ++ob) noisy.emplace_back(g.polygon(ob), o.noise_step, o.noise_sigma, o.simplify_tolerance, noise_rng);
   std::array<std::vector<std::uint32_t>, 2> free, reach;
   for (int ob = 0; ob < 2; ++ob)
     for (std::uint32_t i = 0; i < g.samples(ob).size(); ++i) {

@@ -3,6 +3,9 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "jig/geometry/error.hpp"
 #include "jig/grasp/svm.hpp"
 
@@ -20,20 +23,124 @@ class QualityRanker final : public Ranker {
   std::string name() const override { return "quality"; }
 };
 
+// P(good) of every triple. A poly2 model on "paper9" takes the fast path: the
+// quadratic form split into the part fixed by the finger pair (computed once
+// per run of triples with the same pair, as the enumerator emits them) and the
+// part that varies with the support contact; features come straight from the
+// samples (no Grasp3, no allocation per triple). Other models: features per
+// triple, then the model. Equal to SvmModel::probability(problem.grasp(...))
+// up to rounding (tested).
 class SvmRanker final : public Ranker {
  public:
-  SvmRanker(SvmModel m, std::string path) : model_(std::move(m)), path_(std::move(path)) {}
+  SvmRanker(SvmModel m, std::string path) : model_(std::move(m)), path_(std::move(path)) {
+    const SvmModel::QuadraticForm* q = model_.quadratic_form();
+    fast_ = q != nullptr && model_.feature_set() == "paper9";
+    if (!fast_) return;
+    const auto A = [&](int i, int j) { return q->a[static_cast<std::size_t>(i * 9 + j)]; };
+    for (int k = 0; k < kV; ++k) {
+      bv_[k] = q->b[static_cast<std::size_t>(kVar[k])];
+      av0_[k] = 2 * A(kVar[k], 0);
+      av3_[k] = 2 * A(kVar[k], 3);
+    }
+    int w = 0;
+    for (int k = 0; k < kV; ++k)
+      for (int l = k; l < kV; ++l) avv_[w++] = (k == l ? 1.0 : 2.0) * A(kVar[k], kVar[l]);
+    a00_ = A(0, 0), a03_ = 2 * A(0, 3), a33_ = A(3, 3), b0_ = q->b[0], b3_ = q->b[3], c_ = q->c;
+    if (model_.has_probability()) platt_ = model_.platt();
+  }
+
   std::vector<double> score(const GraspProblem& p, int role, std::span<const Triple> t) const override {
-    std::vector<Grasp3> g;
-    g.reserve(t.size());
-    for (const Triple& x : t) g.push_back(p.grasp(role, x));
-    return model_.probabilities(g);
+    if (!fast_) {
+      std::vector<Grasp3> g;
+      g.reserve(t.size());
+      for (const Triple& x : t) g.push_back(p.grasp(role, x));
+      return model_.probabilities(g);
+    }
+    return score_fast(p, role, t);
   }
   std::string name() const override { return "svm:" + path_; }
 
  private:
+  // paper9 indices that vary with the support contact (0: n1.n2 and 3: (p1-p2).n1/|p1-p2| do not).
+  static constexpr int kV = 7;
+  static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8};
+  static constexpr std::size_t kChunk = 64;
+
+  std::vector<double> score_fast(const GraspProblem& p, int role, std::span<const Triple> t) const {
+    const auto& H = p.samples(GraspProblem::held_object(role));
+    const auto& S = p.samples(GraspProblem::supported_object(role));
+    std::vector<double> out(t.size());
+    double sx[kChunk], sy[kChunk], snx[kChunk], sny[kChunk], f[kV][kChunk], dec[kChunk];
+    std::size_t i = 0;
+    while (i < t.size()) {
+      const std::uint32_t f1 = t[i].f1, f2 = t[i].f2;
+      const ContactSample& a = H.at(f1);
+      const ContactSample& b = H.at(f2);
+      const double p1x = a.point.x, p1y = a.point.y, n1x = a.normal_in.x, n1y = a.normal_in.y;
+      const double p2x = b.point.x, p2y = b.point.y, n2x = b.normal_in.x, n2y = b.normal_in.y;
+      const double dx = p1x - p2x, dy = p1y - p2y, l12 = std::sqrt(dx * dx + dy * dy);
+      const double f0 = n1x * n2x + n1y * n2y, f3 = (dx * n1x + dy * n1y) / l12;
+      const double cp = c_ + b0_ * f0 + b3_ * f3 + a00_ * f0 * f0 + a03_ * f0 * f3 + a33_ * f3 * f3;
+      double w[kV];
+      for (int k = 0; k < kV; ++k) w[k] = bv_[k] + av0_[k] * f0 + av3_[k] * f3;
+      // The run of triples with this finger pair, in chunks.
+      std::size_t end = i;
+      while (end < t.size() && end - i < kChunk && t[end].f1 == f1 && t[end].f2 == f2) ++end;
+      const std::size_t n = end - i;
+      for (std::size_t q = 0; q < n; ++q) {
+        const ContactSample& c = S.at(t[i + q].s);
+        sx[q] = c.point.x, sy[q] = c.point.y, snx[q] = c.normal_in.x, sny[q] = c.normal_in.y;
+      }
+      for (std::size_t q = 0; q < n; ++q) {
+        const double p3x = sx[q], p3y = sy[q], n3x = snx[q], n3y = sny[q];
+        f[0][q] = n1x * n3x + n1y * n3y;
+        f[1][q] = n2x * n3x + n2y * n3y;
+        const double ex = p2x - p3x, ey = p2y - p3y;
+        f[2][q] = (ex * n2x + ey * n2y) / std::sqrt(ex * ex + ey * ey);
+        const double gx = p3x - p1x, gy = p3y - p1y;
+        f[3][q] = (gx * n3x + gy * n3y) / std::sqrt(gx * gx + gy * gy);
+        // 3 (c - p_i): the factor 3 cancels in (c - p_i).n_i / |c - p_i|.
+        const double sx3 = p1x + p2x + p3x, sy3 = p1y + p2y + p3y;
+        const double u1x = sx3 - 3 * p1x, u1y = sy3 - 3 * p1y, u2x = sx3 - 3 * p2x, u2y = sy3 - 3 * p2y;
+        const double u3x = sx3 - 3 * p3x, u3y = sy3 - 3 * p3y;
+        f[4][q] = (u1x * n1x + u1y * n1y) / std::sqrt(u1x * u1x + u1y * u1y);
+        f[5][q] = (u2x * n2x + u2y * n2y) / std::sqrt(u2x * u2x + u2y * u2y);
+        f[6][q] = (u3x * n3x + u3y * n3y) / std::sqrt(u3x * u3x + u3y * u3y);
+      }
+      // Term by term over the chunk (loops over q vectorise).
+      for (std::size_t q = 0; q < n; ++q) dec[q] = cp;
+      int k2 = 0;
+      for (int k = 0; k < kV; ++k) {
+        const double wk = w[k];
+        for (std::size_t q = 0; q < n; ++q) dec[q] += wk * f[k][q];
+        for (int l = k; l < kV; ++l) {
+          const double akl = avv_[k2++];
+          for (std::size_t q = 0; q < n; ++q) dec[q] += akl * f[k][q] * f[l][q];
+        }
+      }
+      // Platt (SvmModel::platt), clamped like libsvm.
+      bool finite = l12 > 0;
+      for (std::size_t q = 0; q < n; ++q) {
+        finite = finite && std::isfinite(dec[q]);
+        const double pr = 1.0 / (1.0 + std::exp(platt_.a * dec[q] + platt_.b));
+        out[i + q] = std::clamp(pr, 1e-7, 1 - 1e-7);
+      }
+      // Coincident points (the features' precondition) give a non-finite value:
+      // the generic path then throws as SvmModel::probability does.
+      if (!finite)
+        for (std::size_t q = 0; q < n; ++q) out[i + q] = model_.probability(p.grasp(role, t[i + q]));
+      i = end;
+    }
+    return out;
+  }
+
   SvmModel model_;
   std::string path_;
+  bool fast_ = false;
+  SvmModel::Platt platt_;
+  // The raw-feature quadratic form regrouped: pair part (features 0, 3) and varying part.
+  double bv_[kV]{}, av0_[kV]{}, av3_[kV]{}, avv_[kV * (kV + 1) / 2]{};
+  double a00_ = 0, a03_ = 0, a33_ = 0, b0_ = 0, b3_ = 0, c_ = 0;
 };
 
 // SplitMix64 of (seed, role, triple): a reproducible uniform score.

@@ -1,7 +1,9 @@
-// libsvm C-SVC (RBF) on scaled grasp features; grid search inside training
-// folds; Platt probabilities; stratified k-fold cross-validation; jig-svm/1
-// model files (our own JSON, so every field is validated on load and libsvm's
-// file parser never sees user input).
+// libsvm C-SVC (RBF or degree-2 polynomial) on scaled grasp features; grid
+// search inside training folds; Platt probabilities; stratified k-fold
+// cross-validation; jig-svm/1 and /2 model files (our own JSON, so every field
+// is validated on load and libsvm's file parser never sees user input).
+// A poly2 model is evaluated as one quadratic form (exact algebra of the
+// kernel sum, checked against libsvm's svm_predict_values).
 #include "jig/grasp/svm.hpp"
 
 #include <fmt/core.h>
@@ -23,10 +25,13 @@
 
 namespace jig::grasp {
 
+constexpr double kPolyCoef0 = 1.0;  // poly2: (gamma x.y + 1)^2
+
 struct SvmModel::Impl {
   std::string features;
+  std::string kernel = "rbf";  // "rbf" or "poly2"
   std::vector<double> lo, hi;  // scaling: x -> 2 (x - lo) / (hi - lo) - 1 (0 when hi == lo)
-  double c = 1, gamma = 1;
+  double c = 1, gamma = 1, coef0 = kPolyCoef0;
   int label0 = 1;              // the class with positive decision values
   double rho = 0;
   std::vector<std::vector<double>> sv;  // scaled support vectors
@@ -36,7 +41,70 @@ struct SvmModel::Impl {
   // Batch evaluation (Eigen): SVs as rows, their squared norms, coefficients.
   Eigen::MatrixXd sv_mat;
   Eigen::VectorXd sv_norm2, coef_vec;
+  // poly2: the kernel sum as x^T qs_a x + qs_b.x + qs_c on SCALED features
+  // (label0-oriented, rho included), and on RAW features oriented to "good".
+  Eigen::MatrixXd qs_a;
+  Eigen::VectorXd qs_b;
+  double qs_c = 0;
+  QuadraticForm raw;
+  bool poly() const { return kernel == "poly2"; }
+
+  // Sum_k a_k (g x.s_k + r)^2 - rho = g^2 x^T (Sum a_k s_k s_k^T) x + 2 g r (Sum a_k s_k).x + r^2 Sum a_k - rho.
+  void finalize_kernel() {
+    if (!poly()) return;
+    const auto d = static_cast<Eigen::Index>(sv.empty() ? 0 : sv.front().size());
+    qs_a = Eigen::MatrixXd::Zero(d, d);
+    qs_b = Eigen::VectorXd::Zero(d);
+    double sum_a = 0;
+    for (std::size_t k = 0; k < sv.size(); ++k) {
+      const Eigen::Map<const Eigen::VectorXd> s(sv[k].data(), d);
+      qs_a.noalias() += coef[k] * (s * s.transpose());
+      qs_b += coef[k] * s;
+      sum_a += coef[k];
+    }
+    qs_a *= gamma * gamma;
+    qs_b *= 2 * gamma * coef0;
+    qs_c = coef0 * coef0 * sum_a - rho;
+  }
+  // After the scaling is known: the raw-feature form f^T A f + b.f + c with
+  // x = D f + e (D = 2 / (hi - lo), e = -2 lo / (hi - lo) - 1; 0 when hi == lo).
+  void finalize_raw() {
+    raw = QuadraticForm{};
+    if (!poly()) return;
+    const auto d = static_cast<Eigen::Index>(lo.size());
+    Eigen::VectorXd D(d), e(d);
+    for (Eigen::Index i = 0; i < d; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      D(i) = hi[u] > lo[u] ? 2 / (hi[u] - lo[u]) : 0.0;
+      e(i) = hi[u] > lo[u] ? -2 * lo[u] / (hi[u] - lo[u]) - 1 : 0.0;
+    }
+    const double sign = label0 == 1 ? 1.0 : -1.0;
+    const Eigen::MatrixXd A = sign * (D.asDiagonal() * qs_a * D.asDiagonal());
+    const Eigen::VectorXd Ae = qs_a * e;
+    const Eigen::VectorXd b = sign * D.cwiseProduct(2 * Ae + qs_b);
+    const double c0 = sign * (e.dot(Ae) + qs_b.dot(e) + qs_c);
+    raw.d = static_cast<std::size_t>(d);
+    raw.a.resize(raw.d * raw.d);
+    raw.b.resize(raw.d);
+    for (Eigen::Index i = 0; i < d; ++i) {
+      raw.b[static_cast<std::size_t>(i)] = b(i);
+      for (Eigen::Index j = 0; j < d; ++j) raw.a[static_cast<std::size_t>(i * d + j)] = A(i, j);
+    }
+    raw.c = c0;
+  }
+  double raw_decision(std::span<const double> f) const {  // good-oriented
+    const std::size_t d = raw.d;
+    double s = raw.c;
+    for (std::size_t i = 0; i < d; ++i) {
+      double r = raw.b[i];
+      for (std::size_t j = 0; j < d; ++j) r += raw.a[i * d + j] * f[j];
+      s += r * f[i];
+    }
+    return s;
+  }
   void finalize() {
+    finalize_kernel();
+    finalize_raw();
     const auto l = static_cast<Eigen::Index>(sv.size()), d = static_cast<Eigen::Index>(lo.size());
     sv_mat.resize(l, d);
     for (Eigen::Index k = 0; k < l; ++k)
@@ -58,6 +126,10 @@ struct SvmModel::Impl {
     return x;
   }
   double decision_scaled(const std::vector<double>& x) const {
+    if (poly()) {
+      const Eigen::Map<const Eigen::VectorXd> v(x.data(), static_cast<Eigen::Index>(x.size()));
+      return v.dot(qs_a * v) + qs_b.dot(v) + qs_c;
+    }
     double s = 0;
     for (std::size_t k = 0; k < sv.size(); ++k) {
       double d2 = 0;
@@ -78,6 +150,23 @@ struct SvmModel::Impl {
 
 namespace {
 void quiet(const char*) {}
+
+void check_kernel(const std::string& k) {
+  if (k != "rbf" && k != "poly2") throw InputError(fmt::format("unknown kernel \"{}\" (known: rbf, poly2)", k));
+}
+
+// Sum of |a_k K(x, s_k)| + |rho|: the size of the terms the decision adds up
+// (what rounding differences between evaluation orders scale with).
+double term_scale(const SvmModel::Impl& m, const std::vector<double>& x) {
+  double s = std::abs(m.rho);
+  for (std::size_t k = 0; k < m.sv.size(); ++k) {
+    double dot = 0, d2 = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) dot += x[i] * m.sv[k][i], d2 += (x[i] - m.sv[k][i]) * (x[i] - m.sv[k][i]);
+    const double kv = m.poly() ? (m.gamma * dot + m.coef0) * (m.gamma * dot + m.coef0) : std::exp(-m.gamma * d2);
+    s += std::abs(m.coef[k] * kv);
+  }
+  return s;
+}
 
 struct Problem {
   std::vector<std::vector<svm_node>> nodes;
@@ -111,10 +200,12 @@ void make_problem(Problem& p, const std::vector<std::vector<double>>& scaled, co
   p.prob.x = p.x.data();
 }
 
-svm_parameter params(double c, double gamma, bool probability) {
+svm_parameter params(double c, double gamma, bool probability, const std::string& kernel) {
   svm_parameter prm{};
   prm.svm_type = C_SVC;
-  prm.kernel_type = RBF;
+  prm.kernel_type = kernel == "poly2" ? POLY : RBF;
+  prm.degree = 2;
+  prm.coef0 = kPolyCoef0;
   prm.gamma = gamma;
   prm.C = c;
   prm.cache_size = 200;
@@ -145,15 +236,16 @@ std::vector<std::vector<double>> apply_scaling(const std::vector<std::vector<dou
 // Trains libsvm on `rows` of the scaled matrix; returns our model.
 std::unique_ptr<SvmModel::Impl> train_rows(const std::vector<std::vector<double>>& scaled, const std::vector<int>& labels,
                                            const std::vector<std::size_t>& rows, double c, double gamma,
-                                           bool probability, std::uint64_t seed) {
+                                           bool probability, std::uint64_t seed, const std::string& kernel) {
   svm_set_print_string_function(&quiet);
   Problem p;
   make_problem(p, scaled, labels, rows);
-  const svm_parameter prm = params(c, gamma, probability);
+  const svm_parameter prm = params(c, gamma, probability, kernel);
   if (const char* err = svm_check_parameter(&p.prob, &prm)) throw std::invalid_argument(fmt::format("libsvm: {}", err));
   std::srand(static_cast<unsigned>(seed));  // libsvm's probability CV shuffles with rand()
   svm_model* m = svm_train(&p.prob, &prm);
   auto impl = std::make_unique<SvmModel::Impl>();
+  impl->kernel = kernel;
   impl->c = c;
   impl->gamma = gamma;
   if (m->nr_class != 2) {
@@ -171,12 +263,13 @@ std::unique_ptr<SvmModel::Impl> train_rows(const std::vector<std::vector<double>
   }
   impl->has_prob = probability && m->probA && m->probB;
   if (impl->has_prob) impl->prob_a = m->probA[0], impl->prob_b = m->probB[0];
+  impl->finalize_kernel();
   // Self-check: our decision function equals libsvm's on a few training rows.
   for (std::size_t k = 0; k < std::min<std::size_t>(rows.size(), 5); ++k) {
     double dec = 0;
     svm_predict_values(m, p.x[k], &dec);
     const double ours = impl->decision_scaled(scaled[rows[k]]);
-    if (std::abs(dec - ours) > 1e-9 * (1 + std::abs(dec))) {
+    if (std::abs(dec - ours) > 1e-9 * (1 + term_scale(*impl, scaled[rows[k]]))) {
       svm_free_and_destroy_model(&m);
       throw std::logic_error(fmt::format("svm: decision mismatch with libsvm ({} vs {})", ours, dec));
     }
@@ -211,6 +304,7 @@ std::unique_ptr<SvmModel::Impl> train_impl(const std::vector<std::vector<double>
                                            const std::vector<std::size_t>& rows, const TrainOptions& o) {
   if (o.inner_folds < 2) throw InputError(fmt::format("inner folds must be >= 2 (got {})", o.inner_folds));
   if (o.c_grid.empty() || o.gamma_grid.empty()) throw InputError("empty C or gamma grid");
+  check_kernel(o.kernel);
   check_classes(labels, rows, static_cast<std::size_t>(o.inner_folds), "training data");
   std::vector<double> lo, hi;
   fit_scaling(f, rows, lo, hi);
@@ -229,14 +323,14 @@ std::unique_ptr<SvmModel::Impl> train_impl(const std::vector<std::vector<double>
           std::vector<double> ilo, ihi;
           fit_scaling(f, tr, ilo, ihi);
           const auto iscaled = apply_scaling(f, ilo, ihi);
-          const auto m = train_rows(iscaled, labels, tr, c, g, false, o.seed);
+          const auto m = train_rows(iscaled, labels, tr, c, g, false, o.seed, o.kernel);
           for (std::size_t r : te) correct += ((m->decision_scaled(iscaled[r]) > 0 ? m->label0 : -m->label0) == labels[r]);
         }
         const double acc = static_cast<double>(correct) / static_cast<double>(rows.size());
         if (acc > best) best = acc, best_c = c, best_g = g;
       }
   }
-  auto impl = train_rows(scaled, labels, rows, best_c, best_g, o.probability, o.seed);
+  auto impl = train_rows(scaled, labels, rows, best_c, best_g, o.probability, o.seed, o.kernel);
   impl->lo = lo;
   impl->hi = hi;
   return impl;
@@ -269,9 +363,10 @@ SvmModel SvmModel::train(const std::vector<LabelledGrasp>& data, const TrainOpti
 }
 
 SvmModel SvmModel::fit(const std::vector<LabelledGrasp>& data, const std::string& features, double c, double gamma,
-                       bool probability) {
+                       bool probability, const std::string& kernel) {
   TrainOptions o;
   o.features = features;
+  o.kernel = kernel;
   o.c_grid = {c};
   o.gamma_grid = {gamma};
   o.probability = probability;
@@ -291,6 +386,10 @@ std::vector<double> SvmModel::probabilities(std::span<const Grasp3> grasps) cons
   const auto d = static_cast<Eigen::Index>(m.lo.size());
   std::vector<double> out;
   out.reserve(grasps.size());
+  if (m.poly()) {
+    for (const Grasp3& g : grasps) out.push_back(probability_of_decision(m.raw_decision(grasp_features(g, m.features))));
+    return out;
+  }
   constexpr std::size_t kBatch = 256;
   Eigen::MatrixXd x(static_cast<Eigen::Index>(kBatch), d);
   for (std::size_t b = 0; b < grasps.size(); b += kBatch) {
@@ -310,6 +409,67 @@ std::vector<double> SvmModel::probabilities(std::span<const Grasp3> grasps) cons
   return out;
 }
 bool SvmModel::has_probability() const { return impl_->has_prob; }
+double SvmModel::probability_of_decision(double good_decision) const {
+  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  return impl_->p_good(impl_->label0 == 1 ? good_decision : -good_decision);
+}
+const std::string& SvmModel::kernel() const { return impl_->kernel; }
+SvmModel::Platt SvmModel::platt() const {
+  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  // label0 = 1: P(good) = p0(g); label0 = -1: 1 - p0(-g) = 1 / (1 + exp(A g - B)).
+  return Platt{impl_->prob_a, impl_->label0 == 1 ? impl_->prob_b : -impl_->prob_b};
+}
+const SvmModel::QuadraticForm* SvmModel::quadratic_form() const { return impl_->poly() ? &impl_->raw : nullptr; }
+
+double SvmModel::decision_of_features(std::span<const double> f) const {
+  const Impl& m = *impl_;
+  if (f.size() != m.lo.size())
+    throw std::invalid_argument(fmt::format("svm: {} features given, the model has {}", f.size(), m.lo.size()));
+  if (m.poly()) return m.raw_decision(f);
+  std::vector<double> x(f.begin(), f.end());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = m.hi[i] > m.lo[i] ? 2 * (x[i] - m.lo[i]) / (m.hi[i] - m.lo[i]) - 1 : 0.0;
+  const double dec = m.decision_scaled(x);
+  return m.label0 == 1 ? dec : -dec;
+}
+
+double SvmModel::libsvm_decision_of_features(std::span<const double> f) const {
+  const Impl& m = *impl_;
+  if (f.size() != m.lo.size())
+    throw std::invalid_argument(fmt::format("svm: {} features given, the model has {}", f.size(), m.lo.size()));
+  // libsvm's model struct filled from ours (dense nodes), then its own predictor.
+  auto nodes_of = [](const std::vector<double>& v) {
+    std::vector<svm_node> n;
+    for (std::size_t i = 0; i < v.size(); ++i) n.push_back(svm_node{static_cast<int>(i) + 1, v[i]});
+    n.push_back(svm_node{-1, 0});
+    return n;
+  };
+  std::vector<std::vector<svm_node>> sv_nodes;
+  std::vector<svm_node*> sv_ptr;
+  for (const auto& s : m.sv) sv_nodes.push_back(nodes_of(s));
+  for (auto& n : sv_nodes) sv_ptr.push_back(n.data());
+  std::vector<double> coef = m.coef;
+  double* coef_rows[1] = {coef.data()};
+  double rho = m.rho;
+  int label[2] = {m.label0, -m.label0};
+  int nsv[2] = {static_cast<int>(m.sv.size()), 0};  // 2 classes: one coefficient row covers all SVs
+  svm_model model{};
+  model.param = params(m.c, m.gamma, false, m.kernel);
+  model.param.coef0 = m.coef0;
+  model.nr_class = 2;
+  model.l = static_cast<int>(m.sv.size());
+  model.SV = sv_ptr.data();
+  model.sv_coef = coef_rows;
+  model.rho = &rho;
+  model.label = label;
+  model.nSV = nsv;
+  model.free_sv = 0;
+  std::vector<double> x(f.begin(), f.end());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = m.hi[i] > m.lo[i] ? 2 * (x[i] - m.lo[i]) / (m.hi[i] - m.lo[i]) - 1 : 0.0;
+  const auto xn = nodes_of(x);
+  double dec = 0;
+  svm_predict_values(&model, xn.data(), &dec);
+  return m.label0 == 1 ? dec : -dec;
+}
 const std::string& SvmModel::feature_set() const { return impl_->features; }
 double SvmModel::c() const { return impl_->c; }
 double SvmModel::gamma() const { return impl_->gamma; }
@@ -317,10 +477,13 @@ std::size_t SvmModel::support_vectors() const { return impl_->sv.size(); }
 
 std::string SvmModel::to_json() const {
   const Impl& m = *impl_;
-  nlohmann::json j{{"format", "jig-svm/1"},  {"features", m.features}, {"kernel", "rbf"},
+  nlohmann::json j{{"format", m.poly() ? "jig-svm/2" : "jig-svm/1"},
+                   {"features", m.features},
+                   {"kernel", m.poly() ? "poly" : "rbf"},
                    {"C", m.c},                {"gamma", m.gamma},       {"scale_min", m.lo},
                    {"scale_max", m.hi},       {"label0", m.label0},     {"rho", m.rho},
                    {"coef", m.coef},          {"sv", m.sv}};
+  if (m.poly()) j["degree"] = 2, j["coef0"] = m.coef0;
   if (m.has_prob) j["probability"] = {{"A", m.prob_a}, {"B", m.prob_b}};
   return j.dump() + "\n";
 }
@@ -331,8 +494,9 @@ SvmModel SvmModel::parse(const std::string& text, const std::string& source) {
   const json::Json doc = json::parse(text, source);
   const json::Field root(doc, source);
   root.require_object();
-  if (root["format"].string() != "jig-svm/1")
-    root["format"].fail(fmt::format("expected \"jig-svm/1\", got \"{}\"", root["format"].string()));
+  const std::string format = root["format"].string();
+  if (format != "jig-svm/1" && format != "jig-svm/2")
+    root["format"].fail(fmt::format("expected \"jig-svm/1\" or \"jig-svm/2\", got \"{}\"", format));
   auto m = std::make_unique<Impl>();
   m->features = root["features"].string();
   std::size_t d = 0;
@@ -341,7 +505,14 @@ SvmModel SvmModel::parse(const std::string& text, const std::string& source) {
   } catch (const InputError& e) {
     root["features"].fail(e.what());
   }
-  if (root["kernel"].string() != "rbf") root["kernel"].fail("only \"rbf\" is supported");
+  const std::string kernel = root["kernel"].string();
+  if (format == "jig-svm/1" && kernel != "rbf") root["kernel"].fail("jig-svm/1 has only \"rbf\"");
+  if (kernel != "rbf" && kernel != "poly") root["kernel"].fail(fmt::format("expected \"rbf\" or \"poly\", got \"{}\"", kernel));
+  if (kernel == "poly") {
+    m->kernel = "poly2";
+    if (root["degree"].number() != 2) root["degree"].fail("only degree 2 is supported");
+    m->coef0 = root["coef0"].number();
+  }
   m->c = root["C"].positive_number();
   m->gamma = root["gamma"].positive_number();
   auto vec = [&](const json::Field& f, std::size_t n) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <random>
 
 #include "helpers.hpp"
@@ -195,6 +196,129 @@ TEST(GraspSvm, BadTrainingDataAndModelFilesAreClearErrors) {
   EXPECT_NE(model_msg(good.substr(0, good.size() / 2)).find("m.model: not JSON"), std::string::npos);
 }
 
+// ---- poly2: the quadratic form against libsvm's own predictor ------------------
+// Labels of the pen/cap and screwdriver scenes (real grasp geometry).
+std::vector<LabelledGrasp> scene_labels(int per_scene) {
+  std::vector<LabelledGrasp> all;
+  for (const char* f : {"pen_cap.json", "screwdriver_sheath.json"}) {
+    LabelOptions o;
+    o.per_scene = per_scene;
+    const auto rows = label_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / f), o);
+    all.insert(all.end(), rows.begin(), rows.end());
+  }
+  return all;
+}
+
+TEST(GraspSvm, FastDecisionEqualsLibsvmPredictOnRandomFeatureVectors) {
+  const auto data = scene_labels(150);
+  for (const std::string set : {"paper9", "ext"})
+    for (const std::string kernel : {"poly2", "rbf"}) {
+      const SvmModel m = SvmModel::fit(data, set, 100, 0.5, true, kernel);
+      EXPECT_EQ(m.kernel(), kernel);
+      EXPECT_EQ(m.quadratic_form() != nullptr, kernel == "poly2");
+      std::mt19937_64 rng(77);
+      std::uniform_real_distribution<double> u(-1.5, 1.5);
+      const std::size_t d = feature_count(set);
+      int disagree = 0;
+      double worst = 0;
+      for (int k = 0; k < 4000; ++k) {
+        // Half: raw features of random grasps (seeded), half: uniform vectors beyond the training range.
+        std::vector<double> f;
+        if (k % 2 == 0) {
+          Grasp3 g;
+          for (int c = 0; c < 3; ++c) g.p[c] = {100 * u(rng), 100 * u(rng)}, g.n[c] = unit_at(M_PI * u(rng));
+          f = grasp_features(g, set);
+        } else {
+          for (std::size_t i = 0; i < d; ++i) f.push_back(u(rng));
+        }
+        const double ref = m.libsvm_decision_of_features(f), fast = m.decision_of_features(f);
+        worst = std::max(worst, std::abs(ref - fast) / (1 + std::abs(ref)));
+        disagree += (ref > 0) != (fast > 0) && std::abs(ref) > 1e-9;
+      }
+      EXPECT_LT(worst, 1e-9) << set << " " << kernel;
+      EXPECT_EQ(disagree, 0) << set << " " << kernel;
+      // decision(g) is the same function of the grasp.
+      for (std::size_t r = 0; r < data.size(); r += 13)
+        EXPECT_NEAR(m.decision(data[r].grasp), m.libsvm_decision_of_features(grasp_features(data[r].grasp, set)),
+                    1e-9 * (1 + std::abs(m.decision(data[r].grasp))));
+      EXPECT_THROW((void)m.decision_of_features(std::vector<double>(d + 1, 0.0)), std::invalid_argument);
+    }
+}
+
+TEST(GraspSvm, Poly2SaveLoadRoundTripAndFormatErrors) {
+  const auto data = scene_labels(100);
+  const SvmModel m = SvmModel::fit(data, "paper9", 10, 0.5, true, "poly2");
+  m.save(tmp("poly.model"));
+  const auto j = nlohmann::json::parse(read_file(tmp("poly.model")));
+  EXPECT_EQ(j["format"], "jig-svm/2");
+  EXPECT_EQ(j["kernel"], "poly");
+  EXPECT_EQ(j["degree"], 2);
+  const SvmModel l = SvmModel::load(tmp("poly.model"));
+  EXPECT_EQ(l.kernel(), "poly2");
+  EXPECT_EQ(l.support_vectors(), m.support_vectors());
+  for (const auto& r : data) {
+    EXPECT_EQ(l.decision(r.grasp), m.decision(r.grasp));  // bit-identical
+    EXPECT_EQ(l.probability(r.grasp), m.probability(r.grasp));
+  }
+  // Platt's P(good) rises with the decision value (its 0.5 point need not be at 0).
+  std::vector<std::pair<double, double>> dp;
+  for (const auto& r : data) dp.emplace_back(m.decision(r.grasp), m.probability(r.grasp));
+  std::sort(dp.begin(), dp.end());
+  for (std::size_t i = 1; i < dp.size(); ++i) EXPECT_LE(dp[i - 1].second, dp[i].second + 1e-15);
+  EXPECT_LT(dp.front().second, 0.5);
+  EXPECT_GT(dp.back().second, 0.5);
+  // An RBF model is still written as jig-svm/1.
+  EXPECT_EQ(nlohmann::json::parse(SvmModel::fit(data, "paper9", 10, 0.5, false).to_json())["format"], "jig-svm/1");
+  auto model_msg = [](const std::string& text) {
+    return test::error_of<InputError>([&] { (void)SvmModel::parse(text, "p.model"); });
+  };
+  auto bad = j;
+  bad["format"] = "jig-svm/1";
+  EXPECT_NE(model_msg(bad.dump()).find("jig-svm/1 has only \"rbf\""), std::string::npos) << model_msg(bad.dump());
+  bad = j;
+  bad["degree"] = 3;
+  EXPECT_NE(model_msg(bad.dump()).find("degree: only degree 2"), std::string::npos) << model_msg(bad.dump());
+  bad = j;
+  bad.erase("coef0");
+  EXPECT_NE(model_msg(bad.dump()).find("coef0"), std::string::npos) << model_msg(bad.dump());
+  bad = j;
+  bad["kernel"] = "sigmoid";
+  EXPECT_NE(model_msg(bad.dump()).find("expected \"rbf\" or \"poly\", got \"sigmoid\""), std::string::npos);
+  TrainOptions o;
+  o.kernel = "cubic";
+  EXPECT_NE(test::error_of<InputError>([&] { (void)SvmModel::train(data, o); }).find("unknown kernel \"cubic\""),
+            std::string::npos);
+}
+
+TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
+  const auto data = scene_labels(150);
+  for (const std::string kernel : {"poly2", "rbf"})
+    for (const std::string set : {"paper9", "ext"}) {
+      const auto path = tmp("fast_" + kernel + set + ".model");
+      SvmModel::fit(data, set, 100, 0.5, true, kernel).save(path);
+      const SvmModel m = SvmModel::load(path);
+      const auto ranker = make_ranker("svm:" + path.string());
+      for (const char* f : {"pen_cap.json", "screwdriver_sheath.json"}) {
+        const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / f));
+        for (int role = 0; role < 2; ++role) {
+          auto c = g.candidates(role);
+          ASSERT_GT(c.size(), 100u) << f;
+          // Enumerator order (runs of one finger pair) and a shuffled order (runs broken).
+          std::vector<Triple> shuffled = c;
+          std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(5));
+          for (const auto* order : {&c, &shuffled}) {
+            const auto p = ranker->score(g, role, *order);
+            ASSERT_EQ(p.size(), order->size());
+            double worst = 0;
+            for (std::size_t i = 0; i < p.size(); ++i)
+              worst = std::max(worst, std::abs(p[i] - m.probability(g.grasp(role, (*order)[i]))));
+            EXPECT_LT(worst, 1e-9) << kernel << " " << set << " " << f << " role " << role;
+          }
+        }
+      }
+    }
+}
+
 // ---- rankers -----------------------------------------------------------------
 TEST(GraspRanker, QualityRandomAndSvm) {
   Scene s = test::pair_scene(test::rect(0, 0, 60, 10), test::rect(0, 0, 30, 14), {50, -2, 0});
@@ -254,6 +378,45 @@ TEST(GraspLabelling, BalancedAndGoodMeansClosed) {
   }
   EXPECT_GT(moved / static_cast<double>(rows.size()), 0.05);
   EXPECT_LT(moved / static_cast<double>(rows.size()), 1.5);
+}
+
+TEST(GraspLabelling, SimplifiedNoisyContourRecoversStraightEdges) {
+  // Rectangles: with tiny jitter, simplifying to 0.05 mm gives back the edges,
+  // so every measured normal is an axis direction and every point lies on the
+  // clean boundary; labels are those of the clean run.
+  Scene s = test::pair_scene(test::rect(0, 0, 60, 10), test::rect(0, 0, 30, 14), {50, -2, 0});
+  LabelOptions o;
+  o.per_scene = 60;
+  const auto clean = label_scene(s, o);
+  o.noise_sigma = 1e-4;
+  const auto raw = label_scene(s, o);
+  o.simplify_tolerance = 0.05;
+  const auto simple = label_scene(s, o);
+  ASSERT_EQ(simple.size(), clean.size());
+  ASSERT_FALSE(clean.empty());
+  double raw_err = 0, simple_err = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    EXPECT_EQ(simple[i].label, clean[i].label);
+    for (int c = 0; c < 3; ++c) {
+      raw_err = std::max(raw_err, (raw[i].grasp.n[c] - clean[i].grasp.n[c]).norm());
+      simple_err = std::max(simple_err, (simple[i].grasp.n[c] - clean[i].grasp.n[c]).norm());
+      EXPECT_LT((simple[i].grasp.p[c] - clean[i].grasp.p[c]).norm(), 1e-3);
+    }
+  }
+  EXPECT_LT(simple_err, 1e-3);
+  EXPECT_GT(raw_err, simple_err);
+  // Camera-like noise: simplification makes normals closer to the clean ones on average.
+  o.noise_sigma = 0.3;
+  o.simplify_tolerance = 0;
+  const auto noisy = label_scene(s, o);
+  o.simplify_tolerance = 1.0;
+  const auto noisy_simple = label_scene(s, o);
+  double e_raw = 0, e_simple = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      e_raw += (noisy[i].grasp.n[c] - clean[i].grasp.n[c]).norm(),
+          e_simple += (noisy_simple[i].grasp.n[c] - clean[i].grasp.n[c]).norm();
+  EXPECT_LT(e_simple, 0.5 * e_raw);
 }
 
 TEST(GraspLabelling, ScenesFromRealOutlines) {

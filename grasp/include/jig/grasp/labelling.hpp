@@ -20,6 +20,8 @@ struct LabelOptions {
   double noise_sigma = 0.0;     // [mm] > 0: features from a contour jittered by N(0, sigma) (clean labels)
   double noise_step = 1.0;      // [mm] sample step of the noisy contour
   double smoothing_radius = 0;  // [mm] > 0: smoothed normals on the noisy contour
+  double simplify_tolerance = 0;  // [mm] > 0: the noisy contour simplified to this tolerance
+                                  // (Douglas-Peucker) before measuring, as a vision pipeline does
   std::uint64_t seed = 1;
 };
 

@@ -1,8 +1,10 @@
 #pragma once
-// The learned grasp ranker (issue 4): libsvm C-SVC with an RBF kernel on
-// scaled grasp features, C and gamma chosen by grid search with an inner
-// stratified cross-validation on the training data only, Platt probability
-// outputs, and stratified k-fold cross-validation. No libsvm in this header.
+// The learned grasp ranker (issue 4): libsvm C-SVC with an RBF or a
+// degree-2 polynomial kernel on scaled grasp features, C and gamma chosen by
+// grid search with an inner stratified cross-validation on the training data
+// only, Platt probability outputs, and stratified k-fold cross-validation.
+// A degree-2 polynomial model collapses to one quadratic form in the
+// features (QuadraticForm), the fast path of ranking. No libsvm in this header.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -17,6 +19,7 @@ namespace jig::grasp {
 
 struct TrainOptions {
   std::string features = "paper9";              // feature set (features.hpp)
+  std::string kernel = "rbf";                   // "rbf": exp(-gamma |x-y|^2); "poly2": (gamma x.y + 1)^2
   std::vector<double> c_grid = {1, 10, 100, 1000};
   std::vector<double> gamma_grid = {0.1, 0.5, 2, 8};  // on features scaled to [-1, 1]
   int inner_folds = 3;                          // grid search CV (inside the training data)
@@ -32,7 +35,7 @@ class SvmModel {
   static SvmModel train(const std::vector<LabelledGrasp>& data, const TrainOptions& options);
   // A fit with given C and gamma (no search).
   static SvmModel fit(const std::vector<LabelledGrasp>& data, const std::string& features, double c, double gamma,
-                      bool probability);
+                      bool probability, const std::string& kernel = "rbf");
 
   SvmModel(SvmModel&&) noexcept;
   SvmModel& operator=(SvmModel&&) noexcept;
@@ -46,15 +49,44 @@ class SvmModel {
   // rounding, ~1e-12). Same precondition.
   std::vector<double> probabilities(std::span<const Grasp3> grasps) const;
   bool has_probability() const;
+  // P(good) of a decision value oriented like decision() (Platt; same precondition).
+  double probability_of_decision(double good_decision) const;
   const std::string& feature_set() const;
+  const std::string& kernel() const;  // "rbf" or "poly2"
   double c() const;
   double gamma() const;
   std::size_t support_vectors() const;
 
-  // Model file `jig-svm/1` (JSON): feature set, scaling (per-feature min/max
-  // of the training data), C, gamma, the libsvm model (SVs, coefficients, rho,
-  // Platt A/B). Saving is atomic; loading validates every field and throws
-  // InputError naming the file and field.
+  // Decision of a raw (unscaled) feature vector of the model's set, oriented
+  // like decision(): the fast path (the quadratic form for poly2, the sum over
+  // support vectors for rbf). Throws std::invalid_argument for a wrong length.
+  double decision_of_features(std::span<const double> features) const;
+  // The reference: libsvm's own svm_predict_values on this model's support
+  // vectors, coefficients and rho (oriented like decision()). Same throw.
+  double libsvm_decision_of_features(std::span<const double> features) const;
+
+  // A poly2 model as f^T A f + b.f + c on the RAW features f (scaling folded
+  // in), equal to decision_of_features() up to rounding. Empty for rbf.
+  struct QuadraticForm {
+    std::size_t d = 0;
+    std::vector<double> a;  // d x d, row-major, symmetric
+    std::vector<double> b;  // d
+    double c = 0;
+  };
+  const QuadraticForm* quadratic_form() const;  // nullptr for rbf
+  // Platt scaling on decision(): P(good) = clamp(1 / (1 + exp(a g + b)), 1e-7, 1 - 1e-7)
+  // for a decision value g (what probability_of_decision computes). Precondition: has_probability().
+  struct Platt {
+    double a = 0, b = 0;
+  };
+  Platt platt() const;
+
+  // Model file (JSON): feature set, scaling (per-feature min/max of the
+  // training data), kernel, C, gamma, the libsvm model (SVs, coefficients,
+  // rho, Platt A/B). `jig-svm/1`: kernel "rbf" (written for rbf models, as
+  // before); `jig-svm/2`: as /1 plus kernel "poly" with "degree": 2 and
+  // "coef0" (written for poly2 models). Both are read. Saving is atomic;
+  // loading validates every field and throws InputError naming the file and field.
   void save(const std::filesystem::path& path) const;
   std::string to_json() const;
   static SvmModel load(const std::filesystem::path& path);
