@@ -19,7 +19,7 @@ using namespace jig::vision;
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kDemo = fs::path(JIG_DATASETS) / "vision" / "demo";
+const fs::path kDemo = fs::path(JIG_DATASETS) / "demo";
 
 struct DemoDetection {
   calib::Calibration cal;

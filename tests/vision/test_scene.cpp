@@ -1,4 +1,4 @@
-// The demo chain (datasets/vision/demo: image -> background, calibration,
+// The demo chain (datasets/demo: image -> background, calibration,
 // objects -> jig-scene/1) and the command line's answers to bad input.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "demo_case.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/file_io.hpp"
 #include "jig/geometry/scene.hpp"
@@ -22,7 +23,7 @@ using namespace jig::vision;
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kDemo = fs::path(JIG_DATASETS) / "vision" / "demo";
+const fs::path kDemo = fs::path(JIG_DATASETS) / "demo";
 // One folder per test process: ctest runs the cases of this file in parallel.
 const fs::path kTmp = fs::path(JIG_TEST_TMP) / ("scene_tests-" + std::to_string(::getpid()));
 
@@ -162,8 +163,10 @@ TEST_F(Cli, DemoSceneAndOverlay) {
   ASSERT_EQ(m.rc, 0) << m.err;
   double x = 0, y = 0;
   ASSERT_EQ(std::sscanf(m.out.c_str(), "%lf %lf", &x, &y), 2);
-  EXPECT_NEAR(x, 250, 1.0);  // the camera looks at (250, 160) mm
-  EXPECT_NEAR(y, 160, 1.0);
+  // The optical centre (639.5, 399.5) sees the table point the demo camera looks at.
+  const Vec2d look = demo::demo_scene(read_scene(kDemo / "scene.json")).params.camera.look_at_mm;
+  EXPECT_NEAR(x, look.x, 0.5);
+  EXPECT_NEAR(y, look.y, 0.5);
 }
 
 TEST_F(Cli, BadInputOneLineExit2) {

@@ -1,12 +1,15 @@
-// jig_vision_datasets [OUT_DIR]: writes the project's own vision data into
-// OUT_DIR (default: the source tree's datasets/vision):
-//   demo/       the demo image (pen, cap, bar on a green sheet), two background
-//               images, calibration points, GOAL.json and the true polygons;
-//   synthetic/  overlays + metrics (IoU, Hausdorff) of the synthetic test cases;
-//   real/       overlays of the real images of issue 7 (read in place, not copied).
+// jig_vision_datasets [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real]: writes the
+// project's own vision data under DIR (default: the source tree's datasets/); no part named: all.
+//   demo/              the demo image rendered from datasets/demo/scene.json (bar, cap,
+//                      pen on a green sheet), two background images, calibration
+//                      points, GOAL.json and the true polygons (seeded: reproducible);
+//   vision/synthetic/  overlays + metrics (IoU, Hausdorff) of the synthetic test cases;
+//   vision/real/       overlays of the real images of issue 7 (read in place, not copied).
 #include <fmt/core.h>
 
 #include <filesystem>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -15,6 +18,7 @@
 #include "jig/geometry/json_fields.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/image_io.hpp"
+#include "jig/vision/scene_from_image.hpp"
 #include "real_cases.hpp"
 #include "synthetic_cases.hpp"
 
@@ -40,9 +44,12 @@ void write_jpeg(const fs::path& p, const cv::Mat& img) {
   write_file_atomic(p, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
-void make_demo(const fs::path& dir) {
+// The demo set, rendered from the bodies, poses and goal of `scene_path`.
+void make_demo(const fs::path& scene_path, const fs::path& dir, std::optional<std::uint64_t> seed) {
   fs::create_directories(dir);
-  const auto d = demo::demo_scene();
+  const Scene scene = read_scene(scene_path);
+  auto d = demo::demo_scene(scene);
+  if (seed) d.params.seed = *seed;
   write_jpeg(dir / "image.jpg", render(d.objects, d.params));
   for (int k = 1; k <= 2; ++k) {
     RenderParams p = d.params;
@@ -51,23 +58,30 @@ void make_demo(const fs::path& dir) {
   }
   // Nine marks on the sheet, as a user would measure and click them (0.01 px).
   nlohmann::json pairs = nlohmann::json::array();
-  for (const auto& pp : calibration_pairs(d.params.camera, 3, 50, 450, 30, 290))
+  for (const auto& pp : calibration_pairs(d.params.camera, d.grid, d.x0, d.x1, d.y0, d.y1))
     pairs.push_back({px(pp.pixel), {pp.table.x, pp.table.y}});
   write_json(dir / "points.json", {{"pairs", pairs}});
+  // GOAL.json: the clicks (0.01 px) and the scene's gripper, workspace, clearance, friction.
   const auto& cam = d.params.camera;
-  write_json(dir / "goal.json",
-             {{"units", "px"},
-              {"support", px(cam.project(d.support))},
-              {"a", px(cam.project(d.a))},
-              {"b", px(cam.project(d.b))},
-              {"point_pairs",
-               {{px(cam.project(d.point_pairs[0][0])), px(cam.project(d.point_pairs[0][1]))},
-                {px(cam.project(d.point_pairs[1][0])), px(cam.project(d.point_pairs[1][1]))}}},
-              {"workspace", {{"center", {250, -80}}, {"min_radius", 60}, {"max_radius", 450}}}});
+  auto click = [&](Vec2d mm) {
+    const Vec2d q = cam.project(mm);
+    return Vec2d{std::round(q.x * 100) / 100, std::round(q.y * 100) / 100};
+  };
+  GoalSpec g;
+  g.support = click(d.support);
+  g.a = click(d.a);
+  g.b = click(d.b);
+  for (std::size_t i = 0; i < 2; ++i) g.point_pairs[i] = {click(d.point_pairs[i][0]), click(d.point_pairs[i][1])};
+  g.overlap = scene.goal.overlap;
+  g.gripper = scene.gripper;
+  g.workspace = scene.workspace;
+  g.clearance = scene.clearance;
+  g.support_friction = scene.support_friction;
+  write_file_atomic(dir / "goal.json", goal_to_json(g));
   nlohmann::json truth = nlohmann::json::object();
   for (const auto& o : d.objects) truth[o.name] = points(o.polygon_mm);
-  write_json(dir / "truth.json", {{"units", "mm"}, {"polygons", truth}});
-  fmt::print(stderr, "demo -> {}\n", dir.string());
+  write_json(dir / "truth.json", {{"units", "mm"}, {"source", scene_path.filename().string()}, {"polygons", truth}});
+  fmt::print(stderr, "demo {} -> {}\n", scene_path.string(), dir.string());
 }
 
 void make_synthetic(const fs::path& dir) {
@@ -122,10 +136,26 @@ void make_real(const fs::path& dir) {
 
 int main(int argc, char** argv) {
   try {
-    const fs::path out = argc > 1 ? fs::path(argv[1]) : fs::path(JIG_DATASETS) / "vision";
-    make_demo(out / "demo");
-    make_synthetic(out / "synthetic");
-    make_real(out / "real");
+    // [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real]: which sets (default all), under DIR
+    // (default: the source tree's datasets/); the demo from FILE (default: datasets/demo/scene.json).
+    fs::path out = JIG_DATASETS, scene = fs::path(JIG_DATASETS) / "demo" / "scene.json";
+    std::set<std::string> parts;
+    std::optional<std::uint64_t> seed;  // the demo's noise (default: demo_case.hpp's)
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--out" && i + 1 < argc) out = argv[++i];
+      else if (a == "--scene" && i + 1 < argc) scene = argv[++i];
+      else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
+      else if (a == "demo" || a == "synthetic" || a == "real") parts.insert(a);
+      else {
+        fmt::print(stderr, "usage: jig_vision_datasets [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real]\n");
+        return 2;
+      }
+    }
+    if (parts.empty()) parts = {"demo", "synthetic", "real"};
+    if (parts.count("demo")) make_demo(scene, out / "demo", seed);
+    if (parts.count("synthetic")) make_synthetic(out / "vision" / "synthetic");
+    if (parts.count("real")) make_real(out / "vision" / "real");
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "jig_vision_datasets: {}\n", e.what());
