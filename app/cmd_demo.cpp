@@ -1,4 +1,4 @@
-// `jig demo [--out DIR] [--data DIR]`: the main job on the embedded default
+// `jig demo [--out DIR] [--data DIR] [--time-limit S]`: the main job on the embedded default
 // (datasets/demo), in-process: background model from the background images,
 // calibration from the marks, objects in the camera image -> scene (GOAL.json
 // picks support, a, b), plan (arm reach of datasets/arm), independent check,
@@ -68,7 +68,7 @@ std::string iou_summary(const jig::Scene& scene, const std::vector<jig::Body>& t
   return s;
 }
 
-int run_demo(const fs::path& data, const fs::path& dir) {
+int run_demo(const fs::path& data, const fs::path& dir, double time_limit_s) {
   using namespace jig::vision;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -143,6 +143,7 @@ int run_demo(const fs::path& data, const fs::path& dir) {
   const jig::arm::ArmConfig arm = jig::arm::read_arm_config(jig::arm::default_arm_config_path(), &warnings);
   flush_warnings();
   jig::grasp::PlannerOptions po;
+  po.time_limit_s = time_limit_s;
   po.arm = jig::grasp::ArmReach{{arm.X_WB.tx, arm.X_WB.ty}, arm.motion.yaw_tolerance};
   const jig::Plan plan = jig::grasp::plan_assembly(scene, po);
   const fs::path plan_path = dir / "plan.json", svg = dir / "plan.svg", png = dir / "plan.png";
@@ -200,10 +201,12 @@ const bool registered = jig::app::add_command(
     [](CLI::App& sub) -> jig::app::Runner {
       auto out = std::make_shared<std::string>("out/demo");
       auto data = std::make_shared<std::string>((fs::path(JIG_DATASETS) / "demo").string());
+      auto time_limit = std::make_shared<double>(jig::grasp::PlannerOptions{}.time_limit_s);
       sub.add_option("--out", *out, "Folder for the demo's files")->capture_default_str();
       sub.add_option("--data", *data,
                      "Folder with image.jpg, background1.jpg, background2.jpg, points.json, goal.json (truth.json optional)")
           ->capture_default_str();
-      return [out, data]() { return run_demo(*data, *out); };
+      sub.add_option("--time-limit", *time_limit, "Planning time limit [s]")->capture_default_str()->check(CLI::PositiveNumber);
+      return [out, data, time_limit]() { return run_demo(*data, *out, *time_limit); };
     });
 }  // namespace

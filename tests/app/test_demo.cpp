@@ -28,6 +28,13 @@ using namespace jig;
 namespace fs = std::filesystem;
 
 namespace {
+// The sanitizer build plans several times slower: room beyond the default 60 s
+// (within the 900 s ctest timeout).
+#if defined(__SANITIZE_ADDRESS__)
+const std::string kDemo = "demo --time-limit 600";
+#else
+const std::string kDemo = "demo";
+#endif
 const fs::path kData = fs::path(JIG_DATASETS) / "demo";
 // One folder per test process: ctest runs the cases of this file in parallel.
 const fs::path kTmp = fs::path(JIG_TEST_TMP) / ("demo_tests-" + std::to_string(::getpid()));
@@ -160,7 +167,7 @@ TEST(DemoData, ImagesAreTheSeededRendering) {
 TEST(Demo, RunsTheWholeChain) {
   const fs::path out = kTmp / "out";
   fs::remove_all(out);
-  const JigRun r = run_jig(fmt::format("demo --out {}", out.string()));
+  const JigRun r = run_jig(fmt::format("{} --out {}", kDemo, out.string()));
   ASSERT_EQ(r.rc, 0) << r.err;
   for (const char* stage : {"background  ", "calib  ", "scene  ", "plan  ", "check  ", "picture  ", "arm  ", "files  "})
     EXPECT_TRUE(has_line_starting(r.err, stage)) << stage << "\n" << r.err;
@@ -233,7 +240,7 @@ TEST(Demo, NoGraspExitsOneWithTheReason) {
   goal["gripper"]["max_opening"] = 5;
   write_file_atomic(data / "goal.json", goal.dump(2));
   const fs::path out = kTmp / "out_narrow";
-  const JigRun r = run_jig(fmt::format("demo --data {} --out {}", data.string(), out.string()));
+  const JigRun r = run_jig(fmt::format("{} --data {} --out {}", kDemo, data.string(), out.string()));
   EXPECT_EQ(r.rc, 1) << r.err;
   EXPECT_TRUE(has_line_starting(r.err, "plan        infeasible: ")) << r.err;
   EXPECT_FALSE(has_line_starting(r.err, "arm  ")) << r.err;
