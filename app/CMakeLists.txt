@@ -10,3 +10,8 @@ foreach(module grasp calib vision arm)
   endif()
 endforeach()
 target_compile_definitions(jig PRIVATE JIG_DATASETS="${JIG_DATASETS}")
+# `jig bench`'s runner library (bench/runner) is linked into `jig`; it needs no
+# Google Benchmark, so it is built whenever the planner is.
+if(TARGET jig::grasp)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/bench/runner ${CMAKE_BINARY_DIR}/bench_runner)
+endif()

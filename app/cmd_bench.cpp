@@ -33,6 +33,8 @@ struct Options {
   std::uint64_t seed = 1;
   int min_solved = -1;
   bool reference = false;
+  double reference_time_limit = 60;
+  int reference_max_vertices = 200;
   // --generate
   std::string generate;
   std::vector<std::string> from{"own"};
@@ -101,24 +103,21 @@ int bench(const Options& o) {
     by_ranker.emplace_back(ranker, jig::bench::run_bench(sets, ro));
   }
   const auto& results = by_ranker.front().second;
-  // Completeness reference: the same planner with brute-force enumeration, half
-  // the contact spacing, no cap on grasps per role and 5x the time limit.
-  std::vector<jig::bench::InstanceResult> ref;
+  // Completeness reference: the exhaustive search of reference.hpp (shares no
+  // code with the planner) on the instances of at most --reference-max-vertices.
+  std::vector<jig::bench::ReferenceRecord> ref;
   if (o.reference) {
-    jig::bench::RunOptions ro;
-    ro.planner.ranker = o.rankers.front();
-    ro.planner.seed = o.seed;
-    ro.planner.time_limit_s = 5 * o.time_limit;
-    ro.planner.max_grasps_per_role = 1 << 30;
-    ro.planner.brute = true;
-    ro.planner.grasp.sampling.spacing = o.spacing / 2;
+    jig::bench::ReferenceRunOptions ro;
+    ro.reference.time_limit_s = o.reference_time_limit;
+    ro.max_vertices = o.reference_max_vertices;
     ro.jobs = o.jobs;
     ro.progress = [&](std::size_t done, std::size_t n) {
       if (done == n || done % std::max<std::size_t>(1, n / 200) == 0) progress(done, n, "instances (reference)");
     };
-    fmt::print(stderr, "reference: brute enumeration, spacing {} mm, every grasp, {} s limit\n", o.spacing / 2,
-               5 * o.time_limit);
-    ref = jig::bench::run_bench(sets, ro);
+    fmt::print(stderr, "reference: exhaustive search (spacing {} mm, positions every {} mm, {} extra angles, {} directions), "
+               "instances up to {} vertices, {} s each\n", ro.reference.spacing, ro.reference.position_step,
+               ro.reference.angle_steps, ro.reference.directions, ro.max_vertices, ro.reference.time_limit_s);
+    ref = jig::bench::run_reference(sets, ro);
   }
   int code = 0;
   std::vector<jig::bench::Summary> rows;
@@ -163,19 +162,48 @@ int bench(const Options& o) {
                median_exponent);
   nlohmann::json reference_json;
   if (o.reference) {
-    const jig::bench::Summary rs = jig::bench::summarise("reference", ref);
-    int solvable = 0, both = 0, only_jig = 0;
+    int ran = 0, solvable = 0, unsolvable = 0, unknown = 0, errors = 0, both = 0, jig_on_unsolvable = 0, rejected = 0;
+    std::vector<double> ref_times;
+    nlohmann::json missed = nlohmann::json::array();
     for (std::size_t i = 0; i < ref.size(); ++i) {
-      const bool r_ok = ref[i].outcome == jig::bench::Outcome::solved, j_ok = results[i].outcome == jig::bench::Outcome::solved;
-      solvable += r_ok, both += r_ok && j_ok, only_jig += j_ok && !r_ok;
+      const auto& r = ref[i];
+      if (!r.ran) continue;
+      ++ran;
+      if (!r.error.empty()) {
+        ++errors;
+        fmt::print(stderr, "reference error: {}/{}: {}\n", r.dataset, r.file, r.error);
+        continue;
+      }
+      ref_times.push_back(r.result.time_ms);
+      rejected += r.result.checker_rejected > 0;
+      const bool j_ok = results[i].outcome == jig::bench::Outcome::solved;
+      switch (r.result.status) {
+        case jig::bench::ReferenceStatus::solvable:
+          ++solvable, both += j_ok;
+          if (!j_ok) missed.push_back(r.dataset + "/" + r.file);
+          break;
+        case jig::bench::ReferenceStatus::unsolvable: ++unsolvable, jig_on_unsolvable += j_ok; break;
+        case jig::bench::ReferenceStatus::unknown: ++unknown; break;
+      }
     }
-    fmt::print(stderr, "\nreference:\n{}", jig::bench::format_table({rs}));
-    fmt::print(stderr, "jig solved {} of the {} the reference solved ({:.1f}%); {} solved by jig only\n", both, solvable,
-               solvable ? 100.0 * both / solvable : 0.0, only_jig);
-    reference_json = {{"solved", solvable}, {"jig_solved_of_those", both}, {"jig_only", only_jig},
-                      {"invalid", rs.invalid}, {"timeouts", rs.timeouts},
-                      {"time_ms", {{"median", rs.time_median}, {"p95", rs.time_p95}, {"max", rs.time_max}}}};
-    if (rs.invalid > 0) code = 1;
+    fmt::print(stderr, "\nreference: {} instances searched ({} skipped as larger than {} vertices): {} solvable, {} unsolvable, "
+               "{} unknown (time limit), {} errors, {} with a found plan rejected by the checker; time median {:.0f} ms, max {:.0f} ms\n",
+               ran, ref.size() - static_cast<std::size_t>(ran), o.reference_max_vertices, solvable, unsolvable, unknown,
+               errors, rejected, jig::bench::percentile(ref_times, 0.5), jig::bench::percentile(ref_times, 1.0));
+    fmt::print(stderr, "jig solved {} of the {} solvable ({:.1f}%); jig solved {} the reference found unsolvable "
+               "(plans outside its form, e.g. clear moves)\n",
+               both, solvable, solvable ? 100.0 * both / solvable : 0.0, jig_on_unsolvable);
+    for (const auto& m : missed) fmt::print(stderr, "  solvable, not solved by jig: {}\n", m.get<std::string>());
+    reference_json = {{"searched", ran},
+                      {"solvable", solvable},
+                      {"unsolvable", unsolvable},
+                      {"unknown", unknown},
+                      {"errors", errors},
+                      {"jig_solved_of_solvable", both},
+                      {"jig_solved_of_unsolvable", jig_on_unsolvable},
+                      {"missed", missed},
+                      {"time_ms", {{"median", jig::bench::percentile(ref_times, 0.5)},
+                                   {"max", jig::bench::percentile(ref_times, 1.0)}}}};
   }
   if (overall.invalid > 0) {
     fmt::print(stderr, "FAIL: {} invalid plans\n", overall.invalid);
@@ -214,7 +242,12 @@ const bool registered = jig::app::add_command(
       sub.add_option("--spacing", o->spacing, "Contact sample spacing [mm]")->capture_default_str()->check(CLI::PositiveNumber);
       sub.add_option("--seed", o->seed, "Planner seed (random ranker); with --generate, the generator's seed")->capture_default_str();
       sub.add_option("--min-solved", o->min_solved, "Exit 1 when fewer are solved (one dataset; overrides its expected.json)");
-      sub.add_flag("--reference", o->reference, "Also run the completeness reference (brute enumeration, denser, uncapped) and compare");
+      sub.add_flag("--reference", o->reference,
+                   "Also run the exhaustive completeness reference (independent of the planner) and compare");
+      sub.add_option("--reference-time-limit", o->reference_time_limit, "Reference: time limit per instance [s]")
+          ->capture_default_str()->check(CLI::PositiveNumber);
+      sub.add_option("--reference-max-vertices", o->reference_max_vertices,
+                     "Reference: only instances with at most this many vertices (a + b)")->capture_default_str();
       sub.add_option("--generate", o->generate, "Generate instances into this folder instead of benchmarking");
       sub.add_option("--from", o->from, "--generate: outline sources: esicup, mpeg7, own, a folder or a file")
           ->delimiter(',')->capture_default_str();

@@ -1,6 +1,6 @@
 # jig::bench_runner: instance generator and benchmark runner behind `jig bench`.
-# Added from tests/bench/CMakeLists.txt (tests/ is always configured, after app/),
-# which also links it into the `jig` executable. No Google Benchmark here.
+# Added from app/CMakeLists.txt, which links it into the `jig` executable.
+# No Google Benchmark here.
 file(GLOB JIG_BENCH_RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(jig_bench_runner ${JIG_BENCH_RUNNER_SOURCES})
 add_library(jig::bench_runner ALIAS jig_bench_runner)

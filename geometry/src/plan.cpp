@@ -91,6 +91,7 @@ Plan parse_plan(const std::string& text, const std::string& source, std::vector<
     if (st.has("candidates")) plan.stats.candidates = static_cast<long long>(st["candidates"].nonnegative_number());
     if (st.has("ranked")) plan.stats.ranked = static_cast<long long>(st["ranked"].nonnegative_number());
     if (st.has("backtracks")) plan.stats.backtracks = static_cast<long long>(st["backtracks"].nonnegative_number());
+    if (st.has("tried")) plan.stats.tried = static_cast<long long>(st["tried"].nonnegative_number());
     if (st.has("time_ms")) plan.stats.time_ms = st["time_ms"].nonnegative_number();
   }
   if (warnings) root.warn_unknown({"format", "status", "moves", "final", "stats", "reason"}, *warnings);
@@ -127,6 +128,7 @@ std::string plan_to_json(const Plan& plan) {
   doc["stats"] = Json{{"candidates", plan.stats.candidates},
                       {"ranked", plan.stats.ranked},
                       {"backtracks", plan.stats.backtracks},
+                      {"tried", plan.stats.tried},
                       {"time_ms", plan.stats.time_ms}};
   if (plan.reason) doc["reason"] = *plan.reason;
   return doc.dump(2) + "\n";

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "closure_core.hpp"
+#include "jig/geometry/check.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/predicates.hpp"
@@ -254,12 +255,15 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   m.poses = {Pose2d{}, rel};
   m.polys[0] = Polygon::from_points(bodies[0]->polygon, m.ids[0]);
   m.polys[1] = Transform::from_pose(rel).apply(Polygon::from_points(bodies[1]->polygon, m.ids[1]));
+  // The spec (section 5) counts areas within 1e-6 mm^2 as no overlap: a pair
+  // written in doubles whose mating edges cross by rounding is still assembled.
   if (!scene.goal.overlap && interiors_overlap(m.polys[0], m.polys[1])) {
-    // (No intersection area in the message: CGAL's Boolean operations trip UBSan's vptr check.)
-    throw InputError(fmt::format(
-        "goal: \"{}\" and \"{}\" overlap once assembled (at relative [{:g}, {:g}, {:g}]) "
-        "but goal.overlap is false: the pair cannot be assembled",
-        m.ids[0], m.ids[1], rel.tx, rel.ty, rel.theta));
+    const double area = CGAL::to_double(intersection_area(m.polys[0], m.polys[1]));
+    if (area > kCheckAreaTolerance)
+      throw InputError(fmt::format(
+          "goal: \"{}\" and \"{}\" overlap by {:g} mm^2 once assembled (at relative [{:g}, {:g}, {:g}]) "
+          "but goal.overlap is false: the pair cannot be assembled",
+          m.ids[0], m.ids[1], area, rel.tx, rel.ty, rel.theta));
   }
   const Gripper& g = scene.gripper;
   const double lo = std::max(0.0, g.min_opening - kGraspTolerance), hi = g.max_opening + kGraspTolerance;

@@ -38,6 +38,10 @@ constexpr double kPi = boost::math::constants::pi<double>();
 // after the placement slide for the grasp to count as viable [mm].
 constexpr double kViableTolerance = 1e-9;
 const FT kTolFT = FT(kGraspTolerance);
+// With goal.overlap = false, a goal written in doubles may put H inside S by
+// rounding; a slide that meets S no deeper than this before the goal [mm] is
+// accepted when its swept overlap area stays within the spec's tolerance.
+constexpr double kGrazeDepth = 1e-9;
 
 using Clock = std::chrono::steady_clock;
 
@@ -325,10 +329,15 @@ struct Planner {
       const Vector d(dd.x, dd.y);
       const ContactResult rc = translate_until_contact(goal.translated(-FT(far) * d), partner, d);
       if (rc.status == ContactStatus::overlap_at_start) continue;
-      FT depth = 0;  // how far H is inside S's reach along -d at the goal
-      if (rc.status == ContactStatus::contact) {
-        if (!scene.goal.overlap && rc.t < FT(far)) continue;  // would hit S before the goal
-        if (scene.goal.overlap && rc.t < FT(far)) depth = FT(far) - rc.t;
+      FT depth = 0;         // how far H is inside S's reach along -d at the goal
+      bool grazes = false;  // overlap = false, and H reaches S only by rounding of the goal
+      if (rc.status == ContactStatus::contact && rc.t < FT(far)) {
+        if (scene.goal.overlap) {
+          depth = FT(far) - rc.t;
+        } else {
+          if (FT(far) - rc.t > FT(kGrazeDepth)) continue;  // would hit S before the goal
+          grazes = true;
+        }
       }
       const FT len = depth + FT(scene.clearance);
       const Vector v = len * d;
@@ -338,7 +347,9 @@ struct Planner {
       }
       const Polygon pre = goal.translated(-v);
       if (polygon_blocker(pre, CGAL::NULL_VECTOR, h) >= 0) continue;
-      if (polygon_blocker(pre, v, h, scene.goal.overlap ? s : -1) >= 0) continue;
+      if (polygon_blocker(pre, v, h, scene.goal.overlap || grazes ? s : -1) >= 0) continue;
+      // A grazing slide sweeps over S by at most kGrazeDepth: within the spec's area tolerance?
+      if (grazes && CGAL::to_double(swept_intersection_area(pre, v, bodies[s].now)) > kCheckAreaTolerance / 10) continue;
       bool fingers_ok = true;
       for (int f = 0; f < 2 && fingers_ok; ++f) {
         const Vec2d c0 = c_goal[f] - to_double(v);
@@ -560,6 +571,7 @@ Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
     int tried = 0;
     for (std::size_t k : order) {
       if (tried++ >= options.max_grasps_per_role || p.expired()) break;
+      ++p.stats.tried;
       p.bodies = initial;
       auto moves = p.try_grasp(role, cands[k], scores[k]);
       if (!moves) continue;

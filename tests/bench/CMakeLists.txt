@@ -1,10 +1,7 @@
-# The benchmark runner library lives in bench/runner; it is added here (tests/ is
-# always configured, after app/) so `jig bench` exists without Google Benchmark.
-if(NOT TARGET jig_bench_runner)
-  add_subdirectory(${CMAKE_SOURCE_DIR}/bench/runner ${CMAKE_BINARY_DIR}/bench_runner)
-endif()
+# bench/runner (jig::bench_runner) is added by app/CMakeLists.txt.
 jig_test(cut_tests SOURCES test_cut.cpp LIBS jig::geometry)
-jig_test(bench_tests SOURCES test_bench.cpp LIBS jig::bench_runner jig::grasp jig::geometry)
+jig_test(bench_tests SOURCES test_bench.cpp test_reference.cpp LIBS jig::bench_runner jig::grasp jig::geometry)
 target_compile_definitions(bench_tests PRIVATE
-  JIG_BINARY="$<TARGET_FILE:jig>" JIG_PLANNER_DATA="${CMAKE_SOURCE_DIR}/tests/planner/data")
+  JIG_BINARY="$<TARGET_FILE:jig>" JIG_PLANNER_DATA="${CMAKE_SOURCE_DIR}/tests/planner/data"
+  JIG_GEOMETRY_DATA="${CMAKE_SOURCE_DIR}/tests/geometry/data")
 add_dependencies(bench_tests jig)

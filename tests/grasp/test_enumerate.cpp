@@ -269,11 +269,19 @@ TEST(GraspEnumerate, FrictionlessFingersGiveNoCandidates) {
 TEST(GraspEnumerate, UnassemblablePairIsAClearError) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0}, /*overlap=*/false);
   const std::string msg = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });
-  EXPECT_NE(msg.find("\"a\" and \"b\" overlap once assembled"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("\"a\" and \"b\" overlap by 100 mm^2 once assembled"), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot be assembled"), std::string::npos) << msg;
   // Touching only (b flush against a's end): allowed.
   s.goal.relative = Pose2d{60, -2, 0};
   EXPECT_NO_THROW((void)GraspProblem::from_scene(s));
+  // Overlap within the spec's 1e-6 mm^2 (a goal written in doubles): allowed;
+  // just above it: the error, with the area.
+  s.goal.relative = Pose2d{60 - 1e-9, -2, 0};  // 1e-9 x 10 mm = 1e-8 mm^2
+  EXPECT_NO_THROW((void)GraspProblem::from_scene(s));
+  s.goal.relative = Pose2d{60 - 1e-6, -2, 0};  // 1e-5 mm^2
+  const std::string msg2 = test::error_of<InputError>([&] { (void)GraspProblem::from_scene(s); });
+  EXPECT_NE(msg2.find("overlap by "), std::string::npos) << msg2;
+  EXPECT_NE(msg2.find("e-0"), std::string::npos) << msg2;  // about 1e-05 mm^2
 }
 
 TEST(GraspEnumerate, UnknownIdsAreAClearError) {

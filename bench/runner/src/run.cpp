@@ -74,6 +74,7 @@ InstanceResult run_one(const std::string& dataset, const fs::path& file, const g
     r.candidates = plan.stats.candidates;
     r.ranked = plan.stats.ranked;
     r.backtracks = plan.stats.backtracks;
+    r.tried = plan.stats.tried;
     r.moves = static_cast<int>(plan.moves.size());
     if (plan.solved) {
       const CheckReport report = check_plan(scene, plan);
@@ -91,30 +92,75 @@ InstanceResult run_one(const std::string& dataset, const fs::path& file, const g
 }
 }  // namespace
 
-std::vector<InstanceResult> run_bench(const std::vector<Dataset>& datasets, const RunOptions& o) {
+namespace {
+// Runs f(i) for i in [0, n) on `jobs` threads, each into its own slot, so
+// results do not depend on which thread runs which item; `done(k)` is called
+// serialised after each item (k items finished).
+template <class F, class D>
+void parallel_for(std::size_t n, int jobs, F f, D done) {
+  std::atomic<std::size_t> next{0};
+  std::size_t finished = 0;
+  std::mutex m;
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < n;) {
+      f(i);
+      const std::lock_guard<std::mutex> lock(m);
+      done(++finished);
+    }
+  };
+  const int threads_n = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, n))));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < threads_n; ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+}
+
+std::vector<std::pair<std::string, fs::path>> work_list(const std::vector<Dataset>& datasets) {
   std::vector<std::pair<std::string, fs::path>> work;
   for (const Dataset& d : datasets)
     for (const fs::path& p : d.scenes) work.emplace_back(d.name, p);
+  return work;
+}
+}  // namespace
+
+std::vector<InstanceResult> run_bench(const std::vector<Dataset>& datasets, const RunOptions& o) {
+  const auto work = work_list(datasets);
   std::vector<InstanceResult> results(work.size());
-  std::atomic<std::size_t> next{0};
-  std::size_t done = 0;
-  std::mutex m;
-  // Each instance is planned independently with the same options, into its own
-  // slot, so the result does not depend on which thread runs it.
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < work.size();) {
-      results[i] = run_one(work[i].first, work[i].second, o.planner);
-      const std::lock_guard<std::mutex> lock(m);
-      ++done;
-      if (o.progress) o.progress(done, work.size());
-    }
-  };
-  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, work.size()))));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
+  parallel_for(
+      work.size(), o.jobs, [&](std::size_t i) { results[i] = run_one(work[i].first, work[i].second, o.planner); },
+      [&](std::size_t k) {
+        if (o.progress) o.progress(k, work.size());
+      });
   return results;
+}
+
+std::vector<ReferenceRecord> run_reference(const std::vector<Dataset>& datasets, const ReferenceRunOptions& o) {
+  const auto work = work_list(datasets);
+  std::vector<ReferenceRecord> out(work.size());
+  parallel_for(
+      work.size(), o.jobs,
+      [&](std::size_t i) {
+        ReferenceRecord& r = out[i];
+        r.dataset = work[i].first;
+        r.file = work[i].second.filename().string();
+        r.ran = true;
+        try {
+          const Scene scene = read_scene(work[i].second);
+          for (const std::string& id : {scene.goal.a, scene.goal.b})
+            if (const Body* b = scene.find(id)) r.vertices += static_cast<int>(b->polygon.size());
+          if (r.vertices > o.max_vertices) {
+            r.ran = false;
+            return;
+          }
+          r.result = reference_solve(scene, o.reference);
+        } catch (const std::exception& e) {
+          r.error = e.what();
+        }
+      },
+      [&](std::size_t k) {
+        if (o.progress) o.progress(k, work.size());
+      });
+  return out;
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -144,7 +190,8 @@ Summary summarise(const std::string& name, const std::vector<InstanceResult>& re
   Summary s;
   s.name = name;
   std::vector<double> times, cands, xs;
-  double bt = 0;
+  double bt = 0, tried = 0;
+  int n_solved = 0;
   for (const InstanceResult& r : results) {
     ++s.instances;
     switch (r.outcome) {
@@ -158,25 +205,27 @@ Summary summarise(const std::string& name, const std::vector<InstanceResult>& re
     cands.push_back(static_cast<double>(r.candidates));
     xs.push_back(r.vertices);
     bt += static_cast<double>(r.backtracks);
+    if (r.outcome == Outcome::solved) tried += static_cast<double>(r.tried), ++n_solved;
   }
   s.time_median = percentile(times, 0.5);
   s.time_p95 = percentile(times, 0.95);
   s.time_max = percentile(times, 1.0);
   s.candidates_median = percentile(cands, 0.5);
   s.backtracks_mean = results.empty() ? 0 : bt / static_cast<double>(results.size());
+  s.tried_mean = n_solved ? tried / n_solved : 0;
   s.vertices_median = static_cast<int>(percentile(xs, 0.5));
   s.exponent = loglog_slope(xs, times);
   return s;
 }
 
 std::string format_table(const std::vector<Summary>& rows) {
-  std::string out = fmt::format("{:<22} {:>6} {:>6} {:>6} {:>7} {:>6} {:>5} {:>9} {:>9} {:>9} {:>8} {:>8} {:>6}\n",
+  std::string out = fmt::format("{:<22} {:>6} {:>6} {:>6} {:>7} {:>6} {:>5} {:>9} {:>9} {:>9} {:>8} {:>8} {:>6} {:>6}\n",
                                 "dataset", "inst", "solved", "infeas", "invalid", "tmout", "error", "med ms",
-                                "p95 ms", "max ms", "cand med", "bt mean", "exp");
+                                "p95 ms", "max ms", "cand med", "bt mean", "tried", "exp");
   for (const Summary& s : rows)
-    out += fmt::format("{:<22} {:>6} {:>6} {:>6} {:>7} {:>6} {:>5} {:>9.1f} {:>9.1f} {:>9.1f} {:>8.0f} {:>8.2f} {:>6.2f}\n",
+    out += fmt::format("{:<22} {:>6} {:>6} {:>6} {:>7} {:>6} {:>5} {:>9.1f} {:>9.1f} {:>9.1f} {:>8.0f} {:>8.2f} {:>6.2f} {:>6.2f}\n",
                        s.name, s.instances, s.solved, s.infeasible, s.invalid, s.timeouts, s.errors, s.time_median,
-                       s.time_p95, s.time_max, s.candidates_median, s.backtracks_mean, s.exponent);
+                       s.time_p95, s.time_max, s.candidates_median, s.backtracks_mean, s.tried_mean, s.exponent);
   return out;
 }
 
@@ -192,6 +241,7 @@ Json summary_json(const Summary& s) {
           {"time_ms", {{"median", s.time_median}, {"p95", s.time_p95}, {"max", s.time_max}}},
           {"candidates_median", s.candidates_median},
           {"backtracks_mean", s.backtracks_mean},
+          {"tried_mean", s.tried_mean},
           {"vertices_median", s.vertices_median},
           {"time_exponent", s.exponent}};
 }
@@ -215,7 +265,8 @@ std::string results_json(const std::vector<InstanceResult>& results, const std::
                     {"time_ms", r.time_ms},
                     {"candidates", r.candidates},
                     {"ranked", r.ranked},
-                    {"backtracks", r.backtracks}});
+                    {"backtracks", r.backtracks},
+                    {"tried", r.tried}});
   return Json{{"summary", summary}, {"instances", list}}.dump(1) + "\n";
 }
 
@@ -330,9 +381,9 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
     written.push_back(dir / "solve_rate.svg");
   }
   if (by_ranker.size() > 1) {
-    // Ranker comparison on the instances every ranker solved: backtracks (placements
-    // tried and rejected) before success, and planning time.
-    std::vector<std::pair<std::string, double>> solved, backtracks, time;
+    // Ranker comparison on the instances every ranker solved: ranked grasps tried
+    // before success (the successful one included), and planning time.
+    std::vector<std::pair<std::string, double>> solved, tried, time;
     const std::size_t n = by_ranker.front().second.size();
     std::vector<bool> common(n, true);
     for (const auto& [name, rs] : by_ranker)
@@ -345,16 +396,16 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
       std::vector<double> t;
       for (std::size_t i = 0; i < rs.size(); ++i) {
         s += rs[i].outcome == Outcome::solved;
-        if (i < n && common[i]) bt += static_cast<double>(rs[i].backtracks), t.push_back(rs[i].time_ms);
+        if (i < n && common[i]) bt += static_cast<double>(rs[i].tried), t.push_back(rs[i].time_ms);
       }
       solved.emplace_back(name, s);
-      backtracks.emplace_back(name, n_common ? bt / static_cast<double>(n_common) : 0);
+      tried.emplace_back(name, n_common ? bt / static_cast<double>(n_common) : 0);
       time.emplace_back(name, percentile(t, 0.5));
     }
     const double ph = 40 + 26.0 * static_cast<double>(by_ranker.size());
     Svg svg{"", 640, 20 + 3 * ph};
     bar_panel(svg, 10, 25, 620, fmt::format("instances solved (of {})", n), solved, "{:.0f}");
-    bar_panel(svg, 10, 25 + ph, 620, fmt::format("mean backtracks before success ({} solved by all)", n_common), backtracks,
+    bar_panel(svg, 10, 25 + ph, 620, fmt::format("mean grasps tried until success ({} solved by all)", n_common), tried,
               "{:.2f}");
     bar_panel(svg, 10, 25 + 2 * ph, 620, "median planning time on those [ms]", time, "{:.1f}");
     write_file_atomic(dir / "rankers.svg", svg.str());

@@ -31,9 +31,11 @@ struct Move {
 };
 
 struct PlanStats {
-  long long candidates = 0;
-  long long ranked = 0;
-  long long backtracks = 0;
+  long long candidates = 0;  // 3-contact candidates enumerated (both roles)
+  long long ranked = 0;      // candidates scored by the ranker
+  long long backtracks = 0;  // placements (or checker-rejected plans) abandoned
+  long long tried = 0;       // ranked grasps tried, the successful one included
+                             // (an extension of the spec's "stats": "tried")
   double time_ms = 0.0;
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "jig/bench/reference.hpp"
 #include "jig/grasp/planner.hpp"
 
 namespace jig::bench {
@@ -26,6 +27,7 @@ struct InstanceResult {
   int moves = 0;
   double time_ms = 0;
   long long candidates = 0, ranked = 0, backtracks = 0;
+  long long tried = 0;   // ranked grasps tried (the successful one included)
 };
 
 struct Dataset {
@@ -53,9 +55,27 @@ struct Summary {
   int instances = 0, solved = 0, infeasible = 0, invalid = 0, timeouts = 0, errors = 0;
   double time_median = 0, time_p95 = 0, time_max = 0;  // [ms] over all instances
   double candidates_median = 0, backtracks_mean = 0;
+  double tried_mean = 0;  // mean grasps tried over solved instances
   int vertices_median = 0;
   double exponent = 0;  // least-squares slope of log(time) vs log(vertices), 0 if undefined
 };
+
+// The completeness reference (reference.hpp) over datasets, for instances of at
+// most `max_vertices` vertices (a + b): the others are listed with ran = false.
+struct ReferenceRunOptions {
+  ReferenceOptions reference;
+  int max_vertices = 200;
+  int jobs = 1;
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+struct ReferenceRecord {
+  std::string dataset, file;
+  int vertices = 0;
+  bool ran = false;
+  ReferenceResult result;
+  std::string error;  // a scene the reference could not take
+};
+std::vector<ReferenceRecord> run_reference(const std::vector<Dataset>& datasets, const ReferenceRunOptions& options);
 
 Summary summarise(const std::string& name, const std::vector<InstanceResult>& results);
 // Nearest-rank percentile (q in [0, 1]) of `v` (copied); 0 for an empty vector.
