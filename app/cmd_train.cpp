@@ -17,6 +17,7 @@ struct TrainArgs {
   int folds = 10;
   bool json = false;
   jig::grasp::TrainOptions opt;
+  std::vector<double> gamma_grid;
 };
 
 const bool registered = jig::app::add_command(
@@ -29,8 +30,15 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--json", a->json, "Print the cross-validation result as JSON on stdout");
       sub.add_option("--features", a->opt.features, "Feature set: paper9 or ext");
       sub.add_option("--kernel", a->opt.kernel, "SVM kernel: rbf or poly2 (a quadratic form: fast ranking)");
+      sub.add_option("--c-grid", a->opt.c_grid, "C values of the grid search (comma-separated)")
+          ->delimiter(',')
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--gamma-grid", a->gamma_grid, "gamma values of the grid search (comma-separated; default per kernel)")
+          ->delimiter(',')
+          ->check(CLI::PositiveNumber);
       sub.add_option("--seed", a->opt.seed, "Fold assignment seed");
       return [a]() {
+        if (!a->gamma_grid.empty()) a->opt.gamma_grid = a->opt.poly_gamma_grid = a->gamma_grid;
         const auto data = jig::grasp::read_labels(a->labels);
         std::size_t good = 0;
         for (const auto& r : data) good += r.label == 1;
@@ -58,6 +66,8 @@ const bool registered = jig::app::add_command(
                                  {"precision", ms(cv.precision)}, {"recall", ms(cv.recall)},
                                  {"features", a->opt.features},   {"kernel", a->opt.kernel},
                                  {"labels", data.size()},
+                                 {"c_grid", a->opt.c_grid},
+                                 {"gamma_grid", a->opt.kernel == "poly2" ? a->opt.poly_gamma_grid : a->opt.gamma_grid},
                                  {"per_fold", folds}};
           fmt::print("{}\n", j.dump());
         }

@@ -66,7 +66,9 @@ class SvmRanker final : public Ranker {
   static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8};
   static constexpr std::size_t kChunk = 64;
 
-  std::vector<double> score_fast(const GraspProblem& p, int role, std::span<const Triple> t) const {
+  // AVX2 clone picked at load time where the CPU has it (4 doubles per vector), else SSE2.
+  __attribute__((target_clones("avx2", "default"))) std::vector<double> score_fast(const GraspProblem& p, int role,
+                                                                                  std::span<const Triple> t) const {
     const auto& H = p.samples(GraspProblem::held_object(role));
     const auto& S = p.samples(GraspProblem::supported_object(role));
     std::vector<double> out(t.size());

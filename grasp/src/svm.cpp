@@ -303,18 +303,19 @@ void check_classes(const std::vector<int>& labels, const std::vector<std::size_t
 std::unique_ptr<SvmModel::Impl> train_impl(const std::vector<std::vector<double>>& f, const std::vector<int>& labels,
                                            const std::vector<std::size_t>& rows, const TrainOptions& o) {
   if (o.inner_folds < 2) throw InputError(fmt::format("inner folds must be >= 2 (got {})", o.inner_folds));
-  if (o.c_grid.empty() || o.gamma_grid.empty()) throw InputError("empty C or gamma grid");
   check_kernel(o.kernel);
+  const std::vector<double>& gamma_grid = o.kernel == "poly2" ? o.poly_gamma_grid : o.gamma_grid;
+  if (o.c_grid.empty() || gamma_grid.empty()) throw InputError("empty C or gamma grid");
   check_classes(labels, rows, static_cast<std::size_t>(o.inner_folds), "training data");
   std::vector<double> lo, hi;
   fit_scaling(f, rows, lo, hi);
   const auto scaled = apply_scaling(f, lo, hi);
-  double best_c = o.c_grid.front(), best_g = o.gamma_grid.front();
-  if (o.c_grid.size() * o.gamma_grid.size() > 1) {
+  double best_c = o.c_grid.front(), best_g = gamma_grid.front();
+  if (o.c_grid.size() * gamma_grid.size() > 1) {
     const auto fold = folds_of(labels, rows, o.inner_folds, o.seed + 17);
     double best = -1;
     for (double c : o.c_grid)
-      for (double g : o.gamma_grid) {
+      for (double g : gamma_grid) {
         std::size_t correct = 0;
         for (int k = 0; k < o.inner_folds; ++k) {
           std::vector<std::size_t> tr, te;
@@ -369,6 +370,7 @@ SvmModel SvmModel::fit(const std::vector<LabelledGrasp>& data, const std::string
   o.kernel = kernel;
   o.c_grid = {c};
   o.gamma_grid = {gamma};
+  o.poly_gamma_grid = {gamma};
   o.probability = probability;
   return train(data, o);
 }

@@ -21,7 +21,10 @@ struct TrainOptions {
   std::string features = "paper9";              // feature set (features.hpp)
   std::string kernel = "rbf";                   // "rbf": exp(-gamma |x-y|^2); "poly2": (gamma x.y + 1)^2
   std::vector<double> c_grid = {1, 10, 100, 1000};
-  std::vector<double> gamma_grid = {0.1, 0.5, 2, 8};  // on features scaled to [-1, 1]
+  std::vector<double> gamma_grid = {0.1, 0.5, 2, 8};  // rbf, on features scaled to [-1, 1]
+  // poly2: gamma x.y with x.y up to d (9 or 20) on scaled features; larger values
+  // make libsvm's solver crawl (badly conditioned kernel matrix).
+  std::vector<double> poly_gamma_grid = {0.02, 0.1, 0.5};
   int inner_folds = 3;                          // grid search CV (inside the training data)
   bool probability = true;                      // fit Platt scaling (needed by probability())
   std::uint64_t seed = 1;                       // fold assignment
