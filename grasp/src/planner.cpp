@@ -212,8 +212,13 @@ struct Planner {
       const Vec2d mid_pick = (pick[0] + pick[1]) * 0.5;
       const Transform pick_to_pre = X_pre.compose(b.X.inverse());
       const Vec2d mid_to = to_double(pick_to_pre.apply(to_exact(mid_pick))) + to_double(v);
-      if (!yaw_ok(pick[0], pick[1]) ||
-          !yaw_ok(to_double(pick_to_pre.apply(to_exact(pick[0]))), to_double(pick_to_pre.apply(to_exact(pick[1]))))) {
+      // Yaw at pick and at both ends of the slide: along a straight slide the
+      // radial line turns monotonically, so both ends within tolerance means
+      // every point between is (the arm executes the whole slide).
+      const Vec2d f_pre0 = to_double(pick_to_pre.apply(to_exact(pick[0]))),
+                  f_pre1 = to_double(pick_to_pre.apply(to_exact(pick[1])));
+      if (!yaw_ok(pick[0], pick[1]) || !yaw_ok(f_pre0, f_pre1) ||
+          !yaw_ok(f_pre0 + to_double(v), f_pre1 + to_double(v))) {
         reach(Stage::unreachable);
         continue;
       }
@@ -341,7 +346,11 @@ struct Planner {
       }
       const FT len = depth + FT(scene.clearance);
       const Vector v = len * d;
-      if (opt.arm && !in_workspace(mid_goal - to_double(v))) {
+      // With an arm: the fingers reach pre, and keep their yaw at pre too (the
+      // slide's other end, the goal, was checked above).
+      if (opt.arm && (!in_workspace(mid_goal - to_double(v)) ||
+                      !yaw_ok(to_double(carry.apply(to_exact(fingers[0]))) - to_double(v),
+                              to_double(carry.apply(to_exact(fingers[1]))) - to_double(v)))) {
         reach(Stage::unreachable);
         continue;
       }

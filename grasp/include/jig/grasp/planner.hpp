@@ -19,7 +19,8 @@ namespace jig::grasp {
 // An arm without wrist roll (like the AX-12 Pincher): its finger line is
 // always perpendicular to the vertical plane through the arm's base, so a
 // grasp is usable only when c1-c2 is perpendicular to the line from `base` to
-// the fingers' midpoint, within `yaw_tolerance`, at pick and at `to`.
+// the fingers' midpoint, within `yaw_tolerance`, at pick and along the whole slide
+// (both its ends: pre and `to`).
 struct ArmReach {
   Vec2d base;                   // [mm] arm base in the table frame
   double yaw_tolerance = 0.087; // [rad]
