@@ -101,7 +101,7 @@ void BM_Predict(benchmark::State& state, const std::string& kernel) {
   state.counters["support_vectors"] = static_cast<double>(m.support_vectors());
 }
 
-// Ranking every candidate of the pen/cap scene (default sampling, 2 mm) vs
+// Ranking every candidate of a scene (pen/cap, screwdriver/sheath; default sampling, 2 mm) vs
 // enumerating them, all in this one benchmark run, each step repeated and its
 // minimum thread CPU time kept:
 //   sampling:    sample_boundary() of both assembled outlines (doubles), the
@@ -112,7 +112,7 @@ void BM_Predict(benchmark::State& state, const std::string& kernel) {
 //                search in the kd-tree, closure, condition 5, output);
 //   rank_*:      Ranker::score of all candidates of both roles (features from
 //                the samples + model + Platt), on the built problem.
-void BM_RankVsEnumerate(benchmark::State& state) {
+void BM_RankVsEnumerate(benchmark::State& state, const std::string& scene_file) {
   const auto data = make_labels(3000);
   const auto dir = std::filesystem::temp_directory_path();
   std::map<std::string, std::unique_ptr<Ranker>> rankers;
@@ -123,7 +123,8 @@ void BM_RankVsEnumerate(benchmark::State& state) {
     std::filesystem::remove(path);
   }
   rankers["rank_quality"] = make_ranker("quality");
-  const jig::Scene s = jig::read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json");
+  const jig::Scene s = jig::read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / scene_file);
+  const std::string key = std::filesystem::path(scene_file).stem().string();
   std::map<std::string, double> best;
   auto keep = [&](const std::string& k, double v) {
     auto it = best.find(k);
@@ -153,21 +154,21 @@ void BM_RankVsEnumerate(benchmark::State& state) {
     }
   }
   benchmark::DoNotOptimize(sink);
-  for (const auto& [k, v] : best) g_results["scene_" + k + "_cpu_ms"] = v;
-  g_results["scene_candidates"] = static_cast<double>(n_cand);
+  for (const auto& [k, v] : best) g_results[key + "_" + k + "_cpu_ms"] = v;
+  g_results[key + "_candidates"] = static_cast<double>(n_cand);
   {
     const GraspProblem g = GraspProblem::from_scene(s);
-    g_results["scene_finger_pairs"] = static_cast<double>(g.finger_pair_count(0) + g.finger_pair_count(1));
+    g_results[key + "_finger_pairs"] = static_cast<double>(g.finger_pair_count(0) + g.finger_pair_count(1));
   }
   const double enumerate_all = best["from_scene"] + best["candidates"];
   const double enumerate_no_sampling = enumerate_all - best["sampling"];
   for (const std::string r : {"rank_svm_poly2", "rank_svm_rbf", "rank_quality"}) {
-    g_results["ratio_" + r + "_over_candidates"] = best[r] / best["candidates"];
-    g_results["ratio_" + r + "_over_from_scene_plus_candidates"] = best[r] / enumerate_all;
-    g_results["ratio_" + r + "_over_enumeration_without_sampling"] = best[r] / enumerate_no_sampling;
-    g_results["scene_" + r + "_ns_per_candidate"] = 1e6 * best[r] / static_cast<double>(n_cand);
+    g_results[key + "_ratio_" + r + "_over_candidates"] = best[r] / best["candidates"];
+    g_results[key + "_ratio_" + r + "_over_from_scene_plus_candidates"] = best[r] / enumerate_all;
+    g_results[key + "_ratio_" + r + "_over_enumeration_without_sampling"] = best[r] / enumerate_no_sampling;
+    g_results[key + "_" + r + "_ns_per_candidate"] = 1e6 * best[r] / static_cast<double>(n_cand);
   }
-  g_results["scene_candidates_ns_per_candidate"] = 1e6 * best["candidates"] / static_cast<double>(n_cand);
+  g_results[key + "_candidates_ns_per_candidate"] = 1e6 * best["candidates"] / static_cast<double>(n_cand);
   state.counters["candidates"] = static_cast<double>(n_cand);
 }
 }  // namespace
@@ -178,7 +179,10 @@ BENCHMARK_CAPTURE(BM_TrainGridSearch, rbf, std::string("rbf"))->Arg(3000)->Itera
 BENCHMARK_CAPTURE(BM_TrainGridSearch, poly2, std::string("poly2"))->Arg(3000)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, rbf, std::string("rbf"));
 BENCHMARK_CAPTURE(BM_Predict, poly2, std::string("poly2"));
-BENCHMARK(BM_RankVsEnumerate)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RankVsEnumerate, pen_cap, std::string("pen_cap.json"))->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RankVsEnumerate, screwdriver_sheath, std::string("screwdriver_sheath.json"))
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   std::string out;

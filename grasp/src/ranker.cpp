@@ -4,7 +4,12 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include <Eigen/Core>
 
 #include "jig/geometry/error.hpp"
 #include "jig/grasp/svm.hpp"
@@ -65,13 +70,31 @@ class SvmRanker final : public Ranker {
   static constexpr int kV = 7;
   static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8};
   static constexpr std::size_t kChunk = 64;
+  static constexpr std::size_t row_start(std::size_t r) { return r * kV - r * (r - 1) / 2; }  // in avv_
 
-  // AVX2 clone picked at load time where the CPU has it (4 doubles per vector), else SSE2.
+  // Row R of the packed upper triangle: sum_{l >= R} avv_Rl x_l (unrolled at compile time).
+  template <std::size_t R, std::size_t... J>
+  double row(const double* x, std::index_sequence<J...>) const {
+    return ((avv_[row_start(R) + J] * x[R + J]) + ...);
+  }
+  template <std::size_t... K>
+  double quad(const double* x, const double* w, std::index_sequence<K...>) const {
+    return ((x[K] * (w[K] + row<K>(x, std::make_index_sequence<kV - K>{}))) + ...);
+  }
+
+  // AVX2 clone picked at load time where the CPU has it (4 doubles a vector), else SSE2. (An
+  // AVX2+FMA "arch=haswell" clone measured slower here.)
   __attribute__((target_clones("avx2", "default"))) std::vector<double> score_fast(const GraspProblem& p, int role,
                                                                                   std::span<const Triple> t) const {
     const auto& H = p.samples(GraspProblem::held_object(role));
     const auto& S = p.samples(GraspProblem::supported_object(role));
     std::vector<double> out(t.size());
+    // The support samples as arrays (contiguous loads in the gather below).
+    const std::size_t ns = S.size();
+    std::array<std::vector<double>, 4> soa;
+    for (auto& v : soa) v.resize(ns);
+    for (std::size_t k = 0; k < ns; ++k)
+      soa[0][k] = S[k].point.x, soa[1][k] = S[k].point.y, soa[2][k] = S[k].normal_in.x, soa[3][k] = S[k].normal_in.y;
     double sx[kChunk], sy[kChunk], snx[kChunk], sny[kChunk], f[kV][kChunk], dec[kChunk];
     std::size_t i = 0;
     while (i < t.size()) {
@@ -90,8 +113,9 @@ class SvmRanker final : public Ranker {
       while (end < t.size() && end - i < kChunk && t[end].f1 == f1 && t[end].f2 == f2) ++end;
       const std::size_t n = end - i;
       for (std::size_t q = 0; q < n; ++q) {
-        const ContactSample& c = S.at(t[i + q].s);
-        sx[q] = c.point.x, sy[q] = c.point.y, snx[q] = c.normal_in.x, sny[q] = c.normal_in.y;
+        const std::uint32_t k = t[i + q].s;
+        if (k >= ns) throw std::out_of_range("svm ranker: support sample index");
+        sx[q] = soa[0][k], sy[q] = soa[1][k], snx[q] = soa[2][k], sny[q] = soa[3][k];
       }
       for (std::size_t q = 0; q < n; ++q) {
         const double p3x = sx[q], p3y = sy[q], n3x = snx[q], n3y = sny[q];
@@ -109,24 +133,19 @@ class SvmRanker final : public Ranker {
         f[5][q] = (u2x * n2x + u2y * n2y) / std::sqrt(u2x * u2x + u2y * u2y);
         f[6][q] = (u3x * n3x + u3y * n3y) / std::sqrt(u3x * u3x + u3y * u3y);
       }
-      // Term by term over the chunk (loops over q vectorise).
-      for (std::size_t q = 0; q < n; ++q) dec[q] = cp;
-      int k2 = 0;
-      for (int k = 0; k < kV; ++k) {
-        const double wk = w[k];
-        for (std::size_t q = 0; q < n; ++q) dec[q] += wk * f[k][q];
-        for (int l = k; l < kV; ++l) {
-          const double akl = avv_[k2++];
-          for (std::size_t q = 0; q < n; ++q) dec[q] += akl * f[k][q] * f[l][q];
-        }
-      }
-      // Platt (SvmModel::platt), clamped like libsvm.
-      bool finite = l12 > 0;
+      // cp + sum_k x_k (w_k + sum_{l >= k} avv_kl x_l), straight-line per triple (the loop over q vectorises).
       for (std::size_t q = 0; q < n; ++q) {
-        finite = finite && std::isfinite(dec[q]);
-        const double pr = 1.0 / (1.0 + std::exp(platt_.a * dec[q] + platt_.b));
-        out[i + q] = std::clamp(pr, 1e-7, 1 - 1e-7);
+        const double x[kV] = {f[0][q], f[1][q], f[2][q], f[3][q], f[4][q], f[5][q], f[6][q]};
+        dec[q] = cp + quad(x, w, std::make_index_sequence<kV>{});
       }
+      // Platt (SvmModel::platt), clamped like libsvm; Eigen's vectorised exp.
+      double sum = 0;
+      for (std::size_t q = 0; q < n; ++q) sum += dec[q];
+      const bool finite = l12 > 0 && std::isfinite(sum);
+      const auto m = static_cast<Eigen::Index>(n);
+      const Eigen::Map<const Eigen::ArrayXd> d(dec, m);
+      Eigen::Map<Eigen::ArrayXd>(out.data() + i, m) =
+          (1.0 / (1.0 + (platt_.a * d + platt_.b).exp())).max(1e-7).min(1 - 1e-7);
       // Coincident points (the features' precondition) give a non-finite value:
       // the generic path then throws as SvmModel::probability does.
       if (!finite)
