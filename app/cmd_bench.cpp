@@ -18,6 +18,7 @@
 #include "jig/bench/run.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/file_io.hpp"
+#include "jig/geometry/plan.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -35,6 +36,7 @@ struct Options {
   bool reference = false;
   double reference_time_limit = 60;
   int reference_max_vertices = 200;
+  std::string reference_plans;
   // --generate
   std::string generate;
   std::vector<std::string> from{"own"};
@@ -118,6 +120,14 @@ int bench(const Options& o) {
                "instances up to {} vertices, {} s each\n", ro.reference.spacing, ro.reference.position_step,
                ro.reference.angle_steps, ro.reference.directions, ro.max_vertices, ro.reference.time_limit_s);
     ref = jig::bench::run_reference(sets, ro);
+    if (!o.reference_plans.empty()) {
+      std::error_code ec;
+      fs::create_directories(o.reference_plans, ec);
+      if (ec) throw jig::InputError(fmt::format("{}: cannot create folder ({})", o.reference_plans, ec.message()));
+      for (const auto& r : ref)
+        if (r.result.plan) jig::write_plan(fs::path(o.reference_plans) / (r.dataset + "-" + r.file), *r.result.plan);
+      fmt::print(stderr, "reference plans -> {}\n", o.reference_plans);
+    }
   }
   int code = 0;
   std::vector<jig::bench::Summary> rows;
@@ -248,6 +258,7 @@ const bool registered = jig::app::add_command(
           ->capture_default_str()->check(CLI::PositiveNumber);
       sub.add_option("--reference-max-vertices", o->reference_max_vertices,
                      "Reference: only instances with at most this many vertices (a + b)")->capture_default_str();
+      sub.add_option("--reference-plans", o->reference_plans, "Reference: write the plans it finds into this folder (DATASET-FILE)");
       sub.add_option("--generate", o->generate, "Generate instances into this folder instead of benchmarking");
       sub.add_option("--from", o->from, "--generate: outline sources: esicup, mpeg7, own, a folder or a file")
           ->delimiter(',')->capture_default_str();

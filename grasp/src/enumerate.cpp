@@ -337,6 +337,46 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
         }
       }
     }
+    // Support-only samples at the object's vertices that are vertices of the
+    // pair's hull: a pair resting on a corner (every placement against a face
+    // that is not flush) touches the support there, and the samples above never
+    // lie on a vertex. Normal: the spec's vertex rule (normalised sum of the two
+    // edge normals); no finger there (free = 0); each has its own support line,
+    // perpendicular to that normal, for condition 5.
+    if (!options.hull_vertex_supports) continue;
+    ExactSamples& X = m.ex[o];
+    const std::size_t nv = m.polys[o].size();
+    double arc = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      const Point& q = m.polys[o].vertex(v);
+      const Vector dp = q - m.polys[o].vertex(v + nv - 1), dn = m.polys[o].vertex(v + 1) - q;
+      const double arc_v = arc;
+      arc += std::sqrt(CGAL::to_double(dn.squared_length()));
+      if (std::find(hull.begin(), hull.end(), q) == hull.end()) continue;
+      const Vec2d n_in = unit(unit(to_double(Vector(-dp.y(), dp.x()))) + unit(to_double(Vector(-dn.y(), dn.x()))));
+      ContactSample c;
+      c.point = to_double(q);
+      c.normal_in = n_in;
+      c.edge = v;
+      c.t = 0;
+      c.arc = arc_v;
+      const auto i = static_cast<std::uint32_t>(X.samples.size());
+      X.samples.push_back(c);
+      X.normals.emplace_back(detail::Q(n_in.x), detail::Q(n_in.y));
+      X.exact_points.push_back(q);
+      m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, X.normals.back().first, X.normals.back().second, g.friction));
+      m.support_x[o].push_back(detail::make_contact(c.point.x, c.point.y, X.normals.back().first, X.normals.back().second,
+                                                    scene.support_friction));
+      m.centres[o].push_back(c.point - n_in * g.finger_radius);
+      m.free[o].push_back(0);
+      m.reach[o].push_back(1);
+      const int k = static_cast<int>(m.hull_in.size());
+      m.hull_in.push_back(n_in);
+      m.hull_off.push_back(n_in.dot(c.point));
+      m.hull_edge[o].push_back(k);
+      m.by_hull_edge[o].resize(static_cast<std::size_t>(k) + 1);
+      m.by_hull_edge[o][static_cast<std::size_t>(k)].push_back(i);
+    }
   }
   for (int o = 0; o < 2; ++o) {
     for (std::uint32_t i = 0; i < m.hull_edge[o].size(); ++i) {

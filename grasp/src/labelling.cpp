@@ -124,6 +124,9 @@ struct NoisyContour {
 std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o, LabelStats* stats) {
   GraspOptions go;
   go.sampling.spacing = o.spacing;
+  // Labels compare a clean and a noisy contour sample by sample: only the
+  // boundary samples, which both have (hull vertices move with the noise).
+  go.hull_vertex_supports = false;
   const GraspProblem g = GraspProblem::from_scene(scene, go);
   std::mt19937_64 rng(o.seed);
   // Separate stream for the noise: the same seed labels the same triples with or without noise.

@@ -68,7 +68,8 @@ TEST(Planner, NeedsTheRoleSwap) {
 }
 
 TEST(Planner, ClearsABlockingObject) {
-  // The only reachable support face is covered by a box: it is moved away first.
+  // The only reachable support face (the table's top: guards 2 mm off its sides
+  // keep anything from resting on a side) is covered by a box: it is moved first.
   const Plan p = plan_checked(load("needs_clear.json"));
   ASSERT_TRUE(p.solved) << p.reason.value_or("");
   const auto m = moves_of(p);

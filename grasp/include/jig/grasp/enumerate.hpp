@@ -17,6 +17,10 @@
 //   5. the support face there (the line of that hull edge) leaves both finger
 //      disks on the pair's side: each finger centre at least r - 1e-6 mm inside
 //      the line (double arithmetic).
+// Support samples also include, after the boundary samples, every vertex of the
+// supported object that is a vertex of that hull (t = 0, spec vertex normal,
+// never a finger): a pair resting on a corner touches the support there; its
+// support line for 5 is perpendicular to the vertex normal.
 // Whether the support body of the scene really reaches s is the planner's job.
 #include <array>
 #include <cstdint>
@@ -37,6 +41,7 @@ inline constexpr double kGraspTolerance = 1e-6;  // [mm], spec section 5
 struct GraspOptions {
   SamplingOptions sampling;     // contact candidates on both objects
   int samples_per_object = 0;   // > 0: each object's spacing = its perimeter / this (overrides sampling.spacing)
+  bool hull_vertex_supports = true;  // also support samples at the pair's hull vertices (see above)
 };
 
 // Indices: f1 < f2 into the held object's samples, s into the supported one's.
