@@ -18,6 +18,7 @@
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/file_io.hpp"
 #include "jig/geometry/plan.hpp"
+#include "jig/geometry/predicates.hpp"
 #include "jig/geometry/scene.hpp"
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/metrics.hpp"
@@ -57,13 +58,9 @@ std::vector<Vec2d> truth_polygon(const std::string& name) {
   return v;
 }
 
+// The table point lies inside the body's polygon (exactly, geometry's locate).
 bool inside(const std::vector<Vec2d>& poly, Vec2d p) {
-  bool in = false;
-  for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++) {
-    const Vec2d a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-  }
-  return in;
+  return locate(Polygon::from_points(poly), to_exact(p)) == Side::inside;
 }
 
 std::vector<std::string> lines_of(const std::string& s) {

@@ -6,6 +6,8 @@
 
 #include "jig/geometry/polygon.hpp"
 
+#include "inside.hpp"
+
 namespace jig::vision {
 namespace {
 
@@ -32,14 +34,7 @@ double directed(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b, double
   return worst;
 }
 
-bool inside(const std::vector<Vec2d>& poly, Vec2d p) {
-  bool in = false;
-  for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++) {
-    const Vec2d a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-  }
-  return in;
-}
+using detail::inside;
 
 // Green's theorem: area(A n B) = sum of x dy over the parts of A's boundary inside
 // B and of B's boundary inside A (both CCW). Edges are split at every crossing

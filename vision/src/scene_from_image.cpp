@@ -8,19 +8,14 @@
 #include "jig/geometry/file_io.hpp"
 #include "jig/geometry/json_fields.hpp"
 
+#include "inside.hpp"
+
 namespace jig::vision {
 namespace {
 
 constexpr double kPickTolerancePx = 3.0;  // a click this close outside a contour still picks it
 
-bool inside(const std::vector<Vec2d>& poly, Vec2d p) {
-  bool in = false;
-  for (std::size_t i = 0, n = poly.size(), j = n - 1; i < n; j = i++) {
-    const Vec2d a = poly[i], b = poly[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-  }
-  return in;
-}
+using detail::inside;
 
 double dist_to(const std::vector<Vec2d>& poly, Vec2d p) {
   double best = 1e300;
