@@ -27,6 +27,10 @@ static_assert(std::is_same_v<FT::ET, detail::Q>, "kernel exact type and closure 
 
 namespace {
 
+// A hull vertex where the pair's hull turns by at least this [rad] gets a
+// support sample of its own even when its edges have samples on the hull.
+constexpr double kCornerTurn = 10.0 * std::numbers::pi / 180.0;
+
 // Samples of one exact CCW polygon, with the exact point on the edge and the
 // exact inward normal used by the closure tests.
 struct ExactSamples {
@@ -346,13 +350,26 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
     if (!options.hull_vertex_supports) continue;
     ExactSamples& X = m.ex[o];
     const std::size_t nv = m.polys[o].size();
+    // Only at a corner of the hull (it turns by kCornerTurn or more there), or
+    // where neither adjacent edge has a sample on the hull: elsewhere resting on
+    // the vertex is nearly resting flush on an edge, and a densely sampled
+    // convex outline (every vertex on the hull) would multiply the candidates.
+    std::vector<char> edge_on_hull(nv, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (m.reach[o][i]) edge_on_hull[S.samples[i].edge] = 1;
     double arc = 0;
     for (std::size_t v = 0; v < nv; ++v) {
       const Point& q = m.polys[o].vertex(v);
       const Vector dp = q - m.polys[o].vertex(v + nv - 1), dn = m.polys[o].vertex(v + 1) - q;
       const double arc_v = arc;
       arc += std::sqrt(CGAL::to_double(dn.squared_length()));
-      if (std::find(hull.begin(), hull.end(), q) == hull.end()) continue;
+      const auto hv = std::find(hull.begin(), hull.end(), q);
+      if (hv == hull.end()) continue;
+      const std::size_t hk = static_cast<std::size_t>(hv - hull.begin());
+      const Vec2d hin = to_double(hull[hk]) - to_double(hull[(hk + hull.size() - 1) % hull.size()]),
+                  hout = to_double(hull[(hk + 1) % hull.size()]) - to_double(hull[hk]);
+      const double turn = std::atan2(hin.cross(hout), hin.dot(hout));  // the hull turns by this at q
+      if (turn < kCornerTurn && (edge_on_hull[v] || edge_on_hull[(v + nv - 1) % nv])) continue;
       const Vec2d n_in = unit(unit(to_double(Vector(-dp.y(), dp.x()))) + unit(to_double(Vector(-dn.y(), dn.x()))));
       ContactSample c;
       c.point = to_double(q);

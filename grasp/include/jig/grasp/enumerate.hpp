@@ -17,10 +17,11 @@
 //   5. the support face there (the line of that hull edge) leaves both finger
 //      disks on the pair's side: each finger centre at least r - 1e-6 mm inside
 //      the line (double arithmetic).
-// Support samples also include, after the boundary samples, every vertex of the
-// supported object that is a vertex of that hull (t = 0, spec vertex normal,
-// never a finger): a pair resting on a corner touches the support there; its
-// support line for 5 is perpendicular to the vertex normal.
+// Support samples also include, after the boundary samples, each vertex of the
+// supported object that is a vertex of that hull and whose two edges have no
+// sample on the hull (t = 0, spec vertex normal, never a finger): a pair
+// resting on such a corner touches the support only there; its support line
+// for 5 is perpendicular to the vertex normal.
 // Whether the support body of the scene really reaches s is the planner's job.
 #include <array>
 #include <cstdint>
