@@ -224,7 +224,14 @@ int bench(const Options& o) {
     {
       auto j = nlohmann::json::parse(text);
       j["summary"]["median_time_exponent"] = median_exponent;
-      if (o.reference) j["summary"]["reference"] = reference_json;
+      if (o.reference) {
+        j["summary"]["reference"] = reference_json;
+        // Per instance: the reference's verdict ("not searched" above --reference-max-vertices).
+        for (std::size_t i = 0; i < ref.size() && i < j["instances"].size(); ++i)
+          j["instances"][i]["reference"] = !ref[i].ran             ? "not searched"
+                                           : !ref[i].error.empty() ? "error"
+                                                                   : jig::bench::to_string(ref[i].result.status);
+      }
       for (std::size_t k = 1; k < by_ranker.size(); ++k)
         j["summary"]["rankers"][by_ranker[k].first] =
             nlohmann::json::parse(jig::bench::results_json(by_ranker[k].second, {}, jig::bench::summarise("all", by_ranker[k].second)))["summary"];

@@ -250,6 +250,21 @@ TEST(BenchCommand, ExitCodesJsonAndRegressionCount) {
   EXPECT_EQ(run(jig + " bench " + (dir / "gen").string() + " --plots " + (dir / "plots").string()), 0);
   EXPECT_TRUE(fs::exists(dir / "plots" / "time_vs_vertices.svg"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "solve_rate.svg"));
+  // --reference: its verdict per instance and in the summary, and its plans.
+  EXPECT_EQ(run(jig + " bench " + (dir / "gen").string() + " --reference --json " + (dir / "ref.json").string() +
+                " --reference-plans " + (dir / "ref_plans").string()),
+            0);
+  const auto r = nlohmann::json::parse(read_file(dir / "ref.json"));
+  ASSERT_EQ(r["instances"].size(), 2u);
+  int solvable = 0;
+  for (const auto& inst : r["instances"]) {
+    const std::string verdict = inst["reference"];
+    EXPECT_TRUE(verdict == "solvable" || verdict == "unsolvable") << verdict;
+    solvable += verdict == "solvable";
+  }
+  EXPECT_EQ(r["summary"]["reference"]["searched"], 2);
+  EXPECT_EQ(r["summary"]["reference"]["solvable"], solvable);
+  EXPECT_EQ(static_cast<int>(std::distance(fs::directory_iterator(dir / "ref_plans"), fs::directory_iterator{})), solvable);
 }
 
 // The committed regression set is what the generator makes from the committed
