@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 #include "closure_core.hpp"
@@ -281,6 +282,11 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   std::vector<Point> hull;
   CGAL::convex_hull_2(all.begin(), all.end(), std::back_inserter(hull));
   m.finger_r = g.finger_radius;
+  // Hull indices sorted by (x, y): which polygon vertices are hull vertices.
+  std::vector<std::size_t> hull_by_xy(hull.size());
+  std::iota(hull_by_xy.begin(), hull_by_xy.end(), std::size_t{0});
+  std::sort(hull_by_xy.begin(), hull_by_xy.end(),
+            [&](std::size_t x, std::size_t y) { return CGAL::compare_xy(hull[x], hull[y]) == CGAL::SMALLER; });
   for (std::size_t k = 0; k < hull.size(); ++k) {
     const Vec2d h0 = to_double(hull[k]), h1 = to_double(hull[(k + 1) % hull.size()]);
     const Vec2d in = unit(Vec2d{-(h1 - h0).y, (h1 - h0).x});  // CCW hull: inside is on the left
@@ -342,18 +348,17 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
       }
     }
     // Support-only samples at the object's vertices that are vertices of the
-    // pair's hull: a pair resting on a corner (every placement against a face
-    // that is not flush) touches the support there, and the samples above never
-    // lie on a vertex. Normal: the spec's vertex rule (normalised sum of the two
-    // edge normals); no finger there (free = 0); each has its own support line,
-    // perpendicular to that normal, for condition 5.
+    // pair's hull: a pair resting on a corner touches the support there, and
+    // the samples above never lie on a vertex. Only at a corner of the hull (it
+    // turns by kCornerTurn or more), or where neither adjacent edge has a
+    // sample on the hull: elsewhere resting on the vertex is nearly resting
+    // flush on an edge, and a densely sampled convex outline (every vertex on
+    // the hull) would multiply the candidates. Normal: the spec's vertex rule
+    // (normalised sum of the two edge normals); no finger there (free = 0);
+    // each has its own support line, perpendicular to that normal, for 5.
     if (!options.hull_vertex_supports) continue;
     ExactSamples& X = m.ex[o];
     const std::size_t nv = m.polys[o].size();
-    // Only at a corner of the hull (it turns by kCornerTurn or more there), or
-    // where neither adjacent edge has a sample on the hull: elsewhere resting on
-    // the vertex is nearly resting flush on an edge, and a densely sampled
-    // convex outline (every vertex on the hull) would multiply the candidates.
     std::vector<char> edge_on_hull(nv, 0);
     for (std::size_t i = 0; i < n; ++i)
       if (m.reach[o][i]) edge_on_hull[S.samples[i].edge] = 1;
@@ -363,9 +368,11 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
       const Vector dp = q - m.polys[o].vertex(v + nv - 1), dn = m.polys[o].vertex(v + 1) - q;
       const double arc_v = arc;
       arc += std::sqrt(CGAL::to_double(dn.squared_length()));
-      const auto hv = std::find(hull.begin(), hull.end(), q);
-      if (hv == hull.end()) continue;
-      const std::size_t hk = static_cast<std::size_t>(hv - hull.begin());
+      const auto hv = std::lower_bound(hull_by_xy.begin(), hull_by_xy.end(), q, [&](std::size_t k, const Point& x) {
+        return CGAL::compare_xy(hull[k], x) == CGAL::SMALLER;
+      });
+      if (hv == hull_by_xy.end() || hull[*hv] != q) continue;
+      const std::size_t hk = *hv;
       const Vec2d hin = to_double(hull[hk]) - to_double(hull[(hk + hull.size() - 1) % hull.size()]),
                   hout = to_double(hull[(hk + 1) % hull.size()]) - to_double(hull[hk]);
       const double turn = std::atan2(hin.cross(hout), hin.dot(hout));  // the hull turns by this at q

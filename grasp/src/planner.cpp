@@ -320,8 +320,10 @@ struct Planner {
       c_goal[f] = to_double(carry.apply(to_exact(c_pick)));
     }
     const Vec2d mid_goal = to_double(carry.apply(to_exact((fingers[0] + fingers[1]) * 0.5)));
+    const std::array<Vec2d, 2> f_goal{to_double(carry.apply(to_exact(fingers[0]))),
+                                      to_double(carry.apply(to_exact(fingers[1])))};  // contacts at the goal
     if (!in_workspace((fingers[0] + fingers[1]) * 0.5) || !in_workspace(mid_goal) || !yaw_ok(fingers[0], fingers[1]) ||
-        !yaw_ok(to_double(carry.apply(to_exact(fingers[0]))), to_double(carry.apply(to_exact(fingers[1]))))) {
+        !yaw_ok(f_goal[0], f_goal[1])) {
       reach(Stage::unreachable);
       return std::nullopt;
     }
@@ -349,8 +351,7 @@ struct Planner {
       // With an arm: the fingers reach pre, and keep their yaw at pre too (the
       // slide's other end, the goal, was checked above).
       if (opt.arm && (!in_workspace(mid_goal - to_double(v)) ||
-                      !yaw_ok(to_double(carry.apply(to_exact(fingers[0]))) - to_double(v),
-                              to_double(carry.apply(to_exact(fingers[1]))) - to_double(v)))) {
+                      !yaw_ok(f_goal[0] - to_double(v), f_goal[1] - to_double(v)))) {
         reach(Stage::unreachable);
         continue;
       }

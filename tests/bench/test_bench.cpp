@@ -9,6 +9,7 @@
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
 #include "jig/bench/run.hpp"
+#include "helpers.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/file_io.hpp"
 #include "jig/geometry/polygon.hpp"
@@ -28,7 +29,7 @@ constexpr int kGenerated = 200;
 constexpr int kPlanned = 40;
 #endif
 
-std::vector<Outline> own() { return load_outlines("own", shared_datasets(), project_datasets()); }
+using fixtures::own;
 
 TEST(BenchGenerate, OwnShapesLoad) {
   const auto o = own();
@@ -162,12 +163,11 @@ TEST(BenchStats, PercentilesSlopeAndSummary) {
 // Plans a small generated set with 1 and with 2 jobs: every plan checks, and the
 // results (all but wall time) are identical.
 TEST(BenchRun, ParallelEqualsSerialAndPlansCheck) {
-  const fs::path dir = fs::path(JIG_TEST_TMP) / "run_set";
-  fs::remove_all(dir);
   GenerateOptions g;
   g.count = kPlanned;
   g.seed = 3;
-  write_instances(dir, generate(own(), g), g, {"own"});
+  const fs::path dir = fs::path(JIG_TEST_TMP) / "run_set";
+  const Dataset d = fixtures::generated_set(dir, g);
   RunOptions o;
   o.planner.time_limit_s = 300;  // no timeouts: the outcome must not depend on speed
   o.planner.max_grasps_per_role = 60;
@@ -177,7 +177,6 @@ TEST(BenchRun, ParallelEqualsSerialAndPlansCheck) {
     EXPECT_EQ(done, calls);
     EXPECT_EQ(total, static_cast<std::size_t>(kPlanned));
   };
-  const Dataset d = open_dataset(dir);
   const auto serial = run_bench({d}, o);
   EXPECT_EQ(calls, static_cast<std::size_t>(kPlanned));
   o.jobs = 2;

@@ -10,15 +10,12 @@
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/predicates.hpp"
 #include "jig/geometry/random_polygon.hpp"
+#include "../common/test_support.hpp"
 
 namespace jig {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kRandomCuts = 150;
-#else
-constexpr int kRandomCuts = 1500;
-#endif
+const int kRandomCuts = test::cases(1500);
 
 // Plain even-odd crossing test on doubles (reference, independent of CGAL).
 bool inside(const std::vector<Vec2d>& ring, Vec2d p) {

@@ -5,25 +5,20 @@
 
 #include <set>
 
-#include "jig/bench/generate.hpp"
-#include "jig/bench/paths.hpp"
 #include "jig/bench/reference.hpp"
 #include "jig/bench/run.hpp"
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/grasp/planner.hpp"
 #include "../common/test_support.hpp"
+#include "helpers.hpp"
 
 namespace jig::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kAgreement = 4;
-#else
-constexpr int kAgreement = 24;
-#endif
+const int kAgreement = std::max(4, jig::test::cases(24));  // 24, and 4 under the sanitizers
 
 Scene pen_cap() { return read_scene(std::string(JIG_GEOMETRY_DATA) + "/pen_cap_scene.json"); }
 
@@ -84,16 +79,13 @@ TEST(Reference, UnassemblableGoalIsAnInputError) {
 // insert): whatever jig solves, the reference must find solvable too. The other
 // way round is what `jig bench --reference` measures.
 TEST(Reference, SolvableWheneverThePlannerSolves) {
-  const fs::path dir = fs::path(JIG_TEST_TMP) / "reference_set";
-  fs::remove_all(dir);
   GenerateOptions g;
   g.count = kAgreement;
   g.seed = 11;
   g.max_distractors = 0;
-  write_instances(dir, generate(load_outlines("own", shared_datasets(), project_datasets()), g), g, {"own"});
+  const Dataset d = fixtures::generated_set(fs::path(JIG_TEST_TMP) / "reference_set", g);
   ReferenceRunOptions ro;
   ro.jobs = 2;
-  const Dataset d = open_dataset(dir);
   const auto refs = run_reference({d}, ro);
   ASSERT_EQ(refs.size(), d.scenes.size());
   int jig_solved = 0, agreed = 0;

@@ -10,15 +10,12 @@
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/scene.hpp"
 #include "jig/grasp/planner.hpp"
+#include "../common/test_support.hpp"
 
 namespace jig::grasp {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kScenes = 3;
-#else
-constexpr int kScenes = 16;
-#endif
+const int kScenes = std::max(3, test::cases(16));  // 16, and 3 under the sanitizers
 
 Body moved(const Body& b, Vec2d by, double turn) {
   Vec2d c{0, 0};

@@ -132,7 +132,7 @@ struct Search {
   }
 
   // The bodies other than object `self` during a move: fixed bodies, then the
-  // other objects at `poses_now` (polygons in the table frame).
+  // other objects as placed in `now` (polygons in the table frame).
   static std::vector<const Polygon*> others(const std::vector<Polygon>& fixed_polys, const std::vector<Polygon>& now,
                                             int self) {
     std::vector<const Polygon*> out;
@@ -154,14 +154,14 @@ struct Search {
     return true;
   }
 
-  // A slide of a body to `to_poly` by v (pre = to_poly - v), the body's part of
-  // rules 2-3 of spec section 5 against `bodies`: `exempt` may be swept over
-  // (insert with overlap, or a grazing slide whose swept area is then bounded).
   struct Slide {
     Vec2d d;      // unit direction
     double L;     // [mm] distance
     Vector v;     // L * d, exactly
   };
+  // A slide of a body to `to_poly` by v (pre = to_poly - v), the body's part of
+  // rules 2-3 of spec section 5 against `bodies`: `exempt` may be swept over
+  // (insert with overlap, or a grazing slide whose swept area is then bounded).
   bool body_slide_ok(const std::vector<const Polygon*>& bodies, const Polygon& to_poly, const Vector& v,
                      const Polygon* exempt, bool graze) {
     ++result.moves_tested;
@@ -209,7 +209,23 @@ struct Search {
     return out;
   }
 
+  // What one role choice (S supported, H held) fixes before any placement.
+  struct Role {
+    int si = -1, hi = -1;                  // indices into `objects`
+    const std::vector<FingerPair>* s_pairs = nullptr;
+    const std::vector<FingerPair>* h_pairs = nullptr;
+    Transform R_H;                         // H's scene frame -> pair frame (= S's scene frame)
+    std::vector<char> s_pick_ok;           // S's grasp free at pick (rules 1, 5)
+    std::vector<char> h_static_ok;         // H's grasp off S at the goal, free of the still bodies at pick
+    // Closing H grasps per support contact in the pair frame (positions along
+    // an edge only translate the pair: the same contact recurs).
+    std::map<std::array<long long, 4>, std::vector<std::size_t>> closing;
+  };
+
   std::optional<Plan> run();
+  // The pair placed by X (S touching fixed bodies at `rs`'s features, after a
+  // slide along -n_e): a checked plan with this placement, if any.
+  std::optional<Plan> at_placement(Role& role, const Transform& X, const ContactResult& rs, Vec2d n_e);
 };
 
 std::optional<Plan> Search::run() {
@@ -224,13 +240,14 @@ std::optional<Plan> Search::run() {
 
   for (int role = 0; role < 2; ++role) {
     // role 0: S = a is supported, H = b held; role 1: S = b, H = a.
-    const int si = goal_idx[role], hi = goal_idx[1 - role];
-    const std::vector<FingerPair>& s_pairs = pairs[role];
-    const std::vector<FingerPair>& h_pairs = pairs[1 - role];
-    if (s_pairs.empty() || h_pairs.empty()) continue;
-    const Transform R_H = role == 0 ? rel : rel.inverse();  // H's scene frame -> pair frame (= S's scene frame)
+    Role rd;
+    rd.si = goal_idx[role], rd.hi = goal_idx[1 - role];
+    rd.s_pairs = &pairs[role], rd.h_pairs = &pairs[1 - role];
+    if (rd.s_pairs->empty() || rd.h_pairs->empty()) continue;
+    rd.R_H = role == 0 ? rel : rel.inverse();
+    const int si = rd.si, hi = rd.hi;
     const Polygon& P_S = objects[si];
-    const Polygon P_H = R_H.apply(objects[hi]);
+    const Polygon P_H = rd.R_H.apply(objects[hi]);
     // The pair's convex hull (pair frame): flush orientations.
     std::vector<Point> all(P_S.vertices());
     all.insert(all.end(), P_H.vertices().begin(), P_H.vertices().end());
@@ -238,28 +255,21 @@ std::optional<Plan> Search::run() {
     CGAL::convex_hull_2(all.begin(), all.end(), std::back_inserter(hull));
     // Pick-time finger disks of S in the initial scene (rule 1, support move).
     const std::vector<const Polygon*> s_pick_others = others(fixed, objects, si);
-    std::vector<char> s_pick_ok(s_pairs.size());
-    for (std::size_t k = 0; k < s_pairs.size(); ++k)
-      s_pick_ok[k] = disk_clear(s_pick_others, s_pairs[k].c[0]) && disk_clear(s_pick_others, s_pairs[k].c[1]) &&
-                     in_workspace((s_pairs[k].p[0] + s_pairs[k].p[1]) * 0.5);
+    for (const FingerPair& sp : *rd.s_pairs)
+      rd.s_pick_ok.push_back(disk_clear(s_pick_others, sp.c[0]) && disk_clear(s_pick_others, sp.c[1]) &&
+                             in_workspace((sp.p[0] + sp.p[1]) * 0.5));
     // H's fingers at the goal must stay off S: fixed in the pair frame. H's pick
     // disks against the bodies that stay put (fixed and other objects).
     std::vector<const Polygon*> h_static_others;
     for (const Polygon& f : fixed) h_static_others.push_back(&f);
     for (std::size_t j = 0; j < objects.size(); ++j)
       if (static_cast<int>(j) != si && static_cast<int>(j) != hi) h_static_others.push_back(&objects[j]);
-    std::vector<char> h_static_ok(h_pairs.size());
-    for (std::size_t k = 0; k < h_pairs.size(); ++k) {
-      const FingerPair& hp = h_pairs[k];
-      const Vec2d m_pick = (hp.p[0] + hp.p[1]) * 0.5;
-      h_static_ok[k] = disk_clear({&P_S}, to_double(R_H.apply(to_exact(hp.c[0])))) &&
-                       disk_clear({&P_S}, to_double(R_H.apply(to_exact(hp.c[1])))) &&
-                       disk_clear(h_static_others, hp.c[0]) && disk_clear(h_static_others, hp.c[1]) && in_workspace(m_pick);
-    }
-    if (std::count(h_static_ok.begin(), h_static_ok.end(), 1) == 0) continue;
-    // Closing H grasps per support contact in the pair frame (positions along an
-    // edge only translate the pair: the same contact recurs).
-    std::map<std::array<long long, 4>, std::vector<std::size_t>> closing_cache;
+    for (const FingerPair& hp : *rd.h_pairs)
+      rd.h_static_ok.push_back(disk_clear({&P_S}, to_double(rd.R_H.apply(to_exact(hp.c[0])))) &&
+                               disk_clear({&P_S}, to_double(rd.R_H.apply(to_exact(hp.c[1])))) &&
+                               disk_clear(h_static_others, hp.c[0]) && disk_clear(h_static_others, hp.c[1]) &&
+                               in_workspace((hp.p[0] + hp.p[1]) * 0.5));
+    if (std::count(rd.h_static_ok.begin(), rd.h_static_ok.end(), 1) == 0) continue;
 
     for (std::size_t fi = 0; fi < fixed.size(); ++fi) {
       if (support >= 0 && static_cast<int>(fi) != support) continue;
@@ -303,150 +313,164 @@ std::optional<Plan> Search::run() {
             if (rs.status != ContactStatus::contact || rh.status == ContactStatus::overlap_at_start) continue;
             if (rh.status == ContactStatus::contact && rh.t < rs.t) continue;  // H lands first: S does not touch
             const Transform X = Transform::translation(sh + rs.t * down).compose(Rt);
-            const Transform X_S = X, X_H = X.compose(R_H);
-            const Polygon S_X = X_S.apply(objects[si]), H_X = X_H.apply(objects[hi]);
-            // No clear moves here: the assembled pair must not cover another object.
-            bool covered = false;
-            for (std::size_t j = 0; j < objects.size() && !covered; ++j)
-              if (static_cast<int>(j) != si && static_cast<int>(j) != hi)
-                covered = interiors_overlap(objects[j], S_X) || interiors_overlap(objects[j], H_X);
-            if (covered) continue;
-            // Support contacts: S's contact points with a support, and midpoints of flush contacts.
-            std::vector<std::pair<Point, std::size_t>> contacts;  // point, fixed index
-            for (const ContactFeature& cf : rs.features)
-              if (support < 0 || static_cast<int>(cf.obstacle) == support) contacts.emplace_back(cf.point, cf.obstacle);
-            const std::size_t n_feat = contacts.size();
-            for (std::size_t x = 0; x < n_feat; ++x)
-              for (std::size_t y = x + 1; y < n_feat; ++y) {
-                if (contacts[x].second != contacts[y].second) continue;
-                const Point mid = CGAL::midpoint(contacts[x].first, contacts[y].first);
-                if (on_boundary(S_X, mid) && on_boundary(fixed[contacts[x].second], mid)) contacts.emplace_back(mid, contacts[x].second);
-              }
-            if (contacts.empty()) continue;
-            ++result.placements;
-            // Bodies during the insert (S placed) and the support move (H at pick).
-            std::vector<Polygon> now_ins = objects;
-            now_ins[si] = S_X;
-            const std::vector<const Polygon*> ins_others = others(fixed, now_ins, hi);
-            const std::vector<const Polygon*> sup_others = others(fixed, objects, si);
-            // Grasps usable here, before any slide: H's pick disks off S placed, its
-            // goal disks and midpoint; S's goal disks (H still at pick) and midpoint.
-            std::vector<char> h_ok(h_pairs.size());
-            std::vector<std::array<Point, 2>> h_to(h_pairs.size());
-            bool any_h = false;
-            for (std::size_t k = 0; k < h_pairs.size(); ++k) {
-              if (!h_static_ok[k]) continue;
-              const FingerPair& hp = h_pairs[k];
-              if (!disk_clear({&now_ins[si]}, hp.c[0]) || !disk_clear({&now_ins[si]}, hp.c[1])) continue;
-              if (!in_workspace(to_double(X_H.apply(to_exact((hp.p[0] + hp.p[1]) * 0.5))))) continue;
-              h_to[k] = {X_H.apply(to_exact(hp.c[0])), X_H.apply(to_exact(hp.c[1]))};
-              if (!disk_clear(ins_others, to_double(h_to[k][0])) || !disk_clear(ins_others, to_double(h_to[k][1]))) continue;
-              h_ok[k] = 1, any_h = true;
-            }
-            if (!any_h) continue;
-            std::vector<std::size_t> s_ok;
-            std::vector<std::array<Point, 2>> s_to(s_pairs.size());
-            for (std::size_t q = 0; q < s_pairs.size(); ++q) {
-              if (!s_pick_ok[q]) continue;
-              const FingerPair& sp = s_pairs[q];
-              if (!in_workspace(to_double(X_S.apply(to_exact((sp.p[0] + sp.p[1]) * 0.5))))) continue;
-              s_to[q] = {X_S.apply(to_exact(sp.c[0])), X_S.apply(to_exact(sp.c[1]))};
-              if (!disk_clear(sup_others, to_double(s_to[q][0])) || !disk_clear(sup_others, to_double(s_to[q][1]))) continue;
-              s_ok.push_back(q);
-            }
-            if (s_ok.empty()) continue;
-            // The bodies' slides do not depend on the grasp: once per placement.
-            std::vector<Slide> ins_slides, sup_slides;
-            const double far = diagonal(H_X) + diagonal(S_X) + scene.clearance + 1;
-            for (const Vec2d d : directions({centroid(S_X) - centroid(H_X), n_e * -1.0})) {
-              if (out_of_time()) return std::nullopt;
-              const Vector dv(d.x, d.y);
-              const std::vector<Polygon> partner{S_X};
-              const ContactResult rc = translate_until_contact(H_X.translated(-FT(far) * dv), partner, dv);
-              if (rc.status == ContactStatus::overlap_at_start) continue;
-              FT depth = 0;
-              bool grazes = false;
-              if (rc.status == ContactStatus::contact && rc.t < FT(far)) {
-                if (scene.goal.overlap) {
-                  depth = FT(far) - rc.t;
-                } else {
-                  if (FT(far) - rc.t > FT(kGrazeDepth)) continue;
-                  grazes = true;
-                }
-              }
-              const double L = CGAL::to_double(depth) + scene.clearance;
-              const Vector v = FT(L) * dv;
-              const Polygon* exempt = scene.goal.overlap || grazes ? &now_ins[si] : nullptr;
-              if (body_slide_ok(ins_others, H_X, v, exempt, grazes)) ins_slides.push_back({d, L, v});
-            }
-            if (ins_slides.empty()) continue;
-            for (const Vec2d d : directions({n_e * -1.0})) {
-              if (out_of_time()) return std::nullopt;
-              const Vector v = FT(scene.clearance) * Vector(d.x, d.y);
-              if (body_slide_ok(sup_others, S_X, v, nullptr, false)) sup_slides.push_back({d, scene.clearance, v});
-            }
-            if (sup_slides.empty()) continue;
-            // S's support move: the first grasp and slide that work.
-            std::optional<std::pair<std::size_t, Slide>> sup_move;
-            for (const std::size_t q : s_ok) {
-              for (const Slide& sl : sup_slides)
-                if (fingers_slide_ok(sup_others, s_to[q], sl.v)) {
-                  sup_move.emplace(q, sl);
-                  break;
-                }
-              if (sup_move) break;
-            }
-            if (!sup_move) continue;
-            const Transform X_S_inv = X_S.inverse();
-            for (const auto& [s_pt, s_body] : contacts) {
-              const Vec2d s = to_double(s_pt);
-              const Polygon& Fs = fixed[s_body];
-              const BoundaryLocation loc = nearest_boundary_location(Fs, s);
-              const Vec2d n_force = loc.at_vertex ? outward_normal(S_X, s) * -1.0
-                                                  : unit(to_double(edge_outward_normal(Fs, loc.edge)));
-              // Pair-frame key of this contact.
-              const Vec2d s_pair = to_double(X_S_inv.apply(s_pt));
-              const Vec2d n_pair = to_double(X_S_inv.apply(Vector(n_force.x, n_force.y)));
-              const std::array<long long, 4> key{std::llround(s_pair.x * 1e6), std::llround(s_pair.y * 1e6),
-                                                 std::llround(n_pair.x * 1e6), std::llround(n_pair.y * 1e6)};
-              auto [it, fresh] = closing_cache.try_emplace(key);
-              if (fresh) {
-                for (std::size_t k = 0; k < h_pairs.size(); ++k) {
-                  const FingerPair& hp = h_pairs[k];
-                  std::vector<PlanarContact> cs;
-                  for (int f = 0; f < 2; ++f) {
-                    const Vec2d p = to_double(R_H.apply(to_exact(hp.p[f])));
-                    const Vec2d n = to_double(R_H.apply(Vector(hp.n[f].x, hp.n[f].y)));
-                    cs.push_back({p, n * -1.0, g.friction});
-                  }
-                  cs.push_back({s_pair, n_pair, scene.support_friction});
-                  if (force_closure_exact(cs)) it->second.push_back(k);
-                }
-              }
-              result.grasps += static_cast<long long>(it->second.size());
-              const PlanContact contact{fixed_ids[s_body], s};
-              for (const std::size_t k : it->second) {
-                if (out_of_time()) return std::nullopt;
-                if (!h_ok[k]) continue;  // rules 1 and 5 at pick and goal (above)
-                const FingerPair& hp = h_pairs[k];
-                const std::array<Point, 2>& c_to = h_to[k];
-                for (const Slide& sl : ins_slides) {
-                  if (!fingers_slide_ok(ins_others, c_to, sl.v)) continue;
-                  Plan plan;
-                  plan.solved = true;
-                  plan.moves = {make_move(object_ids[si], MoveRole::support, s_pairs[sup_move->first], X_S, sup_move->second.d,
-                                          sup_move->second.L, contact),
-                                make_move(object_ids[hi], MoveRole::insert, hp, X_H, sl.d, sl.L, contact)};
-                  for (std::size_t j = 0; j < objects.size(); ++j) plan.final_poses[object_ids[j]] = Pose2d{0, 0, 0};
-                  plan.final_poses[object_ids[si]] = plan.moves[0].to;
-                  plan.final_poses[object_ids[hi]] = plan.moves[1].to;
-                  if (check_plan(scene, plan).valid()) return plan;
-                  ++result.checker_rejected;
-                }
-              }
-            }
+            if (auto plan = at_placement(rd, X, rs, n_e)) return plan;
+            if (expired) return std::nullopt;
           }
         }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Plan> Search::at_placement(Role& role, const Transform& X, const ContactResult& rs, Vec2d n_e) {
+  const Gripper& g = scene.gripper;
+  const int si = role.si, hi = role.hi;
+  const std::vector<FingerPair>& s_pairs = *role.s_pairs;
+  const std::vector<FingerPair>& h_pairs = *role.h_pairs;
+  const Transform& R_H = role.R_H;
+  const std::vector<char>& s_pick_ok = role.s_pick_ok;
+  const std::vector<char>& h_static_ok = role.h_static_ok;
+  auto& closing_cache = role.closing;
+  const Transform X_S = X, X_H = X.compose(R_H);
+  const Polygon S_X = X_S.apply(objects[si]), H_X = X_H.apply(objects[hi]);
+  // No clear moves here: the assembled pair must not cover another object.
+  bool covered = false;
+  for (std::size_t j = 0; j < objects.size() && !covered; ++j)
+    if (static_cast<int>(j) != si && static_cast<int>(j) != hi)
+      covered = interiors_overlap(objects[j], S_X) || interiors_overlap(objects[j], H_X);
+  if (covered) return std::nullopt;
+  // Support contacts: S's contact points with a support, and midpoints of flush contacts.
+  std::vector<std::pair<Point, std::size_t>> contacts;  // point, fixed index
+  for (const ContactFeature& cf : rs.features)
+    if (support < 0 || static_cast<int>(cf.obstacle) == support) contacts.emplace_back(cf.point, cf.obstacle);
+  const std::size_t n_feat = contacts.size();
+  for (std::size_t x = 0; x < n_feat; ++x)
+    for (std::size_t y = x + 1; y < n_feat; ++y) {
+      if (contacts[x].second != contacts[y].second) continue;
+      const Point mid = CGAL::midpoint(contacts[x].first, contacts[y].first);
+      if (on_boundary(S_X, mid) && on_boundary(fixed[contacts[x].second], mid)) contacts.emplace_back(mid, contacts[x].second);
+    }
+  if (contacts.empty()) return std::nullopt;
+  ++result.placements;
+  // Bodies during the insert (S placed) and the support move (H at pick).
+  std::vector<Polygon> now_ins = objects;
+  now_ins[si] = S_X;
+  const std::vector<const Polygon*> ins_others = others(fixed, now_ins, hi);
+  const std::vector<const Polygon*> sup_others = others(fixed, objects, si);
+  // Grasps usable here, before any slide: H's pick disks off S placed, its
+  // goal disks and midpoint; S's goal disks (H still at pick) and midpoint.
+  std::vector<char> h_ok(h_pairs.size());
+  std::vector<std::array<Point, 2>> h_to(h_pairs.size());
+  bool any_h = false;
+  for (std::size_t k = 0; k < h_pairs.size(); ++k) {
+    if (!h_static_ok[k]) continue;
+    const FingerPair& hp = h_pairs[k];
+    if (!disk_clear({&now_ins[si]}, hp.c[0]) || !disk_clear({&now_ins[si]}, hp.c[1])) continue;
+    if (!in_workspace(to_double(X_H.apply(to_exact((hp.p[0] + hp.p[1]) * 0.5))))) continue;
+    h_to[k] = {X_H.apply(to_exact(hp.c[0])), X_H.apply(to_exact(hp.c[1]))};
+    if (!disk_clear(ins_others, to_double(h_to[k][0])) || !disk_clear(ins_others, to_double(h_to[k][1]))) continue;
+    h_ok[k] = 1, any_h = true;
+  }
+  if (!any_h) return std::nullopt;
+  std::vector<std::size_t> s_ok;
+  std::vector<std::array<Point, 2>> s_to(s_pairs.size());
+  for (std::size_t q = 0; q < s_pairs.size(); ++q) {
+    if (!s_pick_ok[q]) continue;
+    const FingerPair& sp = s_pairs[q];
+    if (!in_workspace(to_double(X_S.apply(to_exact((sp.p[0] + sp.p[1]) * 0.5))))) continue;
+    s_to[q] = {X_S.apply(to_exact(sp.c[0])), X_S.apply(to_exact(sp.c[1]))};
+    if (!disk_clear(sup_others, to_double(s_to[q][0])) || !disk_clear(sup_others, to_double(s_to[q][1]))) continue;
+    s_ok.push_back(q);
+  }
+  if (s_ok.empty()) return std::nullopt;
+  // The bodies' slides do not depend on the grasp: once per placement.
+  std::vector<Slide> ins_slides, sup_slides;
+  const double far = diagonal(H_X) + diagonal(S_X) + scene.clearance + 1;
+  for (const Vec2d d : directions({centroid(S_X) - centroid(H_X), n_e * -1.0})) {
+    if (out_of_time()) return std::nullopt;
+    const Vector dv(d.x, d.y);
+    const std::vector<Polygon> partner{S_X};
+    const ContactResult rc = translate_until_contact(H_X.translated(-FT(far) * dv), partner, dv);
+    if (rc.status == ContactStatus::overlap_at_start) continue;
+    FT depth = 0;
+    bool grazes = false;
+    if (rc.status == ContactStatus::contact && rc.t < FT(far)) {
+      if (scene.goal.overlap) {
+        depth = FT(far) - rc.t;
+      } else {
+        if (FT(far) - rc.t > FT(kGrazeDepth)) continue;
+        grazes = true;
+      }
+    }
+    const double L = CGAL::to_double(depth) + scene.clearance;
+    const Vector v = FT(L) * dv;
+    const Polygon* exempt = scene.goal.overlap || grazes ? &now_ins[si] : nullptr;
+    if (body_slide_ok(ins_others, H_X, v, exempt, grazes)) ins_slides.push_back({d, L, v});
+  }
+  if (ins_slides.empty()) return std::nullopt;
+  for (const Vec2d d : directions({n_e * -1.0})) {
+    if (out_of_time()) return std::nullopt;
+    const Vector v = FT(scene.clearance) * Vector(d.x, d.y);
+    if (body_slide_ok(sup_others, S_X, v, nullptr, false)) sup_slides.push_back({d, scene.clearance, v});
+  }
+  if (sup_slides.empty()) return std::nullopt;
+  // S's support move: the first grasp and slide that work.
+  std::optional<std::pair<std::size_t, Slide>> sup_move;
+  for (const std::size_t q : s_ok) {
+    for (const Slide& sl : sup_slides)
+      if (fingers_slide_ok(sup_others, s_to[q], sl.v)) {
+        sup_move.emplace(q, sl);
+        break;
+      }
+    if (sup_move) break;
+  }
+  if (!sup_move) return std::nullopt;
+  const Transform X_S_inv = X_S.inverse();
+  for (const auto& [s_pt, s_body] : contacts) {
+    const Vec2d s = to_double(s_pt);
+    const Polygon& Fs = fixed[s_body];
+    const BoundaryLocation loc = nearest_boundary_location(Fs, s);
+    const Vec2d n_force = loc.at_vertex ? outward_normal(S_X, s) * -1.0
+                                        : unit(to_double(edge_outward_normal(Fs, loc.edge)));
+    // Pair-frame key of this contact.
+    const Vec2d s_pair = to_double(X_S_inv.apply(s_pt));
+    const Vec2d n_pair = to_double(X_S_inv.apply(Vector(n_force.x, n_force.y)));
+    const std::array<long long, 4> key{std::llround(s_pair.x * 1e6), std::llround(s_pair.y * 1e6),
+                                       std::llround(n_pair.x * 1e6), std::llround(n_pair.y * 1e6)};
+    auto [it, fresh] = closing_cache.try_emplace(key);
+    if (fresh) {
+      for (std::size_t k = 0; k < h_pairs.size(); ++k) {
+        const FingerPair& hp = h_pairs[k];
+        std::vector<PlanarContact> cs;
+        for (int f = 0; f < 2; ++f) {
+          const Vec2d p = to_double(R_H.apply(to_exact(hp.p[f])));
+          const Vec2d n = to_double(R_H.apply(Vector(hp.n[f].x, hp.n[f].y)));
+          cs.push_back({p, n * -1.0, g.friction});
+        }
+        cs.push_back({s_pair, n_pair, scene.support_friction});
+        if (force_closure_exact(cs)) it->second.push_back(k);
+      }
+    }
+    result.grasps += static_cast<long long>(it->second.size());
+    const PlanContact contact{fixed_ids[s_body], s};
+    for (const std::size_t k : it->second) {
+      if (out_of_time()) return std::nullopt;
+      if (!h_ok[k]) continue;  // rules 1 and 5 at pick and goal (above)
+      const FingerPair& hp = h_pairs[k];
+      const std::array<Point, 2>& c_to = h_to[k];
+      for (const Slide& sl : ins_slides) {
+        if (!fingers_slide_ok(ins_others, c_to, sl.v)) continue;
+        Plan plan;
+        plan.solved = true;
+        plan.moves = {make_move(object_ids[si], MoveRole::support, s_pairs[sup_move->first], X_S, sup_move->second.d,
+                                sup_move->second.L, contact),
+                      make_move(object_ids[hi], MoveRole::insert, hp, X_H, sl.d, sl.L, contact)};
+        for (std::size_t j = 0; j < objects.size(); ++j) plan.final_poses[object_ids[j]] = Pose2d{0, 0, 0};
+        plan.final_poses[object_ids[si]] = plan.moves[0].to;
+        plan.final_poses[object_ids[hi]] = plan.moves[1].to;
+        if (check_plan(scene, plan).valid()) return plan;
+        ++result.checker_rejected;
       }
     }
   }
