@@ -5,14 +5,20 @@
 // ../shared/datasets, ESICUP and MPEG-7).
 #include <fmt/core.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <set>
 
 #include "command.hpp"
+#include "jig/calib/calibration.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/scene.hpp"
 #include "jig/grasp/labelling.hpp"
+#include "jig/vision/background.hpp"
+#include "jig/vision/detect.hpp"
+#include "jig/vision/render.hpp"
 
 namespace {
 struct LabelArgs {
@@ -21,7 +27,62 @@ struct LabelArgs {
   int real = 0;
   std::string datasets = (std::filesystem::path(JIG_DATASETS).parent_path().parent_path() / "shared" / "datasets").string();
   std::string write_scenes;
+  bool camera = false;
+  std::size_t mpeg7_per_class = 2;
   jig::grasp::LabelOptions opt;
+};
+
+// --camera: each goal object alone on the green sheet, rendered by the
+// synthetic camera (vision/render.hpp defaults: 1280x800 px, about 4.6 px/mm,
+// optics blur, shading, sensor noise), then jig's own chain: background model
+// from two empty renders, homography from exact marks, detect() (sub-pixel
+// contour, polygon simplified to 0.1 mm). The outline it finds, mapped back
+// to the labelling frame, is where the features are measured.
+class CameraOutlines {
+ public:
+  CameraOutlines()
+      : model_(jig::vision::BackgroundModel::learn({empty(11), empty(12)}, {})),
+        calib_(jig::calib::Calibration::fit(jig::vision::calibration_pairs(params_.camera, 3, 0, 500, 0, 320))) {}
+
+  // Outline [mm] of `ring` (labelling frame) as seen by the camera when placed
+  // under it turned by a seeded angle. Throws InputError unless exactly one object is seen.
+  std::vector<jig::Vec2d> see(const std::vector<jig::Vec2d>& ring, const std::string& name, std::uint64_t seed) const {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (const auto& v : ring) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    const jig::Vec2d c{(x0 + x1) / 2, (y0 + y1) / 2};
+    // X_TL: the labelling frame in the table frame (rotation about c, c to a point near the view centre).
+    const double th = 2 * M_PI * u(rng), ct = std::cos(th), st = std::sin(th);
+    const jig::Vec2d at{params_.camera.look_at_mm.x + 60 * (u(rng) - 0.5), params_.camera.look_at_mm.y + 40 * (u(rng) - 0.5)};
+    std::vector<jig::Vec2d> table;
+    for (const auto& v : ring) {
+      const jig::Vec2d d = v - c;
+      table.push_back({at.x + ct * d.x - st * d.y, at.y + st * d.x + ct * d.y});
+    }
+    jig::vision::RenderParams p = params_;
+    p.seed = seed;
+    const cv::Mat img = jig::vision::render({{name, table, {40, 40, 200}, 0.04}}, p);
+    const jig::vision::Detection det = jig::vision::detect(img, model_, &calib_);
+    if (det.objects.size() != 1)
+      throw jig::InputError(fmt::format("--camera: \"{}\" seen as {} objects (expected 1)", name, det.objects.size()));
+    std::vector<jig::Vec2d> back;
+    for (const auto& q : det.objects[0].polygon_mm) {
+      const jig::Vec2d d = q - at;
+      back.push_back({c.x + ct * d.x + st * d.y, c.y - st * d.x + ct * d.y});
+    }
+    return back;
+  }
+
+ private:
+  cv::Mat empty(std::uint64_t seed) const {
+    jig::vision::RenderParams p = params_;
+    p.seed = seed;
+    return jig::vision::render({}, p);
+  }
+  jig::vision::RenderParams params_;
+  jig::vision::BackgroundModel model_;
+  jig::calib::Calibration calib_;
 };
 
 void progress(std::size_t done, std::size_t total, const std::string& what) {
@@ -39,6 +100,8 @@ const bool registered = jig::app::add_command(
       sub.add_option("-o,--output", a->out, "Labels CSV to write")->required();
       sub.add_option("--real", a->real, "Also label N scenes made by pairing real outlines")->check(CLI::NonNegativeNumber);
       sub.add_option("--datasets", a->datasets, "Folder of the real datasets (for --real)");
+      sub.add_option("--mpeg7-per-class", a->mpeg7_per_class,
+                     "For --real: MPEG-7 instances per class in the pool (0: ESICUP outlines only)");
       sub.add_option("--write-scenes", a->write_scenes, "Folder to save the generated scenes in");
       sub.add_option("--per-scene", a->opt.per_scene, "Labels per scene (half good, half bad)")->check(CLI::PositiveNumber);
       sub.add_option("--epsilon", a->opt.epsilon_min, "Good: force closed and epsilon >= this")->check(CLI::NonNegativeNumber);
@@ -50,6 +113,8 @@ const bool registered = jig::app::add_command(
       sub.add_option("--simplify", a->opt.simplify_tolerance,
                      "Noisy contour simplified to this tolerance before measuring, as vision does [mm]")
           ->check(CLI::NonNegativeNumber);
+      sub.add_flag("--camera", a->camera,
+                   "Features measured on the outlines jig's vision pipeline extracts from a rendered camera image");
       sub.add_option("--seed", a->opt.seed, "Random seed");
       return [a]() {
         std::vector<std::pair<std::string, jig::Scene>> scenes;
@@ -61,7 +126,7 @@ const bool registered = jig::app::add_command(
         if (a->real > 0) {
           std::vector<std::vector<jig::Vec2d>> outlines;
           std::vector<std::string> names;
-          jig::grasp::real_outlines(a->datasets, outlines, names);
+          jig::grasp::real_outlines(a->datasets, outlines, names, a->mpeg7_per_class);
           if (outlines.size() < 2)
             throw jig::InputError(fmt::format("--real: no outlines found in \"{}\" (esicup/, mpeg7/)", a->datasets));
           auto made = jig::grasp::scenes_from_outlines(outlines, names, a->real, a->opt.seed);
@@ -75,12 +140,20 @@ const bool registered = jig::app::add_command(
           }
         }
         if (scenes.empty()) throw jig::InputError("no scenes: give SCENE files and/or --real N");
+        if (a->camera && a->opt.noise_sigma > 0) throw jig::InputError("--camera and --noise are exclusive");
+        std::unique_ptr<CameraOutlines> camera;
+        if (a->camera) camera = std::make_unique<CameraOutlines>();
         std::vector<jig::grasp::LabelledGrasp> all;
         jig::grasp::LabelStats stats;
         for (std::size_t i = 0; i < scenes.size(); ++i) {
           jig::grasp::LabelOptions o = a->opt;
           o.seed = a->opt.seed * 1000003 + i;
           try {
+            if (camera) {
+              const auto rings = jig::grasp::assembled_outlines(scenes[i].second);
+              const std::string ids[2] = {scenes[i].second.goal.a, scenes[i].second.goal.b};
+              for (int ob = 0; ob < 2; ++ob) o.measured[ob] = camera->see(rings[ob], ids[ob], o.seed * 2 + ob);
+            }
             const auto rows = jig::grasp::label_scene(scenes[i].second, o, &stats);
             all.insert(all.end(), rows.begin(), rows.end());
           } catch (const jig::InputError& e) {

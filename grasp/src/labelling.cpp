@@ -77,6 +77,13 @@ struct NoisyContour {
       }
     }
     if (simplify > 0) pts = simplify_ring(pts, simplify);
+    finish();
+  }
+
+  // An outline measured elsewhere (a camera), used as it is.
+  explicit NoisyContour(std::vector<Vec2d> ring) : pts(std::move(ring)) { finish(); }
+
+  void finish() {
     start.assign(pts.size() + 1, 0.0);
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const Vec2d d = pts[(i + 1) % pts.size()] - pts[i];
@@ -132,7 +139,16 @@ std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o
   // Separate stream for the noise: the same seed labels the same triples with or without noise.
   std::mt19937_64 noise_rng(o.seed ^ 0x6a09e667f3bcc909ULL);
   std::vector<NoisyContour> noisy;
-  if (o.noise_sigma > 0)
+  const bool measured = !o.measured[0].empty() || !o.measured[1].empty();
+  if (measured) {
+    if (o.noise_sigma > 0) throw InputError("labels: measured outlines and contour noise are exclusive");
+    for (int ob = 0; ob < 2; ++ob) {
+      if (o.measured[ob].size() < 3)
+        throw InputError(fmt::format("labels: measured outline of object {} has {} points (needs >= 3)", ob,
+                                     o.measured[ob].size()));
+      noisy.emplace_back(o.measured[ob]);
+    }
+  } else if (o.noise_sigma > 0)
     for (int ob = 0; ob < 2; ++ob) noisy.emplace_back(g.polygon(ob), o.noise_step, o.noise_sigma, o.simplify_tolerance, noise_rng);
   std::array<std::vector<std::uint32_t>, 2> free, reach;
   for (int ob = 0; ob < 2; ++ob)
@@ -173,6 +189,13 @@ std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o
   }
   if (stats) stats->good += good, stats->bad += bad, stats->tried += tried;
   return out;
+}
+
+std::array<std::vector<Vec2d>, 2> assembled_outlines(const Scene& scene) {
+  GraspOptions go;
+  go.hull_vertex_supports = false;
+  const GraspProblem g = GraspProblem::from_scene(scene, go);
+  return {g.polygon(0), g.polygon(1)};
 }
 
 std::vector<Scene> scenes_from_outlines(const std::vector<std::vector<Vec2d>>& outlines,

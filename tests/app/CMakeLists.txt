@@ -1,8 +1,8 @@
 # `jig demo` end to end (the binary, into a temporary folder), and the
 # consistency of the shipped demo set (datasets/demo) with its scene.
 if(TARGET jig AND TARGET jig::vision AND TARGET jig::calib)
-  jig_test(app_demo_tests SOURCES test_demo.cpp
-    LIBS jig::vision jig::calib jig::geometry opencv_core opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+  jig_test(app_demo_tests SOURCES test_demo.cpp test_label_camera.cpp
+    LIBS jig::vision jig::calib jig::grasp jig::geometry opencv_core opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
   target_include_directories(app_demo_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/vision/tools)
   target_compile_definitions(app_demo_tests PRIVATE JIG_BINARY="$<TARGET_FILE:jig>")
   add_dependencies(app_demo_tests jig)

@@ -419,6 +419,40 @@ TEST(GraspLabelling, SimplifiedNoisyContourRecoversStraightEdges) {
   EXPECT_LT(e_simple, 0.5 * e_raw);
 }
 
+TEST(GraspLabelling, MeasuredOutlinesReplaceTheContour) {
+  const Scene s = read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json");
+  LabelOptions o;
+  o.per_scene = 80;
+  const auto clean = label_scene(s, o);
+  // Measured = the clean outlines: same triples, same labels, same points.
+  o.measured = assembled_outlines(s);
+  const auto same = label_scene(s, o);
+  ASSERT_EQ(same.size(), clean.size());
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    EXPECT_EQ(same[i].label, clean[i].label);
+    for (int c = 0; c < 3; ++c) EXPECT_LT((same[i].grasp.p[c] - clean[i].grasp.p[c]).norm(), 1e-9) << i;
+  }
+  // Measured = b shifted by 0.2 mm along x: b's contacts move by at most that, a's stay.
+  auto shifted = assembled_outlines(s);
+  for (auto& v : shifted[1]) v.x += 0.2;
+  o.measured = shifted;
+  const auto moved = label_scene(s, o);
+  ASSERT_EQ(moved.size(), clean.size());
+  double most = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i)
+    for (int c = 0; c < 3; ++c) most = std::max(most, (moved[i].grasp.p[c] - clean[i].grasp.p[c]).norm());
+  EXPECT_GT(most, 0.05);
+  EXPECT_LT(most, 0.2 + 1e-9);
+  // Bad combinations are input errors naming the problem.
+  o.noise_sigma = 0.3;
+  EXPECT_NE(test::error_of<InputError>([&] { (void)label_scene(s, o); }).find("measured outlines and contour noise are exclusive"),
+            std::string::npos);
+  o.noise_sigma = 0;
+  o.measured[1] = {{0, 0}, {1, 0}};
+  EXPECT_NE(test::error_of<InputError>([&] { (void)label_scene(s, o); }).find("measured outline of object 1 has 2 points"),
+            std::string::npos);
+}
+
 TEST(GraspLabelling, ScenesFromRealOutlines) {
   std::vector<std::vector<Vec2d>> outlines;
   std::vector<std::string> names;

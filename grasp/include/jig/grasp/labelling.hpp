@@ -2,6 +2,7 @@
 // Making labelled grasps from the analytic quality (issue 4): scenes from real
 // outlines or the project's shapes, labels from exact force closure and the
 // Ferrari-Canny epsilon, optional camera-like contour noise on the features.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -22,6 +23,10 @@ struct LabelOptions {
   double smoothing_radius = 0;  // [mm] > 0: smoothed normals on the noisy contour
   double simplify_tolerance = 0;  // [mm] > 0: the noisy contour simplified to this tolerance
                                   // (Douglas-Peucker) before measuring, as a vision pipeline does
+  // Non-empty: features measured on these outlines of objects a and b instead
+  // (e.g. what a camera and the vision pipeline saw), in the assembled frame of
+  // assembled_outlines(); noise_sigma must then be 0. smoothing_radius applies.
+  std::array<std::vector<Vec2d>, 2> measured;
   std::uint64_t seed = 1;
 };
 
@@ -36,6 +41,11 @@ struct LabelStats {
 // Balanced: up to per_scene/2 of each label. Throws InputError for a scene
 // that cannot be assembled.
 std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& options, LabelStats* stats = nullptr);
+
+// The goal pair's outlines in the labelling frame (a at its scene placement,
+// b assembled to it), CCW [mm]: where LabelOptions::measured outlines belong.
+// Throws InputError for a scene that cannot be assembled.
+std::array<std::vector<Vec2d>, 2> assembled_outlines(const Scene& scene);
 
 // Scenes from outlines: pairs of outlines, each scaled to 40-100 mm and made
 // CCW; b is placed touching or partly inside a (overlap allowed); opening and
