@@ -111,17 +111,20 @@ void BM_Predict(benchmark::State& state, const std::string& kernel) {
 //   candidates:  candidates(0) + candidates(1) on the built problem (pair
 //                search in the kd-tree, closure, condition 5, output);
 //   rank_*:      Ranker::score of all candidates of both roles (features from
-//                the samples + model + Platt), on the built problem.
+//                the samples + model + Platt), on the built problem; paper9
+//                features (C 100, gamma 0.5) and, *_ext and *_ext2, those sets (C 100, gamma 0.1).
 void BM_RankVsEnumerate(benchmark::State& state, const std::string& scene_file) {
   const auto data = make_labels(3000);
   const auto dir = std::filesystem::temp_directory_path();
   std::map<std::string, std::unique_ptr<Ranker>> rankers;
-  for (const std::string kernel : {"rbf", "poly2"}) {
-    const auto path = dir / fmt::format("jig_bench_rank_{}.model", kernel);
-    SvmModel::fit(data, "paper9", 100, 0.5, true, kernel).save(path);
-    rankers["rank_svm_" + kernel] = make_ranker("svm:" + path.string());
-    std::filesystem::remove(path);
-  }
+  for (const std::string set : {"paper9", "ext", "ext2"})
+    for (const std::string kernel : {"rbf", "poly2"}) {
+      const std::string name = "rank_svm_" + kernel + (set == "paper9" ? "" : "_" + set);
+      const auto path = dir / fmt::format("jig_bench_{}.model", name);
+      SvmModel::fit(data, set, 100, set == "paper9" ? 0.5 : 0.1, true, kernel).save(path);
+      rankers[name] = make_ranker("svm:" + path.string());
+      std::filesystem::remove(path);
+    }
   rankers["rank_quality"] = make_ranker("quality");
   const jig::Scene s = jig::read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / scene_file);
   const std::string key = std::filesystem::path(scene_file).stem().string();
@@ -162,7 +165,8 @@ void BM_RankVsEnumerate(benchmark::State& state, const std::string& scene_file) 
   }
   const double enumerate_all = best["from_scene"] + best["candidates"];
   const double enumerate_no_sampling = enumerate_all - best["sampling"];
-  for (const std::string r : {"rank_svm_poly2", "rank_svm_rbf", "rank_quality"}) {
+  for (const std::string r : {"rank_svm_poly2", "rank_svm_rbf", "rank_svm_poly2_ext", "rank_svm_rbf_ext", "rank_svm_poly2_ext2",
+                            "rank_svm_rbf_ext2", "rank_quality"}) {
     g_results[key + "_ratio_" + r + "_over_candidates"] = best[r] / best["candidates"];
     g_results[key + "_ratio_" + r + "_over_from_scene_plus_candidates"] = best[r] / enumerate_all;
     g_results[key + "_ratio_" + r + "_over_enumeration_without_sampling"] = best[r] / enumerate_no_sampling;

@@ -69,14 +69,27 @@ std::vector<double> ext_features(const Grasp3& g) {
   f.push_back(std::min(std::min(s0, s1), s2) / std::max(std::max(s0, s1), s2));
   return f;
 }
+// "ext2": ext, then the finger pair's closure margins: the worse and the better
+// alignment of a finger normal with the finger axis, min and max of (u.n1, -u.n2).
+// Two-finger (Nguyen) closure is a threshold on the min: one linear feature.
+constexpr std::size_t kExt2Extra = 2;
+
+std::vector<double> ext2_features(const Grasp3& g) {
+  std::vector<double> f = ext_features(g);
+  const double a = f[16], b = f[17];
+  f.push_back(std::min(a, b));
+  f.push_back(std::max(a, b));
+  return f;
+}
 }  // namespace
 
-std::vector<std::string> feature_set_names() { return {"paper9", "ext"}; }
+std::vector<std::string> feature_set_names() { return {"paper9", "ext", "ext2"}; }
 
 std::size_t feature_count(const std::string& set) {
   if (set == "paper9") return 9;
   if (set == "ext") return 9 + kExtExtra;
-  throw InputError(fmt::format("unknown feature set \"{}\" (known: paper9, ext)", set));
+  if (set == "ext2") return 9 + kExtExtra + kExt2Extra;
+  throw InputError(fmt::format("unknown feature set \"{}\" (known: paper9, ext, ext2)", set));
 }
 
 std::vector<double> grasp_features(const Grasp3& g, const std::string& set) {
@@ -85,7 +98,8 @@ std::vector<double> grasp_features(const Grasp3& g, const std::string& set) {
     return {f.begin(), f.end()};
   }
   if (set == "ext") return ext_features(g);
-  throw InputError(fmt::format("unknown feature set \"{}\" (known: paper9, ext)", set));
+  if (set == "ext2") return ext2_features(g);
+  throw InputError(fmt::format("unknown feature set \"{}\" (known: paper9, ext, ext2)", set));
 }
 
 }  // namespace jig::grasp

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -28,64 +30,217 @@ class QualityRanker final : public Ranker {
   std::string name() const override { return "quality"; }
 };
 
-// P(good) of every triple. A poly2 model on "paper9" takes the fast path: the
-// quadratic form split into the part fixed by the finger pair (computed once
-// per run of triples with the same pair, as the enumerator emits them) and the
-// part that varies with the support contact; features come straight from the
-// samples (no Grasp3, no allocation per triple). Other models: features per
-// triple, then the model. Equal to SvmModel::probability(problem.grasp(...))
-// up to rounding (tested).
+// The fast path's feature layouts. A layout splits its feature set into the
+// features fixed by the finger pair (kPair) and those that vary with the
+// support contact (kVar), and computes both straight from the samples
+// (points [mm], inward unit normals), in the order of features.cpp.
+struct FingerPair {
+  double p1x, p1y, n1x, n1y, p2x, p2y, n2x, n2y;
+  double l12;  // |p1 - p2| [mm]
+};
+
+struct Paper9Layout {
+  static constexpr int kN = 9, kP = 2, kV = 7;
+  static constexpr std::array<int, kP> kPair = {0, 3};
+  static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8};
+  [[gnu::always_inline]] static void pair(const FingerPair& a, double* x) {
+    x[0] = a.n1x * a.n2x + a.n1y * a.n2y;
+    x[1] = ((a.p1x - a.p2x) * a.n1x + (a.p1y - a.p2y) * a.n1y) / a.l12;
+  }
+  // The varying features of one triple, support contact (p3, n3); the loop over triples vectorises.
+  // Divisions are the costly part: the five lengths share one reciprocal.
+  [[gnu::always_inline]] static void var(const FingerPair& a, double p3x, double p3y, double n3x, double n3y, double* f) {
+    f[0] = a.n1x * n3x + a.n1y * n3y;
+    f[1] = a.n2x * n3x + a.n2y * n3y;
+    const double ex = a.p2x - p3x, ey = a.p2y - p3y, l23 = std::sqrt(ex * ex + ey * ey);
+    const double gx = p3x - a.p1x, gy = p3y - a.p1y, l31 = std::sqrt(gx * gx + gy * gy);
+    Centroid c(a, p3x, p3y);
+    const double l2331 = l23 * l31, inv = 1.0 / (l2331 * c.l123);
+    const double inv23 = l31 * c.l123 * inv, inv31 = l23 * c.l123 * inv;
+    f[2] = (ex * a.n2x + ey * a.n2y) * inv23;
+    f[3] = (gx * n3x + gy * n3y) * inv31;
+    c.terms(a, n3x, n3y, l2331 * inv, f + 4);
+  }
+  // (c - p_i).n_i / |c - p_i| for i = 1, 2, 3, computed on 3 (c - p_i): the factor cancels.
+  struct Centroid {
+    double u1x, u1y, u2x, u2y, u3x, u3y, l1, l2, l3, l123;
+    [[gnu::always_inline]] Centroid(const FingerPair& a, double p3x, double p3y) {
+      const double sx3 = a.p1x + a.p2x + p3x, sy3 = a.p1y + a.p2y + p3y;
+      u1x = sx3 - 3 * a.p1x, u1y = sy3 - 3 * a.p1y, u2x = sx3 - 3 * a.p2x, u2y = sy3 - 3 * a.p2y;
+      u3x = sx3 - 3 * p3x, u3y = sy3 - 3 * p3y;
+      l1 = std::sqrt(u1x * u1x + u1y * u1y), l2 = std::sqrt(u2x * u2x + u2y * u2y), l3 = std::sqrt(u3x * u3x + u3y * u3y);
+      l123 = l1 * l2 * l3;
+    }
+    // inv123 = 1 / (l1 l2 l3).
+    [[gnu::always_inline]] void terms(const FingerPair& a, double n3x, double n3y, double inv123, double* f) const {
+      f[0] = (u1x * a.n1x + u1y * a.n1y) * (l2 * l3 * inv123);
+      f[1] = (u2x * a.n2x + u2y * a.n2y) * (l1 * l3 * inv123);
+      f[2] = (u3x * n3x + u3y * n3y) * (l1 * l2 * inv123);
+    }
+  };
+};
+
+// "ext": paper9 then the 11 of features.cpp (ext_features), u = (p2 - p1)/|p2 - p1|, r = p3 - p1;
+// "ext2" (kMargins): then min and max of (u.n1, -u.n2), both fixed by the finger pair.
+template <bool kMargins>
+struct ExtLayout {
+  static constexpr int kN = kMargins ? 22 : 20, kP = kMargins ? 7 : 5, kV = 15;
+  static constexpr std::array<int, kP> kPair = [] {
+    std::array<int, kP> p{};
+    const int base[5] = {0, 3, 9, 16, 17};
+    for (int i = 0; i < 5; ++i) p[static_cast<std::size_t>(i)] = base[i];
+    if constexpr (kMargins) p[5] = 20, p[6] = 21;
+    return p;
+  }();
+  static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8, 10, 11, 12, 13, 14, 15, 18, 19};
+  [[gnu::always_inline]] static void pair(const FingerPair& a, double* x) {
+    const double dx = a.p1x - a.p2x, dy = a.p1y - a.p2y;
+    const double ux = -dx / a.l12, uy = -dy / a.l12;
+    x[0] = a.n1x * a.n2x + a.n1y * a.n2y;
+    x[1] = (dx * a.n1x + dy * a.n1y) / a.l12;
+    x[2] = (dx * a.n1y - dy * a.n1x) / a.l12;
+    x[3] = ux * a.n1x + uy * a.n1y;
+    x[4] = -(ux * a.n2x + uy * a.n2y);
+    if constexpr (kMargins) x[5] = std::min(x[3], x[4]), x[6] = std::max(x[3], x[4]);
+  }
+  // As Paper9Layout::var, with one reciprocal for all seven divisors.
+  [[gnu::always_inline]] static void var(const FingerPair& a, double p3x, double p3y, double n3x, double n3y, double* f) {
+    f[0] = a.n1x * n3x + a.n1y * n3y;
+    f[1] = a.n2x * n3x + a.n2y * n3y;
+    const double ex = a.p2x - p3x, ey = a.p2y - p3y, l23 = std::sqrt(ex * ex + ey * ey);
+    const double gx = p3x - a.p1x, gy = p3y - a.p1y, l31 = std::sqrt(gx * gx + gy * gy);
+    const double la = a.l12, inv_la = 1.0 / la;  // the pair's: hoisted out of the loop
+    const double squares = la * la + l23 * l23 + l31 * l31;
+    const double longest = std::max(std::max(la, l23), l31);
+    const Paper9Layout::Centroid c(a, p3x, p3y);
+    const double l2331 = l23 * l31, sl = squares * longest;
+    const double inv = 1.0 / (l2331 * c.l123 * sl);
+    const double inv23 = l31 * c.l123 * sl * inv, inv31 = l23 * c.l123 * sl * inv;
+    f[2] = (ex * a.n2x + ey * a.n2y) * inv23;
+    f[3] = (gx * n3x + gy * n3y) * inv31;
+    c.terms(a, n3x, n3y, l2331 * sl * inv, f + 4);
+    f[7] = (ex * a.n2y - ey * a.n2x) * inv23;
+    f[8] = (gx * n3y - gy * n3x) * inv31;
+    const double ax = a.p2x - a.p1x, ay = a.p2y - a.p1y;
+    const double ux = ax * inv_la, uy = ay * inv_la;
+    f[9] = std::abs(ux * n3x + uy * n3y);
+    f[10] = ux * n3y - uy * n3x;
+    f[11] = (ux * gy - uy * gx) * inv_la;
+    f[12] = (ux * gx + uy * gy) * inv_la;
+    const double inv_sl = l2331 * c.l123 * inv;  // 1 / (squares * longest)
+    f[13] = std::abs(ax * gy - ay * gx) * (longest * inv_sl);
+    f[14] = std::min(std::min(la, l23), l31) * (squares * inv_sl);
+  }
+};
+
+// A poly2 model's quadratic form x^T A x + b.x + c regrouped for a layout:
+// the part fixed by the finger pair (once per run of triples with the same
+// pair, as the enumerator emits them) and the part that varies with the
+// support contact, evaluated straight-line over a chunk of triples. Everything
+// is forced inline into SvmRanker::score_fast, so that it is compiled for each
+// of that function's instruction-set clones.
+template <class L>
+class FastQuadratic {
+ public:
+  static constexpr int kV = L::kV, kP = L::kP;
+
+  explicit FastQuadratic(const SvmModel::QuadraticForm& q) {
+    assert(q.d == static_cast<std::size_t>(L::kN));
+    const auto A = [&](int i, int j) { return q.a[static_cast<std::size_t>(i * L::kN + j)]; };
+    for (int k = 0; k < kV; ++k) {
+      bv_[k] = q.b[static_cast<std::size_t>(L::kVar[k])];
+      for (int j = 0; j < kP; ++j) avp_[k][j] = 2 * A(L::kVar[k], L::kPair[j]);
+    }
+    int w = 0;
+    for (int k = 0; k < kV; ++k)
+      for (int l = k; l < kV; ++l) avv_[w++] = (k == l ? 1.0 : 2.0) * A(L::kVar[k], L::kVar[l]);
+    for (int i = 0; i < kP; ++i) {
+      bp_[i] = q.b[static_cast<std::size_t>(L::kPair[i])];
+      for (int j = 0; j < kP; ++j) app_[i][j] = A(L::kPair[i], L::kPair[j]);
+    }
+    c_ = q.c;
+  }
+
+  // Decision values of the `n` <= kChunk triples (f1, f2, s_q) with support samples given as arrays.
+  static constexpr std::size_t kChunk = 64;
+  [[gnu::always_inline]] void decisions(const FingerPair& a, std::size_t n, const double* sx, const double* sy, const double* snx,
+                 const double* sny, double* dec) const {
+    double xp[kP];
+    L::pair(a, xp);
+    double cp = c_;
+    for (int i = 0; i < kP; ++i) {
+      cp += bp_[i] * xp[i];
+      for (int j = 0; j < kP; ++j) cp += app_[i][j] * xp[i] * xp[j];
+    }
+    double w[kV];
+    for (int k = 0; k < kV; ++k) {
+      w[k] = bv_[k];
+      for (int j = 0; j < kP; ++j) w[k] += avp_[k][j] * xp[j];
+    }
+    double f[kV][kChunk];
+    for (std::size_t q = 0; q < n; ++q) {
+      double x[kV];
+      L::var(a, sx[q], sy[q], snx[q], sny[q], x);
+      for (int k = 0; k < kV; ++k) f[k][q] = x[k];
+    }
+    // cp + sum_k x_k (w_k + sum_{l >= k} avv_kl x_l), straight-line per triple (the loop over q vectorises).
+    for (std::size_t q = 0; q < n; ++q) {
+      double x[kV];
+      for (int k = 0; k < kV; ++k) x[k] = f[k][q];
+      dec[q] = cp + quad(x, w, std::make_index_sequence<kV>{});
+    }
+  }
+
+ private:
+  static constexpr std::size_t row_start(std::size_t r) { return r * kV - r * (r - 1) / 2; }  // in avv_
+  // Row R of the packed upper triangle: sum_{l >= R} avv_Rl x_l (unrolled at compile time).
+  template <std::size_t R, std::size_t... J>
+  [[gnu::always_inline]] double row(const double* x, std::index_sequence<J...>) const {
+    return ((avv_[row_start(R) + J] * x[R + J]) + ...);
+  }
+  template <std::size_t... K>
+  [[gnu::always_inline]] double quad(const double* x, const double* w, std::index_sequence<K...>) const {
+    return ((x[K] * (w[K] + row<K>(x, std::make_index_sequence<kV - K>{}))) + ...);
+  }
+
+  double bv_[kV]{}, avp_[kV][kP]{}, avv_[kV * (kV + 1) / 2]{};
+  double bp_[kP]{}, app_[kP][kP]{}, c_ = 0;
+};
+
+// P(good) of every triple. A poly2 model on "paper9", "ext" or "ext2" takes the fast
+// path (FastQuadratic): features come straight from the samples (no Grasp3, no
+// allocation per triple). Other models: features per triple, then the model.
+// Equal to SvmModel::probability(problem.grasp(...)) up to rounding (tested).
 class SvmRanker final : public Ranker {
  public:
   SvmRanker(SvmModel m, std::string path) : model_(std::move(m)), path_(std::move(path)) {
     const SvmModel::QuadraticForm* q = model_.quadratic_form();
-    fast_ = q != nullptr && model_.feature_set() == "paper9";
-    if (!fast_) return;
-    const auto A = [&](int i, int j) { return q->a[static_cast<std::size_t>(i * 9 + j)]; };
-    for (int k = 0; k < kV; ++k) {
-      bv_[k] = q->b[static_cast<std::size_t>(kVar[k])];
-      av0_[k] = 2 * A(kVar[k], 0);
-      av3_[k] = 2 * A(kVar[k], 3);
-    }
-    int w = 0;
-    for (int k = 0; k < kV; ++k)
-      for (int l = k; l < kV; ++l) avv_[w++] = (k == l ? 1.0 : 2.0) * A(kVar[k], kVar[l]);
-    a00_ = A(0, 0), a03_ = 2 * A(0, 3), a33_ = A(3, 3), b0_ = q->b[0], b3_ = q->b[3], c_ = q->c;
+    if (q == nullptr) return;
+    if (model_.feature_set() == "paper9") paper9_.emplace(*q);
+    if (model_.feature_set() == "ext") ext_.emplace(*q);
+    if (model_.feature_set() == "ext2") ext2_.emplace(*q);
     if (model_.has_probability()) platt_ = model_.platt();
   }
 
   std::vector<double> score(const GraspProblem& p, int role, std::span<const Triple> t) const override {
-    if (!fast_) {
-      std::vector<Grasp3> g;
-      g.reserve(t.size());
-      for (const Triple& x : t) g.push_back(p.grasp(role, x));
-      return model_.probabilities(g);
-    }
-    return score_fast(p, role, t);
+    if (paper9_) return score_fast(*paper9_, p, role, t);
+    if (ext_) return score_fast(*ext_, p, role, t);
+    if (ext2_) return score_fast(*ext2_, p, role, t);
+    std::vector<Grasp3> g;
+    g.reserve(t.size());
+    for (const Triple& x : t) g.push_back(p.grasp(role, x));
+    return model_.probabilities(g);
   }
   std::string name() const override { return "svm:" + path_; }
 
  private:
-  // paper9 indices that vary with the support contact (0: n1.n2 and 3: (p1-p2).n1/|p1-p2| do not).
-  static constexpr int kV = 7;
-  static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8};
-  static constexpr std::size_t kChunk = 64;
-  static constexpr std::size_t row_start(std::size_t r) { return r * kV - r * (r - 1) / 2; }  // in avv_
-
-  // Row R of the packed upper triangle: sum_{l >= R} avv_Rl x_l (unrolled at compile time).
-  template <std::size_t R, std::size_t... J>
-  double row(const double* x, std::index_sequence<J...>) const {
-    return ((avv_[row_start(R) + J] * x[R + J]) + ...);
-  }
-  template <std::size_t... K>
-  double quad(const double* x, const double* w, std::index_sequence<K...>) const {
-    return ((x[K] * (w[K] + row<K>(x, std::make_index_sequence<kV - K>{}))) + ...);
-  }
-
   // AVX2 clone picked at load time where the CPU has it (4 doubles a vector), else SSE2. (An
   // AVX2+FMA "arch=haswell" clone measured slower here.)
-  __attribute__((target_clones("avx2", "default"))) std::vector<double> score_fast(const GraspProblem& p, int role,
+  template <class L>
+  __attribute__((target_clones("avx512f", "avx2", "default"))) std::vector<double> score_fast(const FastQuadratic<L>& form,
+                                                                                  const GraspProblem& p, int role,
                                                                                   std::span<const Triple> t) const {
+    constexpr std::size_t kChunk = FastQuadratic<L>::kChunk;
     const auto& H = p.samples(GraspProblem::held_object(role));
     const auto& S = p.samples(GraspProblem::supported_object(role));
     std::vector<double> out(t.size());
@@ -95,19 +250,14 @@ class SvmRanker final : public Ranker {
     for (auto& v : soa) v.resize(ns);
     for (std::size_t k = 0; k < ns; ++k)
       soa[0][k] = S[k].point.x, soa[1][k] = S[k].point.y, soa[2][k] = S[k].normal_in.x, soa[3][k] = S[k].normal_in.y;
-    double sx[kChunk], sy[kChunk], snx[kChunk], sny[kChunk], f[kV][kChunk], dec[kChunk];
+    double sx[kChunk], sy[kChunk], snx[kChunk], sny[kChunk], dec[kChunk];
     std::size_t i = 0;
     while (i < t.size()) {
       const std::uint32_t f1 = t[i].f1, f2 = t[i].f2;
       const ContactSample& a = H.at(f1);
       const ContactSample& b = H.at(f2);
-      const double p1x = a.point.x, p1y = a.point.y, n1x = a.normal_in.x, n1y = a.normal_in.y;
-      const double p2x = b.point.x, p2y = b.point.y, n2x = b.normal_in.x, n2y = b.normal_in.y;
-      const double dx = p1x - p2x, dy = p1y - p2y, l12 = std::sqrt(dx * dx + dy * dy);
-      const double f0 = n1x * n2x + n1y * n2y, f3 = (dx * n1x + dy * n1y) / l12;
-      const double cp = c_ + b0_ * f0 + b3_ * f3 + a00_ * f0 * f0 + a03_ * f0 * f3 + a33_ * f3 * f3;
-      double w[kV];
-      for (int k = 0; k < kV; ++k) w[k] = bv_[k] + av0_[k] * f0 + av3_[k] * f3;
+      FingerPair fp{a.point.x, a.point.y, a.normal_in.x, a.normal_in.y, b.point.x, b.point.y, b.normal_in.x, b.normal_in.y, 0};
+      fp.l12 = std::sqrt((fp.p1x - fp.p2x) * (fp.p1x - fp.p2x) + (fp.p1y - fp.p2y) * (fp.p1y - fp.p2y));
       // The run of triples with this finger pair, in chunks.
       std::size_t end = i;
       while (end < t.size() && end - i < kChunk && t[end].f1 == f1 && t[end].f2 == f2) ++end;
@@ -117,31 +267,11 @@ class SvmRanker final : public Ranker {
         if (k >= ns) throw std::out_of_range("svm ranker: support sample index");
         sx[q] = soa[0][k], sy[q] = soa[1][k], snx[q] = soa[2][k], sny[q] = soa[3][k];
       }
-      for (std::size_t q = 0; q < n; ++q) {
-        const double p3x = sx[q], p3y = sy[q], n3x = snx[q], n3y = sny[q];
-        f[0][q] = n1x * n3x + n1y * n3y;
-        f[1][q] = n2x * n3x + n2y * n3y;
-        const double ex = p2x - p3x, ey = p2y - p3y;
-        f[2][q] = (ex * n2x + ey * n2y) / std::sqrt(ex * ex + ey * ey);
-        const double gx = p3x - p1x, gy = p3y - p1y;
-        f[3][q] = (gx * n3x + gy * n3y) / std::sqrt(gx * gx + gy * gy);
-        // 3 (c - p_i): the factor 3 cancels in (c - p_i).n_i / |c - p_i|.
-        const double sx3 = p1x + p2x + p3x, sy3 = p1y + p2y + p3y;
-        const double u1x = sx3 - 3 * p1x, u1y = sy3 - 3 * p1y, u2x = sx3 - 3 * p2x, u2y = sy3 - 3 * p2y;
-        const double u3x = sx3 - 3 * p3x, u3y = sy3 - 3 * p3y;
-        f[4][q] = (u1x * n1x + u1y * n1y) / std::sqrt(u1x * u1x + u1y * u1y);
-        f[5][q] = (u2x * n2x + u2y * n2y) / std::sqrt(u2x * u2x + u2y * u2y);
-        f[6][q] = (u3x * n3x + u3y * n3y) / std::sqrt(u3x * u3x + u3y * u3y);
-      }
-      // cp + sum_k x_k (w_k + sum_{l >= k} avv_kl x_l), straight-line per triple (the loop over q vectorises).
-      for (std::size_t q = 0; q < n; ++q) {
-        const double x[kV] = {f[0][q], f[1][q], f[2][q], f[3][q], f[4][q], f[5][q], f[6][q]};
-        dec[q] = cp + quad(x, w, std::make_index_sequence<kV>{});
-      }
+      form.decisions(fp, n, sx, sy, snx, sny, dec);
       // Platt (SvmModel::platt), clamped like libsvm; Eigen's vectorised exp.
       double sum = 0;
       for (std::size_t q = 0; q < n; ++q) sum += dec[q];
-      const bool finite = l12 > 0 && std::isfinite(sum);
+      const bool finite = fp.l12 > 0 && std::isfinite(sum);
       const auto m = static_cast<Eigen::Index>(n);
       const Eigen::Map<const Eigen::ArrayXd> d(dec, m);
       Eigen::Map<Eigen::ArrayXd>(out.data() + i, m) =
@@ -157,11 +287,10 @@ class SvmRanker final : public Ranker {
 
   SvmModel model_;
   std::string path_;
-  bool fast_ = false;
+  std::optional<FastQuadratic<Paper9Layout>> paper9_;
+  std::optional<FastQuadratic<ExtLayout<false>>> ext_;
+  std::optional<FastQuadratic<ExtLayout<true>>> ext2_;
   SvmModel::Platt platt_;
-  // The raw-feature quadratic form regrouped: pair part (features 0, 3) and varying part.
-  double bv_[kV]{}, av0_[kV]{}, av3_[kV]{}, avv_[kV * (kV + 1) / 2]{};
-  double a00_ = 0, a03_ = 0, a33_ = 0, b0_ = 0, b3_ = 0, c_ = 0;
 };
 
 // SplitMix64 of (seed, role, triple): a reproducible uniform score.

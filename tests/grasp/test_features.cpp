@@ -67,6 +67,20 @@ TEST(GraspFeatures, NamedSets) {
   }
   const std::string msg = test::error_of<InputError>([&] { (void)grasp_features(g, "fancy"); });
   EXPECT_NE(msg.find("unknown feature set \"fancy\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("known: paper9, ext, ext2"), std::string::npos) << msg;
+}
+
+TEST(GraspFeatures, Ext2AddsTheFingerAxisMargins) {
+  // Finger 1's normal 0.3 rad off the finger axis (+y), finger 2's exactly on it.
+  const Grasp3 g{{Vec2d{0, -5}, Vec2d{0, 5}, Vec2d{30, 0}},
+                 {Vec2d{std::sin(0.3), std::cos(0.3)}, Vec2d{0, -1}, Vec2d{-1, 0}}};
+  const auto ext = grasp_features(g, "ext");
+  const auto ext2 = grasp_features(g, "ext2");
+  ASSERT_EQ(ext2.size(), feature_count("ext2"));
+  ASSERT_EQ(ext2.size(), ext.size() + 2);
+  for (std::size_t i = 0; i < ext.size(); ++i) EXPECT_EQ(ext2[i], ext[i]);
+  EXPECT_NEAR(ext2[ext.size()], std::cos(0.3), 1e-15);  // the worse finger
+  EXPECT_NEAR(ext2[ext.size() + 1], 1.0, 1e-15);        // the better one
 }
 
 TEST(GraspFeatures, CoincidentPointsAreRejected) {

@@ -293,7 +293,7 @@ TEST(GraspSvm, Poly2SaveLoadRoundTripAndFormatErrors) {
 TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
   const auto data = scene_labels(150);
   for (const std::string kernel : {"poly2", "rbf"})
-    for (const std::string set : {"paper9", "ext"}) {
+    for (const std::string set : {"paper9", "ext", "ext2"}) {
       const auto path = tmp("fast_" + kernel + set + ".model");
       SvmModel::fit(data, set, 100, 0.5, true, kernel).save(path);
       const SvmModel m = SvmModel::load(path);
