@@ -28,7 +28,7 @@ const bool registered = jig::app::add_command(
       sub.add_option("-o,--output", a->out, "Model file to write (jig-svm/1)")->required();
       sub.add_option("--folds", a->folds, "Cross-validation folds")->check(CLI::Range(2, 1000));
       sub.add_flag("--json", a->json, "Print the cross-validation result as JSON on stdout");
-      sub.add_option("--features", a->opt.features, "Feature set: paper9 or ext");
+      sub.add_option("--features", a->opt.features, "Feature set: paper9, ext or ext2");
       sub.add_option("--kernel", a->opt.kernel, "SVM kernel: rbf or poly2 (a quadratic form: fast ranking)");
       sub.add_option("--c-grid", a->opt.c_grid, "C values of the grid search (comma-separated)")
           ->delimiter(',')
