@@ -45,8 +45,10 @@ class CameraOutlines {
         calib_(jig::calib::Calibration::fit(jig::vision::calibration_pairs(params_.camera, 3, 0, 500, 0, 320))) {}
 
   // Outline [mm] of `ring` (labelling frame) as seen by the camera when placed
-  // under it turned by a seeded angle. Throws InputError unless exactly one object is seen.
-  std::vector<jig::Vec2d> see(const std::vector<jig::Vec2d>& ring, const std::string& name, std::uint64_t seed) const {
+  // under it turned by a seeded angle; empty, with the reason in `why`, unless
+  // exactly one object is seen (a part thinner than the clean-up, say).
+  std::vector<jig::Vec2d> see(const std::vector<jig::Vec2d>& ring, const std::string& name, std::uint64_t seed,
+                              std::string& why) const {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0, 1);
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
@@ -64,8 +66,11 @@ class CameraOutlines {
     p.seed = seed;
     const cv::Mat img = jig::vision::render({{name, table, {40, 40, 200}, 0.04}}, p);
     const jig::vision::Detection det = jig::vision::detect(img, model_, &calib_);
-    if (det.objects.size() != 1)
-      throw jig::InputError(fmt::format("--camera: \"{}\" seen as {} objects (expected 1)", name, det.objects.size()));
+    if (det.objects.size() != 1) {
+      why = fmt::format("\"{}\" seen as {} objects (expected 1)", name, det.objects.size());
+      for (const auto& w : det.warnings) why += "; " + w;
+      return {};
+    }
     std::vector<jig::Vec2d> back;
     for (const auto& q : det.objects[0].polygon_mm) {
       const jig::Vec2d d = q - at;
@@ -145,6 +150,7 @@ const bool registered = jig::app::add_command(
         if (a->camera) camera = std::make_unique<CameraOutlines>();
         std::vector<jig::grasp::LabelledGrasp> all;
         jig::grasp::LabelStats stats;
+        std::size_t skipped = 0;  // --camera: scenes whose objects the camera did not see as one each
         for (std::size_t i = 0; i < scenes.size(); ++i) {
           jig::grasp::LabelOptions o = a->opt;
           o.seed = a->opt.seed * 1000003 + i;
@@ -152,7 +158,14 @@ const bool registered = jig::app::add_command(
             if (camera) {
               const auto rings = jig::grasp::assembled_outlines(scenes[i].second);
               const std::string ids[2] = {scenes[i].second.goal.a, scenes[i].second.goal.b};
-              for (int ob = 0; ob < 2; ++ob) o.measured[ob] = camera->see(rings[ob], ids[ob], o.seed * 2 + ob);
+              std::string why;
+              for (int ob = 0; ob < 2 && why.empty(); ++ob) o.measured[ob] = camera->see(rings[ob], ids[ob], o.seed * 2 + ob, why);
+              if (!why.empty()) {
+                fmt::print(stderr, "\nwarning: {}: --camera: {}: scene skipped\n", scenes[i].first, why);
+                ++skipped;
+                progress(i + 1, scenes.size(), "scenes labelled");
+                continue;
+              }
             }
             const auto rows = jig::grasp::label_scene(scenes[i].second, o, &stats);
             all.insert(all.end(), rows.begin(), rows.end());
@@ -167,7 +180,7 @@ const bool registered = jig::app::add_command(
         fmt::print(stderr, "{} distinct objects in the goal pairs\n", objects.size());
         jig::grasp::write_labels(a->out, all);
         fmt::print(stderr, "{}: {} labels ({} good, {} bad) from {} scenes, {} triples tried\n", a->out, all.size(),
-                   stats.good, stats.bad, scenes.size(), stats.tried);
+                   stats.good, stats.bad, scenes.size() - skipped, stats.tried);
         return 0;
       };
     });

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "jig/geometry/file_io.hpp"
+#include "jig/geometry/scene.hpp"
 #include "jig/grasp/labels.hpp"
 
 namespace fs = std::filesystem;
@@ -53,6 +54,34 @@ TEST(LabelCamera, MeasuredPointsLieNearTheCleanOnes) {
   EXPECT_EQ(run_jig(fmt::format("label {} --camera --noise 0.3 -o {}", scene.string(), (kTmp / "x.csv").string()), &err), 2);
   EXPECT_NE(err.find("--camera and --noise are exclusive"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(kTmp / "x.csv"));
+}
+
+TEST(LabelCamera, AnObjectNotSeenAsOneSkipsTheSceneWithAWarning) {
+  // Object a: two 20 mm squares joined by a 0.1 mm bridge (half a pixel): the
+  // vision chain flags a merge and drops the non-simple outline, so the camera
+  // sees no object; the scene is skipped with the reasons, and with no other
+  // scene nothing is labelled (exit 2, no file).
+  jig::Scene s;
+  s.fixed.push_back(jig::Body{"wall", {{-500, -500}, {500, -500}, {500, -490}, {-500, -490}}});
+  s.objects.push_back(jig::Body{"dumbbell",
+                                {{0, 0}, {20, 0}, {20, 9.95}, {30, 9.95}, {30, 0}, {50, 0}, {50, 20}, {30, 20},
+                                 {30, 10.05}, {20, 10.05}, {20, 20}, {0, 20}}});
+  s.objects.push_back(jig::Body{"block", {{0, 0}, {20, 0}, {20, 10}, {0, 10}}});
+  s.goal.a = "dumbbell";
+  s.goal.b = "block";
+  s.goal.relative = jig::Pose2d{0, -10, 0};
+  s.goal.overlap = false;
+  const fs::path scene = kTmp / "dumbbell.json";
+  fs::create_directories(kTmp);
+  jig::write_scene(scene, s);
+  ASSERT_EQ(run_jig(fmt::format("label {} --per-scene 20 -o {}", scene.string(), (kTmp / "d.csv").string())), 0);
+  std::string err;
+  EXPECT_EQ(run_jig(fmt::format("label {} --per-scene 20 --camera -o {}", scene.string(), (kTmp / "dc.csv").string()), &err), 2);
+  EXPECT_NE(err.find("warning: " + scene.string() + ": --camera: \"dumbbell\" seen as 0 objects (expected 1); "), std::string::npos) << err;
+  EXPECT_NE(err.find("touching objects merged"), std::string::npos) << err;
+  EXPECT_NE(err.find(": scene skipped"), std::string::npos) << err;
+  EXPECT_NE(err.find("no grasp could be labelled"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(kTmp / "dc.csv"));
 }
 
 }  // namespace
