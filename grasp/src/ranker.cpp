@@ -36,7 +36,8 @@ class QualityRanker final : public Ranker {
 // (points [mm], inward unit normals), in the order of features.cpp.
 struct FingerPair {
   double p1x, p1y, n1x, n1y, p2x, p2y, n2x, n2y;
-  double l12;  // |p1 - p2| [mm]
+  double l12;      // |p1 - p2| [mm]
+  double inv_l12;  // 1 / l12 [1/mm]
 };
 
 struct Paper9Layout {
@@ -109,7 +110,7 @@ struct ExtLayout {
     f[1] = a.n2x * n3x + a.n2y * n3y;
     const double ex = a.p2x - p3x, ey = a.p2y - p3y, l23 = std::sqrt(ex * ex + ey * ey);
     const double gx = p3x - a.p1x, gy = p3y - a.p1y, l31 = std::sqrt(gx * gx + gy * gy);
-    const double la = a.l12, inv_la = 1.0 / la;  // the pair's: hoisted out of the loop
+    const double la = a.l12, inv_la = a.inv_l12;
     const double squares = la * la + l23 * l23 + l31 * l31;
     const double longest = std::max(std::max(la, l23), l31);
     const Paper9Layout::Centroid c(a, p3x, p3y);
@@ -256,8 +257,9 @@ class SvmRanker final : public Ranker {
       const std::uint32_t f1 = t[i].f1, f2 = t[i].f2;
       const ContactSample& a = H.at(f1);
       const ContactSample& b = H.at(f2);
-      FingerPair fp{a.point.x, a.point.y, a.normal_in.x, a.normal_in.y, b.point.x, b.point.y, b.normal_in.x, b.normal_in.y, 0};
+      FingerPair fp{a.point.x, a.point.y, a.normal_in.x, a.normal_in.y, b.point.x, b.point.y, b.normal_in.x, b.normal_in.y, 0, 0};
       fp.l12 = std::sqrt((fp.p1x - fp.p2x) * (fp.p1x - fp.p2x) + (fp.p1y - fp.p2y) * (fp.p1y - fp.p2y));
+      fp.inv_l12 = 1.0 / fp.l12;
       // The run of triples with this finger pair, in chunks.
       std::size_t end = i;
       while (end < t.size() && end - i < kChunk && t[end].f1 == f1 && t[end].f2 == f2) ++end;
