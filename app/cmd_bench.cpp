@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "jig/grasp/ranker.hpp"
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
 #include "jig/bench/run.hpp"
@@ -93,6 +94,8 @@ int bench(const Options& o) {
     jig::bench::RunOptions ro;
     ro.planner.ranker = ranker;
     ro.planner.seed = o.seed;
+    // Built once: a model file is read once, not per instance inside its plan time.
+    ro.planner.ranker_instance = jig::grasp::make_ranker(ranker, o.seed);
     ro.planner.time_limit_s = o.time_limit;
     ro.planner.max_grasps_per_role = o.max_grasps;
     ro.planner.grasp.sampling.spacing = o.spacing;

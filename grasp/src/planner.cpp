@@ -548,7 +548,8 @@ struct Planner {
 Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
   const auto start = Clock::now();
   const GraspProblem gp = GraspProblem::from_scene(scene, options.grasp);
-  const auto ranker = make_ranker(options.ranker, options.seed);
+  std::shared_ptr<const Ranker> ranker = options.ranker_instance;
+  if (!ranker) ranker = make_ranker(options.ranker, options.seed);
   Planner p{scene, options, gp, start, {}, {}, Stage::none, false, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};

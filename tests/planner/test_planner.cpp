@@ -8,6 +8,7 @@
 #include <random>
 #include <sys/wait.h>
 
+#include "../common/test_support.hpp"
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/error.hpp"
 #include "jig/geometry/file_io.hpp"
@@ -15,6 +16,7 @@
 #include "jig/geometry/random_polygon.hpp"
 #include "jig/geometry/simplify.hpp"
 #include "jig/grasp/planner.hpp"
+#include "jig/grasp/ranker.hpp"
 
 namespace jig::grasp {
 namespace {
@@ -101,6 +103,25 @@ TEST(Planner, DeterministicForASeed) {
   Plan a2 = a, b2 = b;
   a2.stats.time_ms = b2.stats.time_ms = 0;
   EXPECT_EQ(plan_to_json(a2), plan_to_json(b2));
+}
+
+TEST(Planner, ABuiltRankerIsUsedInsteadOfTheSpec) {
+  const Scene s = load("l_corner.json");
+  PlannerOptions by_spec;
+  by_spec.ranker = "random";
+  by_spec.seed = 7;
+  PlannerOptions by_instance;
+  by_instance.ranker = "svm:/no/such/model";  // not read when an instance is given
+  by_instance.seed = 7;
+  by_instance.ranker_instance = make_ranker("random", 7);
+  Plan a = plan_checked(s, by_spec), b = plan_checked(s, by_instance);
+  ASSERT_TRUE(a.solved);
+  a.stats.time_ms = b.stats.time_ms = 0;
+  EXPECT_EQ(plan_to_json(a), plan_to_json(b));
+  // Without the instance the spec is read, and the missing model file is the error.
+  by_instance.ranker_instance.reset();
+  EXPECT_NE(test::error_of<InputError>([&] { (void)plan_assembly(s, by_instance); }).find("/no/such/model"),
+            std::string::npos);
 }
 
 TEST(Planner, TimeLimitGivesInfeasibleWithReason) {

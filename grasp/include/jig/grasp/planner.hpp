@@ -7,6 +7,7 @@
 // directions and roles; clear a blocking object out of the way when needed.
 // No CGAL here.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -15,6 +16,8 @@
 #include "jig/grasp/enumerate.hpp"
 
 namespace jig::grasp {
+
+class Ranker;  // ranker.hpp
 
 // An arm without wrist roll (like the AX-12 Pincher): its finger line is
 // always perpendicular to the vertical plane through the arm's base, so a
@@ -28,6 +31,10 @@ struct ArmReach {
 
 struct PlannerOptions {
   std::string ranker = "quality";  // quality | svm:MODEL | random (ranker.hpp)
+  // Optional: a ranker built once (make_ranker) and shared by many plans, also
+  // across threads; when set, `ranker` is not read and no model file is loaded
+  // inside the plan's time.
+  std::shared_ptr<const Ranker> ranker_instance;
   std::uint64_t seed = 1;          // for the random ranker and tie-breaking
   double time_limit_s = 60.0;      // [s] wall clock; infeasible "time limit" past it
   bool brute = false;              // enumerate candidates with the brute-force reference
