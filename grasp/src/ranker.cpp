@@ -164,8 +164,8 @@ class FastQuadratic {
 
   // Decision values of the `n` <= kChunk triples (f1, f2, s_q) with support samples given as arrays.
   static constexpr std::size_t kChunk = 64;
-  [[gnu::always_inline]] void decisions(const FingerPair& a, std::size_t n, const double* sx, const double* sy, const double* snx,
-                 const double* sny, double* dec) const {
+  [[gnu::always_inline]] void decisions(const FingerPair& a, std::size_t n, const double* sx, const double* sy,
+                                        const double* snx, const double* sny, double* dec) const {
     double xp[kP];
     L::pair(a, xp);
     double cp = c_;
