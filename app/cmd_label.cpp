@@ -150,37 +150,37 @@ const bool registered = jig::app::add_command(
         if (a->camera) camera = std::make_unique<CameraOutlines>();
         std::vector<jig::grasp::LabelledGrasp> all;
         jig::grasp::LabelStats stats;
-        std::size_t skipped = 0;  // --camera: scenes whose objects the camera did not see as one each
+        std::size_t labelled = 0;  // scenes labelled (--camera skips those whose objects it does not see as one each)
+        std::set<std::string> objects;
         for (std::size_t i = 0; i < scenes.size(); ++i) {
+          const auto& [name, scene] = scenes[i];
           jig::grasp::LabelOptions o = a->opt;
           o.seed = a->opt.seed * 1000003 + i;
           try {
+            std::string why;
             if (camera) {
-              const auto rings = jig::grasp::assembled_outlines(scenes[i].second);
-              const std::string ids[2] = {scenes[i].second.goal.a, scenes[i].second.goal.b};
-              std::string why;
+              const auto rings = jig::grasp::assembled_outlines(scene);
+              const std::string ids[2] = {scene.goal.a, scene.goal.b};
               for (int ob = 0; ob < 2 && why.empty(); ++ob) o.measured[ob] = camera->see(rings[ob], ids[ob], o.seed * 2 + ob, why);
-              if (!why.empty()) {
-                fmt::print(stderr, "\nwarning: {}: --camera: {}: scene skipped\n", scenes[i].first, why);
-                ++skipped;
-                progress(i + 1, scenes.size(), "scenes labelled");
-                continue;
-              }
             }
-            const auto rows = jig::grasp::label_scene(scenes[i].second, o, &stats);
-            all.insert(all.end(), rows.begin(), rows.end());
+            if (why.empty()) {
+              const auto rows = jig::grasp::label_scene(scene, o, &stats);
+              all.insert(all.end(), rows.begin(), rows.end());
+              objects.insert(scene.goal.a), objects.insert(scene.goal.b);
+              ++labelled;
+            } else {
+              fmt::print(stderr, "\nwarning: {}: --camera: {}: scene skipped\n", name, why);
+            }
           } catch (const jig::InputError& e) {
-            throw jig::InputError(fmt::format("{}: {}", scenes[i].first, e.what()));
+            throw jig::InputError(fmt::format("{}: {}", name, e.what()));
           }
           progress(i + 1, scenes.size(), "scenes labelled");
         }
         if (all.empty()) throw jig::InputError("no grasp could be labelled in the scenes given");
-        std::set<std::string> objects;
-        for (const auto& [name, sc] : scenes) objects.insert(sc.goal.a), objects.insert(sc.goal.b);
         fmt::print(stderr, "{} distinct objects in the goal pairs\n", objects.size());
         jig::grasp::write_labels(a->out, all);
         fmt::print(stderr, "{}: {} labels ({} good, {} bad) from {} scenes, {} triples tried\n", a->out, all.size(),
-                   stats.good, stats.bad, scenes.size() - skipped, stats.tried);
+                   stats.good, stats.bad, labelled, stats.tried);
         return 0;
       };
     });

@@ -235,8 +235,8 @@ class SvmRanker final : public Ranker {
   std::string name() const override { return "svm:" + path_; }
 
  private:
-  // AVX2 clone picked at load time where the CPU has it (4 doubles a vector), else SSE2. (An
-  // AVX2+FMA "arch=haswell" clone measured slower here.)
+  // The AVX-512 (8 doubles a vector) or AVX2 (4) clone picked at load time where the CPU
+  // has it, else SSE2. (An AVX2+FMA "arch=haswell" clone measured slower here.)
   template <class L>
   __attribute__((target_clones("avx512f", "avx2", "default"))) std::vector<double> score_fast(const FastQuadratic<L>& form,
                                                                                   const GraspProblem& p, int role,

@@ -24,8 +24,9 @@ struct LabelOptions {
   double simplify_tolerance = 0;  // [mm] > 0: the noisy contour simplified to this tolerance
                                   // (Douglas-Peucker) before measuring, as a vision pipeline does
   // Non-empty: features measured on these outlines of objects a and b instead
-  // (e.g. what a camera and the vision pipeline saw), in the assembled frame of
-  // assembled_outlines(); noise_sigma must then be 0. smoothing_radius applies.
+  // (e.g. what a camera and the vision pipeline saw), CCW [mm] in the frame of
+  // assembled_outlines(); noise_sigma must then be 0 (InputError otherwise, and
+  // for fewer than 3 points). smoothing_radius applies.
   std::array<std::vector<Vec2d>, 2> measured;
   std::uint64_t seed = 1;
 };
