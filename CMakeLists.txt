@@ -45,8 +45,10 @@ add_library(libsvm::svm UNKNOWN IMPORTED)
 set_target_properties(libsvm::svm PROPERTIES IMPORTED_LOCATION ${LIBSVM_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
 
-# Modules, bottom up: geometry <- grasp, calib, vision, arm <- app.
-set(JIG_MODULES "geometry;grasp;calib;vision;arm" CACHE STRING "Modules to build (for partial builds while developing)")
+# Modules, bottom up (arrows point down only):
+#   core <- geometry <- grasp; core <- draw; core, geometry <- corpus (tests, bench, `jig bench`);
+#   core <- calib <- vision (-> geometry); core, draw <- arm; everything <- app.
+set(JIG_MODULES "core;geometry;draw;corpus;grasp;calib;vision;arm" CACHE STRING "Modules to build (for partial builds while developing)")
 foreach(module ${JIG_MODULES} app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

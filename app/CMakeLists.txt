@@ -2,7 +2,8 @@
 file(GLOB JIG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(jig ${JIG_APP_SOURCES})
 jig_target(jig)
-target_link_libraries(jig PRIVATE jig::geometry CLI11::CLI11 fmt::fmt opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(jig PRIVATE jig::core jig::geometry jig::draw jig::draw_png jig::corpus CLI11::CLI11 fmt::fmt
+  opencv_core opencv_imgproc opencv_imgcodecs)
 foreach(module grasp calib vision arm)
   if(TARGET jig::${module})
     target_link_libraries(jig PRIVATE jig::${module})

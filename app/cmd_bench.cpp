@@ -17,9 +17,9 @@
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
 #include "jig/bench/run.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/plan.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/plan.hpp"
 
 namespace {
 namespace fs = std::filesystem;

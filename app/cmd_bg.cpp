@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "command.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/image_io.hpp"
 

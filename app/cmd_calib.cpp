@@ -7,7 +7,7 @@
 
 #include "command.hpp"
 #include "jig/calib/calibration.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace {
 struct CalibOptions {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/geometry/check.hpp"
 
 namespace {

@@ -12,12 +12,12 @@
 #include "jig/arm/config.hpp"
 #include "jig/arm/exec_log.hpp"
 #include "jig/arm/executor.hpp"
-#include "jig/arm/svg.hpp"
+#include "jig/arm/picture.hpp"
 #include "jig/arm/trajectory.hpp"
 #include "jig/arm/transport.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/plan.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/plan.hpp"
 
 namespace {
 struct ExecArgs {
@@ -51,7 +51,7 @@ const bool registered = jig::app::add_command(
           return 1;
         }
         const auto& traj = *tr.trajectory;
-        if (!a->svg.empty()) jig::write_file_atomic(a->svg, jig::arm::trajectory_svg(traj, arm));
+        if (!a->svg.empty()) jig::draw::write_svg(a->svg, jig::arm::trajectory_canvas(traj, arm));
         if (a->dry_run) {
           for (const auto& line : jig::arm::dry_run_lines(traj, arm)) fmt::print("{}\n", line);
           return 0;

@@ -8,8 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/enumerate.hpp"
 
 namespace {

@@ -13,8 +13,10 @@
 
 #include "command.hpp"
 #include "jig/calib/calibration.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/corpus/outlines.hpp"
 #include "jig/grasp/labelling.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
@@ -131,7 +133,7 @@ const bool registered = jig::app::add_command(
         if (a->real > 0) {
           std::vector<std::vector<jig::Vec2d>> outlines;
           std::vector<std::string> names;
-          jig::grasp::real_outlines(a->datasets, outlines, names, a->mpeg7_per_class);
+          jig::real_outlines(a->datasets, outlines, names, a->mpeg7_per_class);
           if (outlines.size() < 2)
             throw jig::InputError(fmt::format("--real: no outlines found in \"{}\" (esicup/, mpeg7/)", a->datasets));
           auto made = jig::grasp::scenes_from_outlines(outlines, names, a->real, a->opt.seed);

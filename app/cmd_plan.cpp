@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/geometry/check.hpp"
 #include "jig/arm/config.hpp"
 #include "jig/grasp/planner.hpp"

@@ -11,7 +11,7 @@
 #include "command.hpp"
 #include "jig/arm/exec_log.hpp"
 #include "jig/arm/sim.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/grasp/svm.hpp"
 
 namespace {

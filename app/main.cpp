@@ -7,7 +7,8 @@
 #include <vector>
 
 #include "command.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/arm/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::app {
 namespace {
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
   } catch (const jig::InputError& e) {
     fmt::print(stderr, "jig: {}\n", e.what());
     return 2;
-  } catch (const jig::DeviceError& e) {
+  } catch (const jig::arm::DeviceError& e) {
     fmt::print(stderr, "jig: device failure: {}\n", e.what());
     return 3;
   } catch (const std::exception& e) {

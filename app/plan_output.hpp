@@ -2,8 +2,8 @@
 // Writes a plan file and its pictures (SVG text, PNG through OpenCV), atomically.
 #include <string>
 
-#include "jig/geometry/plan.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/plan.hpp"
+#include "jig/core/scene.hpp"
 
 namespace jig::app {
 

@@ -8,7 +8,7 @@ add_library(jig::grasp ALIAS jig_grasp)
 jig_target(jig_grasp)
 target_include_directories(jig_grasp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(jig_grasp PUBLIC jig::geometry
+target_link_libraries(jig_grasp PUBLIC jig::core jig::geometry
                                 PRIVATE libsvm::svm Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
 # The fast SVM ranking loops vectorise only when sqrt need not set errno nor
 # honour a changed rounding mode: ranker.cpp has no CGAL (which needs

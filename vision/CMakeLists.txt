@@ -5,13 +5,13 @@ add_library(jig_vision ${JIG_VISION_SOURCES})
 add_library(jig::vision ALIAS jig_vision)
 jig_target(jig_vision)
 target_include_directories(jig_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(jig_vision PUBLIC jig::calib jig::geometry opencv_core
+target_link_libraries(jig_vision PUBLIC jig::calib jig::core jig::geometry opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_highgui fmt::fmt nlohmann_json::nlohmann_json)
 
 # Generator of the project's own images (datasets/vision): synthetic scenes and the demo.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_datasets.cpp)
 add_executable(jig_vision_datasets ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_datasets.cpp)
 jig_target(jig_vision_datasets)
-target_link_libraries(jig_vision_datasets PRIVATE jig::vision opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(jig_vision_datasets PRIVATE jig::vision jig::corpus opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(jig_vision_datasets PRIVATE JIG_SHARED_DATASETS="${JIG_SHARED_DATASETS}" JIG_DATASETS="${JIG_DATASETS}")
 endif()

@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include "jig/arm/control_table.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
 
 #ifndef JIG_ARM_DEFAULT_CONFIG
 #define JIG_ARM_DEFAULT_CONFIG "datasets/arm/arm.json"

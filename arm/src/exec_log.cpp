@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::arm {
 

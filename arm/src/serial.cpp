@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "jig/arm/transport.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/arm/error.hpp"
 
 namespace jig::arm {
 

@@ -15,7 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "jig/geometry/error.hpp"
+#include "jig/arm/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::arm {
 

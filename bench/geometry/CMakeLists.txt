@@ -1,1 +1,1 @@
-jig_bench(bench_geometry SOURCES bench_geometry.cpp LIBS jig::geometry)
+jig_bench(bench_geometry SOURCES bench_geometry.cpp LIBS jig::geometry jig::corpus)

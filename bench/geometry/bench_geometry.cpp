@@ -7,7 +7,7 @@
 
 #include "jig/geometry/contact.hpp"
 #include "jig/geometry/predicates.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/corpus/random_polygon.hpp"
 
 namespace jig {
 namespace {

@@ -17,8 +17,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/enumerate.hpp"
 
 namespace {

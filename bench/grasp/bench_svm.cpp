@@ -15,10 +15,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/contacts.hpp"
 #include "jig/grasp/enumerate.hpp"
+#include "jig/corpus/outlines.hpp"
 #include "jig/grasp/labelling.hpp"
 #include "jig/grasp/ranker.hpp"
 #include "jig/grasp/svm.hpp"
@@ -40,7 +42,7 @@ std::vector<LabelledGrasp> make_labels(std::size_t n) {
   if (!out.empty()) return out;
   std::vector<std::vector<jig::Vec2d>> outlines;
   std::vector<std::string> names;
-  real_outlines(JIG_SHARED_DATASETS, outlines, names);
+  jig::real_outlines(JIG_SHARED_DATASETS, outlines, names);
   std::vector<jig::Scene> scenes;
   if (outlines.size() >= 2) {
     scenes = scenes_from_outlines(outlines, names, static_cast<int>(n / 120 + 1), 42);

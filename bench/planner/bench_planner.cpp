@@ -9,7 +9,8 @@
 #include <chrono>
 #include <random>
 
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "jig/grasp/planner.hpp"
 
 namespace {

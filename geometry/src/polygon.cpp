@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig {
 

@@ -11,7 +11,7 @@
 #include <CGAL/Polyline_simplification_2/simplify.h>
 #include <fmt/core.h>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 
 namespace jig {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <fmt/core.h>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig {
 

@@ -17,7 +17,7 @@
 
 #include "closure_core.hpp"
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/predicates.hpp"
 #include "jig/geometry/transform.hpp"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::grasp {
 

@@ -9,8 +9,7 @@
 #include <random>
 
 #include "jig/geometry/contact.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/outlines.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/transform.hpp"
 
@@ -257,33 +256,6 @@ std::vector<Scene> scenes_from_outlines(const std::vector<std::vector<Vec2d>>& o
     }
   }
   return out;
-}
-
-void real_outlines(const std::filesystem::path& dir, std::vector<std::vector<Vec2d>>& outlines,
-                   std::vector<std::string>& names, std::size_t max_mpeg7_per_class) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) return;
-  std::vector<std::filesystem::path> files;
-  if (std::filesystem::is_directory(dir / "esicup", ec))
-    for (const auto& e : std::filesystem::directory_iterator(dir / "esicup")) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files)
-    if (f.extension() == ".json")
-      for (const Outline& o : read_esicup(f)) outlines.push_back(o.points), names.push_back(o.name);
-  files.clear();
-  if (std::filesystem::is_directory(dir / "mpeg7", ec))
-    for (const auto& e : std::filesystem::directory_iterator(dir / "mpeg7")) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
-    const std::string stem = f.stem().string();
-    const auto dash = stem.rfind('-');
-    if (dash == std::string::npos || f.extension() != ".txt") continue;
-    const int k = std::atoi(stem.c_str() + dash + 1);
-    if (k < 1 || static_cast<std::size_t>(k) > max_mpeg7_per_class) continue;
-    const Outline o = read_mpeg7(f);
-    outlines.push_back(o.points);
-    names.push_back(o.name);
-  }
 }
 
 }  // namespace jig::grasp

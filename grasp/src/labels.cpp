@@ -7,8 +7,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
 
 namespace jig::grasp {
 namespace {

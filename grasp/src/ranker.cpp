@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/grasp/svm.hpp"
 
 namespace jig::grasp {

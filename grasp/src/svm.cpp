@@ -19,9 +19,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
 
 namespace jig::grasp {
 

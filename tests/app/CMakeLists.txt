@@ -2,7 +2,7 @@
 # consistency of the shipped demo set (datasets/demo) with its scene.
 if(TARGET jig AND TARGET jig::vision AND TARGET jig::calib)
   jig_test(app_demo_tests SOURCES test_demo.cpp test_label_camera.cpp
-    LIBS jig::vision jig::calib jig::grasp jig::geometry opencv_core opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+    LIBS jig::vision jig::calib jig::grasp jig::geometry jig::corpus jig::draw opencv_core opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
   target_include_directories(app_demo_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/vision/tools)
   target_compile_definitions(app_demo_tests PRIVATE JIG_BINARY="$<TARGET_FILE:jig>")
   add_dependencies(app_demo_tests jig)

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/scene.hpp"
 #include "jig/grasp/labels.hpp"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include "jig/arm/bus.hpp"
 #include "jig/arm/control_table.hpp"
 #include "jig/arm/sim.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/arm/error.hpp"
 
 using namespace jig::arm;
 using namespace std::chrono_literals;
@@ -126,7 +126,7 @@ TEST(Bus, OpenMissingPortThrowsDeviceErrorNamingIt) {
   try {
     open_serial("/dev/jig-no-such-port");
     FAIL();
-  } catch (const jig::DeviceError& e) {
+  } catch (const jig::arm::DeviceError& e) {
     EXPECT_NE(std::string(e.what()).find("/dev/jig-no-such-port: cannot open serial port"), std::string::npos) << e.what();
   }
 }

@@ -3,7 +3,7 @@
 #include <numbers>
 
 #include "jig/arm/config.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "test_util.hpp"
 
 using namespace jig::arm;

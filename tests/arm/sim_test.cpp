@@ -2,7 +2,7 @@
 
 #include "jig/arm/control_table.hpp"
 #include "jig/arm/sim.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 using namespace jig::arm;
 

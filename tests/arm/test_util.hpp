@@ -4,7 +4,7 @@
 #include <string>
 
 #include "jig/arm/config.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/file_io.hpp"
 
 namespace jig::arm::test {
 

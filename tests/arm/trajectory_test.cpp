@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "jig/arm/svg.hpp"
+#include "jig/arm/picture.hpp"
 #include "jig/arm/trajectory.hpp"
 #include "test_util.hpp"
 
@@ -101,7 +101,7 @@ TEST(Trajectory, SvgShowsBaseReachPicksAndReleases) {
   const ArmConfig arm = test::default_arm();
   const auto r = plan_trajectory(fixture(), arm);
   ASSERT_TRUE(r.trajectory);
-  const std::string svg = trajectory_svg(*r.trajectory, arm);
+  const std::string svg = trajectory_canvas(*r.trajectory, arm).to_svg();
   EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
   EXPECT_NE(svg.find("reach 198 mm at z 6, 187 mm at z 30"), std::string::npos);
   for (const char* label : {"move 1 pick", "move 1 release", "move 2 pick", "move 2 release"})

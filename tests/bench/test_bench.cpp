@@ -6,12 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "jig/geometry/scene_io.hpp"
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
 #include "jig/bench/run.hpp"
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/predicates.hpp"
 #include "jig/geometry/transform.hpp"

@@ -1,15 +1,15 @@
-// Cutting outlines into two mating parts (jig/geometry/cut.hpp), checked against
+// Cutting outlines into two mating parts (jig/corpus/cut.hpp), checked against
 // a point-sampling reference: every sampled point of the outline lies in exactly
 // one part, and no point outside the outline lies in a part.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "jig/geometry/cut.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/corpus/cut.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/predicates.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "../common/test_support.hpp"
 
 namespace jig {

@@ -5,10 +5,11 @@
 
 #include <set>
 
+#include "jig/geometry/scene_io.hpp"
 #include "jig/bench/reference.hpp"
 #include "jig/bench/run.hpp"
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/grasp/planner.hpp"
 #include "../common/test_support.hpp"
 #include "helpers.hpp"

@@ -13,7 +13,7 @@
 #include <random>
 
 #include "jig/calib/calibration.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 using jig::Vec2d;
 using namespace jig::calib;

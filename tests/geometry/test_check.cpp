@@ -6,8 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "helpers.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/file_io.hpp"
 
 namespace jig {
 namespace {

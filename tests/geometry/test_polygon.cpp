@@ -5,8 +5,8 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/core/error.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "jig/geometry/transform.hpp"
 
 namespace jig {

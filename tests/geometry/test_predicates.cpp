@@ -5,7 +5,7 @@
 #include "helpers.hpp"
 #include "jig/geometry/contact.hpp"
 #include "jig/geometry/predicates.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "jig/geometry/transform.hpp"
 
 namespace jig {

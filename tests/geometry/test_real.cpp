@@ -8,8 +8,8 @@
 
 #include "helpers.hpp"
 #include "jig/geometry/contact.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/outlines.hpp"
+#include "jig/core/error.hpp"
+#include "jig/corpus/outlines.hpp"
 #include "jig/geometry/predicates.hpp"
 #include "jig/geometry/transform.hpp"
 

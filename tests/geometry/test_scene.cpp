@@ -7,10 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/plan.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/plan.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 
 namespace jig {
 namespace {

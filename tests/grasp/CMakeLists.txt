@@ -1,6 +1,6 @@
 jig_test(grasp_tests
   SOURCES test_closure.cpp test_features.cpp test_contacts.cpp test_enumerate.cpp test_learning.cpp
-  LIBS jig::grasp jig::geometry)
+  LIBS jig::grasp jig::geometry jig::corpus)
 target_link_libraries(grasp_tests PRIVATE nlohmann_json::nlohmann_json)
 
 # The CLI's exit codes and messages (cli.md): bad input is one line on stderr, exit 2.

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "../common/test_support.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
 
 namespace jig::grasp::test {
 

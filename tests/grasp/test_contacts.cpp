@@ -5,7 +5,7 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/grasp/contacts.hpp"
 
 namespace jig::grasp {

@@ -7,9 +7,9 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/outlines.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/core/error.hpp"
+#include "jig/corpus/outlines.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "jig/grasp/enumerate.hpp"
 
 namespace jig::grasp {

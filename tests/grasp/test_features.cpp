@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/grasp/features.hpp"
 
 namespace jig::grasp {

@@ -9,9 +9,11 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
 #include "jig/grasp/closure.hpp"
+#include "jig/corpus/outlines.hpp"
 #include "jig/grasp/labelling.hpp"
 #include "jig/grasp/ranker.hpp"
 #include "jig/grasp/svm.hpp"

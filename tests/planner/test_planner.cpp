@@ -9,11 +9,12 @@
 #include <sys/wait.h>
 
 #include "../common/test_support.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/outlines.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/corpus/outlines.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "jig/geometry/simplify.hpp"
 #include "jig/grasp/planner.hpp"
 #include "jig/grasp/ranker.hpp"

@@ -8,7 +8,8 @@
 #include "jig/arm/config.hpp"
 #include "jig/arm/trajectory.hpp"
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/planner.hpp"
 #include "../common/test_support.hpp"
 

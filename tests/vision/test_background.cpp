@@ -7,7 +7,7 @@
 #include <opencv2/video/background_segm.hpp>
 #include <random>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/render.hpp"

@@ -9,8 +9,9 @@
 #include <fstream>
 #include <thread>
 
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/interactive.hpp"
 

@@ -10,9 +10,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "demo_case.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/metrics.hpp"

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/simplify.hpp"
 #include "jig/vision/image_io.hpp"
 

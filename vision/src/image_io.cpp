@@ -5,8 +5,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
 
 namespace jig::vision {
 

@@ -4,7 +4,7 @@
 // questions belong to jig::locate in geometry/).
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig::vision::detail {
 

@@ -6,7 +6,7 @@
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::vision {
 namespace {

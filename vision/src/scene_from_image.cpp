@@ -4,9 +4,10 @@
 
 #include <cmath>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
+#include "jig/geometry/scene_io.hpp"
 
 #include "inside.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
 #include "jig/vision/render.hpp"
 
 namespace jig::vision::demo {

@@ -14,8 +14,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "demo_case.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/scene_from_image.hpp"

@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "jig/geometry/outlines.hpp"
+#include "jig/corpus/outlines.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/metrics.hpp"
 #include "jig/vision/render.hpp"

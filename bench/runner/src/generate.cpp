@@ -7,10 +7,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/core/error.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
+#include "jig/corpus/random_polygon.hpp"
 #include "jig/geometry/simplify.hpp"
 
 namespace jig::bench {

@@ -1,6 +1,6 @@
 #include "jig/bench/paths.hpp"
 
-#include "jig/geometry/outlines.hpp"
+#include "jig/corpus/outlines.hpp"
 
 namespace jig::bench {
 

@@ -18,7 +18,7 @@
 
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/contact.hpp"
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/predicates.hpp"
 #include "jig/geometry/transform.hpp"
 

@@ -12,8 +12,10 @@
 #include <thread>
 
 #include "jig/geometry/check.hpp"
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/error.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/draw/canvas.hpp"
 
 namespace jig::bench {
 
@@ -270,32 +272,24 @@ std::string results_json(const std::vector<InstanceResult>& results, const std::
   return Json{{"summary", summary}, {"instances", list}}.dump(1) + "\n";
 }
 
-// --- plots (plain SVG: no plotting library among the project's dependencies) ---
+// --- plots, drawn with jig::draw (no plotting library among the project's dependencies) ---
 
 namespace {
+// Pixel-space plotting on a draw::Canvas.
 struct Svg {
-  std::string body;
-  double w, h;
+  draw::Canvas canvas;
+  Svg(double w, double h) : canvas(w, h) {}
   void line(double x1, double y1, double x2, double y2, const char* color, double width = 1) {
-    body += fmt::format("<line x1='{:.1f}' y1='{:.1f}' x2='{:.1f}' y2='{:.1f}' stroke='{}' stroke-width='{}'/>\n", x1, y1,
-                        x2, y2, color, width);
+    canvas.line({x1, y1}, {x2, y2}, draw::Style{color, "none", width});
   }
-  void text(double x, double y, const std::string& s, int size = 12, const char* anchor = "middle") {
-    std::string esc;
-    for (char c : s) esc += c == '<' ? std::string("&lt;") : c == '&' ? std::string("&amp;") : std::string(1, c);
-    body += fmt::format("<text x='{:.1f}' y='{:.1f}' font-size='{}' text-anchor='{}' font-family='sans-serif'>{}</text>\n",
-                        x, y, size, anchor, esc);
+  void text(double x, double y, const std::string& s, int size = 12, draw::Anchor anchor = draw::Anchor::middle) {
+    canvas.text({x, y}, s, size, anchor);
   }
   void rect(double x, double y, double rw, double rh, const char* color) {
-    body += fmt::format("<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='{}'/>\n", x, y, rw, rh, color);
+    canvas.rect({x, y}, rw, rh, draw::Style{"none", color});
   }
   void circle(double x, double y, double r, const char* color) {
-    body += fmt::format("<circle cx='{:.1f}' cy='{:.1f}' r='{}' fill='{}' fill-opacity='0.6'/>\n", x, y, r, color);
-  }
-  std::string str() const {
-    return fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' viewBox='0 0 {} {}'>\n"
-                       "<rect width='100%' height='100%' fill='white'/>\n{}</svg>\n",
-                       w, h, w, h, body);
+    canvas.circle({x, y}, r, draw::Style{"none", color, 1.0, false, 0.6});
   }
 };
 
@@ -309,10 +303,10 @@ void bar_panel(Svg& svg, double x0, double y0, double pw, const std::string& tit
   const double label_w = 150, bar_h = 20;
   for (std::size_t i = 0; i < bars.size(); ++i) {
     const double y = y0 + 15 + static_cast<double>(i) * (bar_h + 6);
-    svg.text(x0 + label_w - 6, y + 15, bars[i].first, 12, "end");
+    svg.text(x0 + label_w - 6, y + 15, bars[i].first, 12, draw::Anchor::end);
     const double len = (pw - label_w - 60) * bars[i].second / vmax;
     svg.rect(x0 + label_w, y, std::max(1.0, len), bar_h, "#4a7ebb");
-    svg.text(x0 + label_w + len + 4, y + 15, fmt::format(fmt::runtime(fmt_spec), bars[i].second), 11, "start");
+    svg.text(x0 + label_w + len + 4, y + 15, fmt::format(fmt::runtime(fmt_spec), bars[i].second), 11, draw::Anchor::start);
   }
 }
 }  // namespace
@@ -325,7 +319,7 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
   std::vector<fs::path> written;
   {
     // Planning time vs contour size, log-log, with the least-squares line.
-    Svg svg{"", 640, 480};
+    Svg svg(640, 480);
     const double L = 70, R = 610, T = 40, B = 420;
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     std::vector<double> xs, ys;
@@ -340,14 +334,14 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
     ymax = std::max(ymin + 1, std::ceil(ymax));
     auto px = [&](double lx) { return L + (R - L) * (lx - xmin) / (xmax - xmin); };
     auto py = [&](double ly) { return B - (B - T) * (ly - ymin) / (ymax - ymin); };
-    svg.line(L, B, R, B, "black"), svg.line(L, B, L, T, "black");
-    for (double e = xmin; e <= xmax; ++e) svg.line(px(e), B, px(e), B + 5, "black"), svg.text(px(e), B + 20, fmt::format("1e{:.0f}", e));
+    svg.line(L, B, R, B, "#000000"), svg.line(L, B, L, T, "#000000");
+    for (double e = xmin; e <= xmax; ++e) svg.line(px(e), B, px(e), B + 5, "#000000"), svg.text(px(e), B + 20, fmt::format("1e{:.0f}", e));
     for (double e = ymin; e <= ymax; ++e)
-      svg.line(L - 5, py(e), L, py(e), "black"), svg.text(L - 8, py(e) + 4, fmt::format("1e{:.0f}", e), 12, "end");
+      svg.line(L - 5, py(e), L, py(e), "#000000"), svg.text(L - 8, py(e) + 4, fmt::format("1e{:.0f}", e), 12, draw::Anchor::end);
     for (const InstanceResult& r : results)
       if (r.vertices > 0 && r.time_ms > 0)
         svg.circle(px(std::log10(r.vertices)), py(std::log10(r.time_ms)), 2.5,
-                   r.outcome == Outcome::solved ? "#2a8a2a" : r.outcome == Outcome::invalid ? "red" : "#999999");
+                   r.outcome == Outcome::solved ? "#2a8a2a" : r.outcome == Outcome::invalid ? "#ff0000" : "#999999");
     const double k = loglog_slope(xs, ys);
     if (k != 0) {
       double mx = 0, my = 0;
@@ -358,8 +352,8 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
     svg.text(320, 22, fmt::format("planning time vs vertices of a + b ({} instances), fitted exponent {:.2f}", xs.size(), k), 14);
     svg.text(340, 465, "vertices (a + b), log scale");
     svg.text(20, 230, "ms", 12);
-    svg.text(560, 60, "green: solved, grey: not", 11, "end");
-    write_file_atomic(dir / "time_vs_vertices.svg", svg.str());
+    svg.text(560, 60, "green: solved, grey: not", 11, draw::Anchor::end);
+    draw::write_svg(dir / "time_vs_vertices.svg", svg.canvas);
     written.push_back(dir / "time_vs_vertices.svg");
   }
   {
@@ -375,9 +369,9 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
     for (const std::string& d : order)
       bars.emplace_back(fmt::format("{} ({}/{})", d, per[d].first, per[d].second),
                         100.0 * per[d].first / std::max(1, per[d].second));
-    Svg svg{"", 640, 60 + 26.0 * static_cast<double>(bars.size())};
+    Svg svg(640, 60 + 26.0 * static_cast<double>(bars.size()));
     bar_panel(svg, 10, 25, 620, "solve rate per dataset [%]", bars, "{:.1f}%");
-    write_file_atomic(dir / "solve_rate.svg", svg.str());
+    draw::write_svg(dir / "solve_rate.svg", svg.canvas);
     written.push_back(dir / "solve_rate.svg");
   }
   if (by_ranker.size() > 1) {
@@ -403,12 +397,12 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
       time.emplace_back(name, percentile(t, 0.5));
     }
     const double ph = 40 + 26.0 * static_cast<double>(by_ranker.size());
-    Svg svg{"", 640, 20 + 3 * ph};
+    Svg svg(640, 20 + 3 * ph);
     bar_panel(svg, 10, 25, 620, fmt::format("instances solved (of {})", n), solved, "{:.0f}");
     bar_panel(svg, 10, 25 + ph, 620, fmt::format("mean grasps tried until success ({} solved by all)", n_common), tried,
               "{:.2f}");
     bar_panel(svg, 10, 25 + 2 * ph, 620, "median planning time on those [ms]", time, "{:.1f}");
-    write_file_atomic(dir / "rankers.svg", svg.str());
+    draw::write_svg(dir / "rankers.svg", svg.canvas);
     written.push_back(dir / "rankers.svg");
   }
   return written;

@@ -11,7 +11,7 @@
 
 #include "jig/arm/config.hpp"
 #include "jig/arm/kinematics.hpp"
-#include "jig/geometry/plan.hpp"
+#include "jig/core/plan.hpp"
 
 namespace jig::arm {
 

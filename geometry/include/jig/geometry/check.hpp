@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/plan.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/plan.hpp"
+#include "jig/core/scene.hpp"
 
 namespace jig {
 

@@ -5,7 +5,7 @@
 // stays out of the headers most translation units see.
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig {
 

@@ -3,7 +3,7 @@
 // polygon simple. No CGAL in this header: doubles in, doubles out.
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig {
 

@@ -6,7 +6,7 @@
 // rational arithmetic).
 #include <array>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig::grasp {
 

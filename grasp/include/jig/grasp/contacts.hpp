@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig::grasp {
 

@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
 #include "jig/grasp/closure.hpp"
 #include "jig/grasp/contacts.hpp"
 #include "jig/grasp/features.hpp"

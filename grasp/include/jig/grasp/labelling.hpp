@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
 #include "jig/grasp/enumerate.hpp"
 #include "jig/grasp/labels.hpp"
 
@@ -56,10 +56,5 @@ std::array<std::vector<Vec2d>, 2> assembled_outlines(const Scene& scene);
 // Deterministic in `seed`.
 std::vector<Scene> scenes_from_outlines(const std::vector<std::vector<Vec2d>>& outlines,
                                         const std::vector<std::string>& names, int count, std::uint64_t seed);
-
-// The real outlines of ../shared/datasets (ESICUP items and MPEG-7 contours),
-// named "albano#3", "Bone-1"... Empty when the folder is absent.
-void real_outlines(const std::filesystem::path& shared_datasets, std::vector<std::vector<Vec2d>>& outlines,
-                   std::vector<std::string>& names, std::size_t max_mpeg7_per_class = 2);
 
 }  // namespace jig::grasp

@@ -11,8 +11,8 @@
 #include <optional>
 #include <string>
 
-#include "jig/geometry/plan.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/plan.hpp"
+#include "jig/core/scene.hpp"
 #include "jig/grasp/enumerate.hpp"
 
 namespace jig::grasp {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "jig/calib/calibration.hpp"
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 #include "jig/vision/background.hpp"
 
 namespace jig::vision {

@@ -2,7 +2,7 @@
 // Agreement of an extracted polygon with the truth, both in mm.
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig::vision {
 

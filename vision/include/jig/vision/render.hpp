@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "jig/calib/calibration.hpp"
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig::vision {
 

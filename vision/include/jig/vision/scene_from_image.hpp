@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "jig/calib/calibration.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
 #include "jig/vision/detect.hpp"
 
 namespace jig::vision {

@@ -1,6 +1,6 @@
 #pragma once
 // Benchmark instance generator: two-part assemblies made by cutting a real
-// outline into two mating parts (jig/geometry/cut.hpp), goal known by
+// outline into two mating parts (jig/corpus/cut.hpp), goal known by
 // construction, parts apart at random poses, a support (wall, corner or post)
 // and distractor objects. Seeded: the same options give the same files.
 #include <cstdint>
@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/cut.hpp"
-#include "jig/geometry/outlines.hpp"
-#include "jig/geometry/scene.hpp"
+#include "jig/corpus/cut.hpp"
+#include "jig/corpus/outlines.hpp"
+#include "jig/core/scene.hpp"
 
 namespace jig::bench {
 

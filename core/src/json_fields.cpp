@@ -1,11 +1,11 @@
-#include "jig/geometry/json_fields.hpp"
+#include "jig/core/json_fields.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::json {
 

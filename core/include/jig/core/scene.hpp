@@ -4,11 +4,12 @@
 // is simple (exactly), and throws InputError naming file, field and value.
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig {
 
@@ -62,12 +63,21 @@ Pose2d relative_from_point_pairs(const std::array<PointPair, 2>& pairs);
 // T_rel of the scene's goal (given directly or from point pairs).
 Pose2d goal_relative(const Scene& scene);
 
-// Parses and validates a scene. `source` names the file in messages; unknown
-// fields are reported into `warnings` (if given). Polygons are made CCW.
-// Throws InputError (InvalidPolygon for bad polygons).
-Scene parse_scene(const std::string& text, const std::string& source,
-                  std::vector<std::string>* warnings = nullptr);
-Scene read_scene(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+// Checks one body's polygon and returns it normalised (stored CCW, consecutive
+// duplicates removed); throws InvalidPolygon with the reason. `name` is the
+// body in messages ("body \"cap\""). Polygon simplicity is an exact
+// geometric property, so the checking function comes from jig::geometry
+// (`jig/geometry/scene_io.hpp`: read_scene, parse_scene); this module has no
+// exact arithmetic.
+using RingValidator = std::function<std::vector<Vec2d>(const std::vector<Vec2d>& ring, const std::string& name)>;
+
+// Parses and validates a scene, each polygon through `validate` (required).
+// `source` names the file in messages; unknown fields are reported into
+// `warnings` (if given). Throws InputError (InvalidPolygon for bad polygons).
+Scene parse_scene_with(const std::string& text, const std::string& source, const RingValidator& validate,
+                       std::vector<std::string>* warnings = nullptr);
+Scene read_scene_with(const std::filesystem::path& path, const RingValidator& validate,
+                      std::vector<std::string>* warnings = nullptr);
 
 // JSON text of a scene (round-trips through parse_scene exactly).
 std::string scene_to_json(const Scene& scene);

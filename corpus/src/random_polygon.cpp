@@ -1,11 +1,11 @@
-#include "jig/geometry/random_polygon.hpp"
+#include "jig/corpus/random_polygon.hpp"
 
 #include <algorithm>
 #include <boost/math/constants/constants.hpp>
 #include <cassert>
 #include <cmath>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 
 namespace jig {

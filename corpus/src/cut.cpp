@@ -1,6 +1,6 @@
 // Cutting an outline into two mating parts with exact Boolean set operations
 // (CGAL regularized intersection/difference on the project's Epeck kernel).
-#include "jig/geometry/cut.hpp"
+#include "jig/corpus/cut.hpp"
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Polygon_2.h>
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <iterator>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 
 namespace jig {

@@ -1,12 +1,14 @@
-#include "jig/geometry/outlines.hpp"
+#include "jig/corpus/outlines.hpp"
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <sstream>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
 
 namespace jig {
 
@@ -56,6 +58,33 @@ std::filesystem::path shared_datasets_dir(const std::string& compiled_default) {
   std::error_code ec;
   if (!compiled_default.empty() && std::filesystem::is_directory(compiled_default, ec)) return compiled_default;
   return {};
+}
+
+void real_outlines(const std::filesystem::path& dir, std::vector<std::vector<Vec2d>>& outlines,
+                   std::vector<std::string>& names, std::size_t max_mpeg7_per_class) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  std::vector<std::filesystem::path> files;
+  if (std::filesystem::is_directory(dir / "esicup", ec))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "esicup")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files)
+    if (f.extension() == ".json")
+      for (const Outline& o : read_esicup(f)) outlines.push_back(o.points), names.push_back(o.name);
+  files.clear();
+  if (std::filesystem::is_directory(dir / "mpeg7", ec))
+    for (const auto& e : std::filesystem::directory_iterator(dir / "mpeg7")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const std::string stem = f.stem().string();
+    const auto dash = stem.rfind('-');
+    if (dash == std::string::npos || f.extension() != ".txt") continue;
+    const int k = std::atoi(stem.c_str() + dash + 1);
+    if (k < 1 || static_cast<std::size_t>(k) > max_mpeg7_per_class) continue;
+    const Outline o = read_mpeg7(f);
+    outlines.push_back(o.points);
+    names.push_back(o.name);
+  }
 }
 
 }  // namespace jig

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig::json {
 

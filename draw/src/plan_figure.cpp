@@ -1,4 +1,4 @@
-#include "jig/geometry/draw.hpp"
+#include "jig/draw/plan_figure.hpp"
 
 #include <fmt/core.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-namespace jig {
+namespace jig::draw {
 
 namespace {
 const char* kFixed = "#9e9e9e";
@@ -15,6 +15,8 @@ const char* kObject = "#bbdefb";
 const char* kMoved = "#ffcc80";
 const char* kFinger = "#43a047";
 const char* kContact = "#e53935";
+constexpr double kPanelSize = 400.0;   // [px] the larger side of a panel's view
+constexpr double kTitleHeight = 24.0;  // [px]
 
 std::vector<Vec2d> placed(const Body& b, const Pose2d& p) {
   std::vector<Vec2d> out;
@@ -22,31 +24,29 @@ std::vector<Vec2d> placed(const Body& b, const Pose2d& p) {
   return out;
 }
 
+// A shape in the table frame [mm], placed into its panel at render time.
+struct Shape {
+  enum class Kind { polygon, circle, arrow, dot, text };
+  Kind kind = Kind::polygon;
+  std::vector<Vec2d> points;  // polygon vertices; circle/dot/text: [centre]; arrow: [from, to]
+  double radius = 0;          // circle, dot [mm]
+  std::string fill = "none";
+  std::string stroke = "#000000";
+  bool dashed = false;
+  std::string text;
+};
+struct Panel {
+  std::string title;
+  std::vector<Shape> shapes;
+};
+
 Shape poly(std::vector<Vec2d> pts, const std::string& fill, const std::string& stroke, bool dashed = false) {
-  Shape s;
-  s.kind = Shape::Kind::polygon;
-  s.points = std::move(pts);
-  s.fill = fill;
-  s.stroke = stroke;
-  s.dashed = dashed;
-  return s;
+  return {Shape::Kind::polygon, std::move(pts), 0, fill, stroke, dashed, {}};
 }
 Shape circle(Vec2d c, double r, const std::string& stroke, bool dashed = false) {
-  Shape s;
-  s.kind = Shape::Kind::circle;
-  s.points = {c};
-  s.radius = r;
-  s.stroke = stroke;
-  s.dashed = dashed;
-  return s;
+  return {Shape::Kind::circle, {c}, r, "none", stroke, dashed, {}};
 }
-Shape text(Vec2d at, std::string t) {
-  Shape s;
-  s.kind = Shape::Kind::text;
-  s.points = {at};
-  s.text = std::move(t);
-  return s;
-}
+Shape text(Vec2d at, std::string t) { return {Shape::Kind::text, {at}, 0, "none", "#000000", false, std::move(t)}; }
 
 Vec2d centroid(const std::vector<Vec2d>& pts) {
   Vec2d c{0, 0};
@@ -71,8 +71,8 @@ Vec2d normal_at(const std::vector<Vec2d>& pts, Vec2d x) {
 }
 }  // namespace
 
-Figure plan_figure(const Scene& scene, const Plan& plan) {
-  Figure fig;
+Canvas plan_canvas(const Scene& scene, const Plan& plan) {
+  std::vector<Panel> panels;
   std::map<std::string, Pose2d> pose;
   for (const Body& b : scene.objects) pose[b.id] = {0, 0, 0};
   const double r = scene.gripper.finger_radius;
@@ -136,79 +136,51 @@ Figure plan_figure(const Scene& scene, const Plan& plan) {
       panel.shapes.push_back(dot);
     }
     pose[m.object] = m.to;
-    fig.panels.push_back(std::move(panel));
+    panels.push_back(std::move(panel));
   }
   Panel last;
   last.title = plan.solved ? "assembled" : fmt::format("infeasible: {}", plan.reason.value_or(""));
   bodies(last, "");
-  fig.panels.push_back(std::move(last));
+  panels.push_back(std::move(last));
   const double pad = 0.05 * std::max(xmax - xmin, ymax - ymin) + 2 * r;
-  fig.xmin = xmin - pad;
-  fig.ymin = ymin - pad;
-  fig.xmax = xmax + pad;
-  fig.ymax = ymax + pad;
-  return fig;
-}
+  xmin -= pad, ymin -= pad, xmax += pad, ymax += pad;
 
-std::string figure_to_svg(const Figure& f) {
-  const int cols = std::min<int>(3, static_cast<int>(f.panels.size()));
-  const int rows = (static_cast<int>(f.panels.size()) + cols - 1) / cols;
-  const double w = f.xmax - f.xmin, h = f.ymax - f.ymin;
-  const double scale = 400.0 / std::max(w, h);  // px per mm
-  const double pw = w * scale, ph = h * scale + 24;
-  std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" font-family=\"sans-serif\">\n"
-      "<defs><marker id=\"head\" markerWidth=\"8\" markerHeight=\"8\" refX=\"6\" refY=\"4\" orient=\"auto\">"
-      "<path d=\"M0,0 L8,4 L0,8 z\" fill=\"#6a1b9a\"/></marker></defs>\n"
-      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-      cols * pw, rows * ph);
-  for (std::size_t k = 0; k < f.panels.size(); ++k) {
+  const int cols = std::min<int>(3, static_cast<int>(panels.size()));
+  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  const double w = xmax - xmin, h = ymax - ymin;
+  const double scale = kPanelSize / std::max(w, h);  // [px per mm]
+  const double pw = w * scale, ph = h * scale + kTitleHeight;
+  Canvas canvas(cols * pw, rows * ph);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
     const double ox = static_cast<double>(k % cols) * pw, oy = static_cast<double>(k / cols) * ph;
-    auto X = [&](Vec2d p) { return Vec2d{ox + (p.x - f.xmin) * scale, oy + 24 + (f.ymax - p.y) * scale}; };
-    const Panel& panel = f.panels[k];
-    s += fmt::format("<g><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#cccccc\"/>\n", ox,
-                     oy, pw, ph);
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"14\">{}</text>\n", ox + 6, oy + 17, panel.title);
-    for (const Shape& sh : panel.shapes) {
-      const std::string dash = sh.dashed ? " stroke-dasharray=\"4,3\"" : "";
+    // Table frame [mm] -> panel pixels, y up.
+    auto X = [&](Vec2d p) { return Vec2d{ox + (p.x - xmin) * scale, oy + kTitleHeight + (ymax - p.y) * scale}; };
+    canvas.rect({ox, oy}, pw, ph, Style{"#cccccc"});
+    canvas.text({ox + 6, oy + 17}, panels[k].title, 14, Anchor::start);
+    for (const Shape& sh : panels[k].shapes) {
       switch (sh.kind) {
         case Shape::Kind::polygon: {
-          std::string pts;
-          for (Vec2d p : sh.points) {
-            const Vec2d q = X(p);
-            pts += fmt::format("{:.2f},{:.2f} ", q.x, q.y);
-          }
-          s += fmt::format("<polygon points=\"{}\" fill=\"{}\" fill-opacity=\"0.8\" stroke=\"{}\"{}/>\n", pts, sh.fill, sh.stroke, dash);
+          std::vector<Vec2d> pts;
+          for (Vec2d p : sh.points) pts.push_back(X(p));
+          canvas.polygon(std::move(pts), Style{sh.stroke, sh.fill, 1.0, sh.dashed, 0.8});
           break;
         }
-        case Shape::Kind::circle: {
-          const Vec2d c = X(sh.points[0]);
-          s += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"{:.2f}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\"{}/>\n", c.x,
-                           c.y, sh.radius * scale, sh.stroke, dash);
+        case Shape::Kind::circle:
+          canvas.circle(X(sh.points[0]), sh.radius * scale, Style{sh.stroke, "none", 1.5, sh.dashed});
           break;
-        }
-        case Shape::Kind::dot: {
-          const Vec2d c = X(sh.points[0]);
-          s += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"{:.2f}\" fill=\"{}\"/>\n", c.x, c.y, std::max(3.0, sh.radius * scale), sh.fill);
+        case Shape::Kind::dot:
+          canvas.circle(X(sh.points[0]), std::max(3.0, sh.radius * scale), Style{"none", sh.fill});
           break;
-        }
-        case Shape::Kind::arrow: {
-          const Vec2d a = X(sh.points[0]), b = X(sh.points[1]);
-          s += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-width=\"2\" marker-end=\"url(#head)\"/>\n",
-                           a.x, a.y, b.x, b.y, sh.stroke);
+        case Shape::Kind::arrow:
+          canvas.arrow(X(sh.points[0]), X(sh.points[1]), Style{sh.stroke, "none", 2.0});
           break;
-        }
-        case Shape::Kind::text: {
-          const Vec2d c = X(sh.points[0]);
-          s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" text-anchor=\"middle\">{}</text>\n", c.x, c.y, sh.text);
+        case Shape::Kind::text:
+          canvas.text(X(sh.points[0]), sh.text, 11, Anchor::middle);
           break;
-        }
       }
     }
-    s += "</g>\n";
   }
-  s += "</svg>\n";
-  return s;
+  return canvas;
 }
 
-}  // namespace jig
+}  // namespace jig::draw

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "jig/geometry/types.hpp"
+#include "jig/core/types.hpp"
 
 namespace jig {
 
@@ -20,6 +20,12 @@ std::vector<Outline> read_esicup(const std::filesystem::path& file, double scale
 // One MPEG-7 contour (unit box), scaled by `scale` [mm per unit]. Throws InputError
 // naming the file and line on a malformed line.
 Outline read_mpeg7(const std::filesystem::path& file, double scale = 1.0);
+
+// The real outlines of ../shared/datasets (ESICUP items, then MPEG-7 contours
+// numbered 1..max_mpeg7_per_class of each class), appended to `outlines` with
+// their names ("albano#3", "Bone-1"). Nothing is added when the folder is absent.
+void real_outlines(const std::filesystem::path& shared_datasets, std::vector<std::vector<Vec2d>>& outlines,
+                   std::vector<std::string>& names, std::size_t max_mpeg7_per_class = 2);
 
 // The shared datasets folder given at build time if it exists, else empty.
 std::filesystem::path shared_datasets_dir(const std::string& compiled_default);

@@ -1,12 +1,12 @@
-#include "jig/geometry/plan.hpp"
+#include "jig/core/plan.hpp"
 
 #include <fmt/core.h>
 
 #include <cmath>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
 
 namespace jig {
 

@@ -1,4 +1,4 @@
-#include "jig/geometry/file_io.hpp"
+#include "jig/core/file_io.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include <random>
 #include <sstream>
 
-#include "jig/geometry/error.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig {
 

@@ -1,14 +1,14 @@
-#include "jig/geometry/scene.hpp"
+#include "jig/core/scene.hpp"
 
 #include <fmt/core.h>
 
 #include <cmath>
 #include <set>
 
-#include "jig/geometry/error.hpp"
-#include "jig/geometry/file_io.hpp"
-#include "jig/geometry/json_fields.hpp"
-#include "jig/geometry/polygon.hpp"
+#include "jig/core/assert.hpp"
+#include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/json_fields.hpp"
 
 namespace jig {
 
@@ -19,7 +19,8 @@ using json::Json;
 // Relative difference of the point-pair distances allowed (spec section 3).
 constexpr double kPointPairTolerance = 0.05;
 
-std::vector<Body> parse_bodies(const Field& f, std::set<std::string>& ids, std::vector<std::string>* warnings) {
+std::vector<Body> parse_bodies(const Field& f, std::set<std::string>& ids, const RingValidator& validate,
+                               std::vector<std::string>* warnings) {
   std::vector<Body> out;
   for (std::size_t i = 0; i < f.array_size(); ++i) {
     const Field b = f[i];
@@ -31,7 +32,7 @@ std::vector<Body> parse_bodies(const Field& f, std::set<std::string>& ids, std::
     const Field poly = b["polygon"];
     const std::vector<Vec2d> pts = poly.points();
     try {
-      body.polygon = Polygon::from_points(pts, fmt::format("body \"{}\"", body.id)).to_doubles();
+      body.polygon = validate(pts, fmt::format("body \"{}\"", body.id));
     } catch (const InvalidPolygon& e) {
       throw InvalidPolygon(fmt::format("{}: {}", poly.where(), e.what()));
     }
@@ -81,7 +82,9 @@ Pose2d goal_relative(const Scene& scene) {
   return relative_from_point_pairs(*scene.goal.point_pairs);
 }
 
-Scene parse_scene(const std::string& text, const std::string& source, std::vector<std::string>* warnings) {
+Scene parse_scene_with(const std::string& text, const std::string& source, const RingValidator& validate,
+                       std::vector<std::string>* warnings) {
+  JIG_ASSERT(validate, "parse_scene_with: no ring validator");
   const Json doc = json::parse(text, source);
   const Field root(doc, source);
   root.require_object();
@@ -93,8 +96,8 @@ Scene parse_scene(const std::string& text, const std::string& source, std::vecto
     if (units != "mm") root["units"].fail(fmt::format("expected \"mm\", got \"{}\"", units));
   }
   std::set<std::string> ids;
-  s.fixed = parse_bodies(root["fixed"], ids, warnings);
-  s.objects = parse_bodies(root["objects"], ids, warnings);
+  s.fixed = parse_bodies(root["fixed"], ids, validate, warnings);
+  s.objects = parse_bodies(root["objects"], ids, validate, warnings);
 
   const Field goal = root["goal"];
   goal.require_object();
@@ -164,8 +167,9 @@ Scene parse_scene(const std::string& text, const std::string& source, std::vecto
   return s;
 }
 
-Scene read_scene(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-  return parse_scene(read_file(path), path.string(), warnings);
+Scene read_scene_with(const std::filesystem::path& path, const RingValidator& validate,
+                      std::vector<std::string>* warnings) {
+  return parse_scene_with(read_file(path), path.string(), validate, warnings);
 }
 
 std::string scene_to_json(const Scene& s) {

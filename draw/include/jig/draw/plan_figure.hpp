@@ -1,0 +1,16 @@
+#pragma once
+// The picture of a plan: one panel per move (the other bodies, the moved object
+// dashed at pick and filled at `to`, finger disks at both, the slide arrow,
+// the contact dot) and a final panel with the assembly; panels in a grid of
+// three, the table frame's y axis up. No CGAL.
+#include "jig/core/plan.hpp"
+#include "jig/core/scene.hpp"
+#include "jig/draw/canvas.hpp"
+
+namespace jig::draw {
+
+// Each panel is 400 px across the larger side of the common view of every
+// panel, plus a title line.
+Canvas plan_canvas(const Scene& scene, const Plan& plan);
+
+}  // namespace jig::draw
