@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -57,7 +58,7 @@ class CameraOutlines {
     for (const auto& v : ring) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
     const jig::Vec2d c{(x0 + x1) / 2, (y0 + y1) / 2};
     // X_TL: the labelling frame in the table frame (rotation about c, c to a point near the view centre).
-    const double th = 2 * M_PI * u(rng), ct = std::cos(th), st = std::sin(th);
+    const double th = 2 * std::numbers::pi * u(rng), ct = std::cos(th), st = std::sin(th);
     const jig::Vec2d at{params_.camera.look_at_mm.x + 60 * (u(rng) - 0.5), params_.camera.look_at_mm.y + 40 * (u(rng) - 0.5)};
     std::vector<jig::Vec2d> table;
     for (const auto& v : ring) {

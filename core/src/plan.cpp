@@ -7,6 +7,7 @@
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
+#include "jig/core/tolerances.hpp"
 
 namespace jig {
 
@@ -46,7 +47,7 @@ Move parse_move(const Field& f, std::vector<std::string>* warnings) {
   m.direction = f["direction"].vec2();
   m.distance = f["distance"].nonnegative_number();
   const double len = m.direction.norm();
-  if (std::abs(len - 1.0) > 1e-6)
+  if (!(std::abs(len - 1.0) <= kUnitDirectionTolerance))
     f["direction"].fail(fmt::format("expected a unit vector, got length {}", len));
   if (f.has("contact")) {
     const Field c = f["contact"];

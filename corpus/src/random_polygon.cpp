@@ -1,9 +1,9 @@
 #include "jig/corpus/random_polygon.hpp"
 
 #include <algorithm>
-#include <boost/math/constants/constants.hpp>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
 #include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
@@ -12,7 +12,7 @@ namespace jig {
 
 std::vector<Vec2d> random_star_polygon(std::mt19937_64& rng, int n, const StarPolygonOptions& o) {
   assert(n >= 3);
-  constexpr double kTwoPi = 2 * boost::math::constants::pi<double>();
+  constexpr double kTwoPi = 2 * std::numbers::pi;
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   for (int attempt = 0;; ++attempt) {
     // Angles: n sorted uniform samples with a minimum gap, so the star stays simple.

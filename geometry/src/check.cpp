@@ -3,8 +3,8 @@
 
 #include <fmt/core.h>
 
-#include <boost/math/constants/constants.hpp>
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <optional>
 
@@ -15,15 +15,15 @@ namespace jig {
 
 namespace {
 
-constexpr double kTwoPi = 2 * boost::math::constants::pi<double>();
-const FT kTol2 = FT(kCheckLengthTolerance) * FT(kCheckLengthTolerance);
+constexpr double kTwoPi = 2 * std::numbers::pi;
+const FT kTol2 = FT(kSpecLengthTolerance) * FT(kSpecLengthTolerance);
 
 std::string pt(Vec2d p) { return fmt::format("({:.6f}, {:.6f})", p.x, p.y); }
 std::string pose_str(const Pose2d& p) { return fmt::format("[{:.6f}, {:.6f}, {:.9f}]", p.tx, p.ty, p.theta); }
 
 bool same_pose(const Pose2d& a, const Pose2d& b) {
-  return std::abs(a.tx - b.tx) <= kCheckLengthTolerance && std::abs(a.ty - b.ty) <= kCheckLengthTolerance &&
-         std::abs(std::remainder(a.theta - b.theta, kTwoPi)) <= kCheckAngleTolerance;
+  return std::abs(a.tx - b.tx) <= kSpecLengthTolerance && std::abs(a.ty - b.ty) <= kSpecLengthTolerance &&
+         std::abs(std::remainder(a.theta - b.theta, kTwoPi)) <= kSpecAngleTolerance;
 }
 
 // Wrench of a unit-free force f at p: (f_x, f_y, p x f).
@@ -121,17 +121,17 @@ struct Checker {
 
   // Disk of radius r at c overlaps b beyond the tolerance.
   bool disk_hits(const Polygon& b, Vec2d c, double r) const {
-    return disk_overlaps(b, exact(c), FT(r) - FT(kCheckLengthTolerance));
+    return disk_overlaps(b, exact(c), FT(r) - FT(kSpecLengthTolerance));
   }
   bool capsule_hits(const Polygon& b, Vec2d c0, Vec2d c1, double r) const {
-    return swept_disk_overlaps(b, exact(c0), exact(c1), FT(r) - FT(kCheckLengthTolerance));
+    return swept_disk_overlaps(b, exact(c0), exact(c1), FT(r) - FT(kSpecLengthTolerance));
   }
 
   bool in_workspace(Vec2d p) const {
     if (!scene.workspace) return true;
     const double d = (p - scene.workspace->center).norm();
-    return d >= scene.workspace->min_radius - kCheckLengthTolerance &&
-           d <= scene.workspace->max_radius + kCheckLengthTolerance;
+    return d >= scene.workspace->min_radius - kSpecLengthTolerance &&
+           d <= scene.workspace->max_radius + kSpecLengthTolerance;
   }
 
   void check_move(const Move& m) {
@@ -154,7 +154,7 @@ struct Checker {
       centre[i] = c + n_out[i] * r;
     }
     const double opening = (centre[0] - centre[1]).norm();
-    if (opening < scene.gripper.min_opening - kCheckLengthTolerance || opening > scene.gripper.max_opening + kCheckLengthTolerance)
+    if (opening < scene.gripper.min_opening - kSpecLengthTolerance || opening > scene.gripper.max_opening + kSpecLengthTolerance)
       fail("1", fmt::format("opening {:.6f} mm outside [{}, {}]", opening, scene.gripper.min_opening, scene.gripper.max_opening));
     for (const std::string& other : others(id)) {
       const Polygon b = now(other);
@@ -169,8 +169,8 @@ struct Checker {
 
     // The slide: pre = to translated by -distance * direction, same angle.
     const Vec2d expect_pre{m.to.tx - m.distance * m.direction.x, m.to.ty - m.distance * m.direction.y};
-    if (std::abs(expect_pre.x - m.pre.tx) > kCheckLengthTolerance || std::abs(expect_pre.y - m.pre.ty) > kCheckLengthTolerance ||
-        std::abs(std::remainder(m.pre.theta - m.to.theta, kTwoPi)) > kCheckAngleTolerance)
+    if (std::abs(expect_pre.x - m.pre.tx) > kSpecLengthTolerance || std::abs(expect_pre.y - m.pre.ty) > kSpecLengthTolerance ||
+        std::abs(std::remainder(m.pre.theta - m.to.theta, kTwoPi)) > kSpecAngleTolerance)
       fail("pre", fmt::format("pre {} is not to {} moved back by {} mm along {}", pose_str(m.pre), pose_str(m.to), m.distance, pt(m.direction)));
 
     // Body-fixed points: table point at `from` -> table point at pose q.
@@ -187,7 +187,7 @@ struct Checker {
       const bool exempt = may_overlap_partner && other == partner;
       if (!exempt) {
         const FT a_pre = intersection_area(o_pre, b);
-        if (a_pre > FT(kCheckAreaTolerance))
+        if (a_pre > FT(kSpecAreaTolerance))
           fail("2", fmt::format("{} at pre overlaps {} by {:.6g} mm^2", id, other, CGAL::to_double(a_pre)));
       }
       for (int i = 0; i < 2; ++i)
@@ -195,7 +195,7 @@ struct Checker {
       // Rule 3: along the slide.
       if (!exempt) {
         const FT a_sweep = swept_intersection_area(o_pre, v, b);
-        if (a_sweep > FT(kCheckAreaTolerance))
+        if (a_sweep > FT(kSpecAreaTolerance))
           fail("3", fmt::format("{} sweeps over {} by {:.6g} mm^2 along the slide", id, other, CGAL::to_double(a_sweep)));
       }
       for (int i = 0; i < 2; ++i) {
@@ -224,7 +224,7 @@ struct Checker {
     if (boundary_squared_distance(t, sup) > kTol2)
       fail("4", fmt::format("{} does not touch {} at to", touching, k.body));
     const FT a_touch = intersection_area(t, sup);
-    if (a_touch > FT(kCheckAreaTolerance)) fail("4", fmt::format("{} overlaps {} by {:.6g} mm^2", touching, k.body, CGAL::to_double(a_touch)));
+    if (a_touch > FT(kSpecAreaTolerance)) fail("4", fmt::format("{} overlaps {} by {:.6g} mm^2", touching, k.body, CGAL::to_double(a_touch)));
     if (!on_bnd(t, k.point)) fail("4", fmt::format("contact point {} is {:.6g} mm off {}", pt(k.point), dist(t, k.point), touching));
     if (!on_bnd(sup, k.point)) fail("4", fmt::format("contact point {} is {:.6g} mm off {}", pt(k.point), dist(sup, k.point), k.body));
     if (m.role == MoveRole::support) return;

@@ -1,7 +1,7 @@
 #include "jig/geometry/transform.hpp"
 
-#include <boost/math/constants/constants.hpp>
 #include <cmath>
+#include <numbers>
 #include <cstdint>
 #include <fmt/core.h>
 
@@ -10,7 +10,7 @@
 namespace jig {
 
 namespace {
-constexpr double kPi = boost::math::constants::pi<double>();
+constexpr double kPi = std::numbers::pi;
 
 // Best rational approximation p/q of x (|x| <= 1) with |x - p/q| <= eps, by
 // continued-fraction convergents. Denominators stay below ~1/sqrt(eps).

@@ -40,11 +40,6 @@ struct ExactSamples {
   std::vector<std::pair<detail::Q, detail::Q>> normals;  // inward, exact (any length)
 };
 
-Vec2d unit(Vec2d v) {
-  const double l = v.norm();
-  return {v.x / l, v.y / l};
-}
-
 void check_sampling(const SamplingOptions& o) {
   if (!(o.spacing > 0) || !std::isfinite(o.spacing))
     throw std::invalid_argument(fmt::format("sampling spacing must be > 0 mm (got {})", o.spacing));
@@ -74,7 +69,7 @@ ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o) {
     if (s >= perimeter) break;
     while (e + 1 < m && s >= start[e + 1]) ++e;
     const double u = s - start[e];
-    if (u < kVertexTolerance || len[e] - u < kVertexTolerance) continue;
+    if (u < kSpecLengthTolerance || len[e] - u < kSpecLengthTolerance) continue;
     pos.emplace_back(e, u);
   }
   if (o.edge_midpoints)
@@ -228,7 +223,7 @@ struct GraspProblem::Impl {
   // Condition 5: both finger centres at least r - tol inside the support line
   // (the hull edge k), i.e. the fingers stay out of the support's half-plane.
   bool clear_of_support(int o, std::size_t i, std::size_t j, int k) const {
-    const double lim = finger_r - kGraspTolerance;
+    const double lim = finger_r - kSpecLengthTolerance;
     return hull_in[k].dot(centres[o][i]) - hull_off[k] >= lim && hull_in[k].dot(centres[o][j]) - hull_off[k] >= lim;
   }
 };
@@ -264,17 +259,17 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   // written in doubles whose mating edges cross by rounding is still assembled.
   if (!scene.goal.overlap && interiors_overlap(m.polys[0], m.polys[1])) {
     const double area = CGAL::to_double(intersection_area(m.polys[0], m.polys[1]));
-    if (area > kCheckAreaTolerance)
+    if (area > kSpecAreaTolerance)
       throw InputError(fmt::format(
           "goal: \"{}\" and \"{}\" overlap by {:g} mm^2 once assembled (at relative [{:g}, {:g}, {:g}]) "
           "but goal.overlap is false: the pair cannot be assembled",
           m.ids[0], m.ids[1], area, rel.tx, rel.ty, rel.theta));
   }
   const Gripper& g = scene.gripper;
-  const double lo = std::max(0.0, g.min_opening - kGraspTolerance), hi = g.max_opening + kGraspTolerance;
+  const double lo = std::max(0.0, g.min_opening - kSpecLengthTolerance), hi = g.max_opening + kSpecLengthTolerance;
   m.lo2 = lo * lo;
   m.hi2 = hi * hi;
-  const FT r_eff = FT(std::max(0.0, g.finger_radius - kGraspTolerance));
+  const FT r_eff = FT(std::max(0.0, g.finger_radius - kSpecLengthTolerance));
 
   // Convex hull of the assembled pair: where a flat support face can touch it.
   std::vector<Point> all(m.polys[0].vertices());
@@ -455,7 +450,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> indexed_pairs(const GraspPr
   // Margins make the box a superset of what the exact tests accept.
   constexpr double kPosMargin = 1e-6;  // [mm]
   constexpr double kDirMargin = 1e-9;  // unit-normal coordinates
-  const double reach = g.max_opening + kGraspTolerance + 2 * g.finger_radius + kPosMargin;
+  const double reach = g.max_opening + kSpecLengthTolerance + 2 * g.finger_radius + kPosMargin;
   std::vector<P4> found;
   for (const P4& p : pts) {
     const double theta = std::atan2(p.c[3], p.c[2]);

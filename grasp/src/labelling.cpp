@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "jig/geometry/contact.hpp"
@@ -224,7 +225,7 @@ std::vector<Scene> scenes_from_outlines(const std::vector<std::vector<Vec2d>>& o
       const Polygon B = Polygon::from_points(pb, names[ib]);
       // b rotated by theta about its centre, its centre put at distance D along u, then
       // slid back along -u until it touches a, then `depth` further (overlap allowed).
-      const double theta = 2 * M_PI * u(rng), phi = 2 * M_PI * u(rng);
+      const double theta = 2 * std::numbers::pi * u(rng), phi = 2 * std::numbers::pi * u(rng);
       const Vec2d dir{std::cos(phi), std::sin(phi)};
       const double D = sa + sb + 20;
       const Pose2d rot{0, 0, theta};

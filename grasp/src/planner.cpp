@@ -15,9 +15,9 @@
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <boost/math/constants/constants.hpp>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -33,15 +33,15 @@ namespace jig::grasp {
 
 namespace {
 
-constexpr double kPi = boost::math::constants::pi<double>();
+constexpr double kPi = std::numbers::pi;
 // How close (exactly) the support contact must be to the support's boundary
 // after the placement slide for the grasp to count as viable [mm].
 constexpr double kViableTolerance = 1e-9;
-const FT kTolFT = FT(kGraspTolerance);
+const FT kTolFT = FT(kSpecLengthTolerance);
 // With goal.overlap = false, a goal written in doubles may put H inside S by
-// rounding; a slide that meets S no deeper than this before the goal [mm] is
-// accepted when its swept overlap area stays within the spec's tolerance.
-constexpr double kGrazeDepth = 1e-9;
+// rounding; a slide that meets S no deeper than kGrazeDepth before the goal
+// (jig/core/tolerances.hpp) is accepted when its swept overlap area stays
+// within the spec's tolerance.
 
 using Clock = std::chrono::steady_clock;
 
@@ -57,7 +57,6 @@ const char* reason(Stage s) {
   }
 }
 
-Vec2d unit(Vec2d v) { return v * (1.0 / v.norm()); }
 
 struct BodyState {
   std::string id;
@@ -101,7 +100,7 @@ struct Planner {
   bool in_workspace(Vec2d p) const {
     if (!scene.workspace) return true;
     const double d = (p - scene.workspace->center).norm();
-    return d >= scene.workspace->min_radius + kGraspTolerance && d <= scene.workspace->max_radius - kGraspTolerance;
+    return d >= scene.workspace->min_radius + kSpecLengthTolerance && d <= scene.workspace->max_radius - kSpecLengthTolerance;
   }
 
   // The arm can turn its fingers to the line c1-c2 (ArmReach).
@@ -359,7 +358,7 @@ struct Planner {
       if (polygon_blocker(pre, CGAL::NULL_VECTOR, h) >= 0) continue;
       if (polygon_blocker(pre, v, h, scene.goal.overlap || grazes ? s : -1) >= 0) continue;
       // A grazing slide sweeps over S by at most kGrazeDepth: within the spec's area tolerance?
-      if (grazes && CGAL::to_double(swept_intersection_area(pre, v, bodies[s].now)) > kCheckAreaTolerance / 10) continue;
+      if (grazes && CGAL::to_double(swept_intersection_area(pre, v, bodies[s].now)) > kSpecAreaTolerance / 10) continue;
       bool fingers_ok = true;
       for (int f = 0; f < 2 && fingers_ok; ++f) {
         const Vec2d c0 = c_goal[f] - to_double(v);

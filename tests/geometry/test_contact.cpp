@@ -1,3 +1,4 @@
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -109,7 +110,7 @@ TEST(Contact, HugeAndTinyCoordinates) {
 }
 
 TEST(Contact, RotatedPolygonsExact) {
-  for (double theta : {0.0, 1.5707963267948966, 3.141592653589793, 6.283185307179586, 1e-9}) {
+  for (double theta : {0.0, std::numbers::pi / 2, std::numbers::pi, 2 * std::numbers::pi, 1e-9}) {
     const Polygon m = Transform::from_pose({0, 0, theta}).apply(rect(-1, -1, 1, 1));
     const ContactResult r = slide(m, {rect(10, -20, 11, 20)}, Vector(1, 0));
     ASSERT_EQ(r.status, ContactStatus::contact) << theta;

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <boost/math/constants/constants.hpp>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "helpers.hpp"
@@ -12,7 +12,7 @@
 namespace jig {
 namespace {
 using test::error_of;
-constexpr double kPi = boost::math::constants::pi<double>();
+constexpr double kPi = std::numbers::pi;
 
 TEST(Polygon, StoresCounterClockwise) {
   const Polygon cw = test::poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}});

@@ -1,6 +1,6 @@
+#include <numbers>
 #include <gtest/gtest.h>
 
-#include <boost/math/constants/constants.hpp>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -81,7 +81,7 @@ TEST(Scene, PointPairsGiveTheRelativeTransform) {
   EXPECT_NEAR(a1.y, 0, 1e-12);
   EXPECT_NEAR(a2.x, 5, 1e-12);
   EXPECT_NEAR(a2.y, 0, 1e-12);
-  EXPECT_NEAR(rel.theta, -boost::math::constants::half_pi<double>(), 1e-15);
+  EXPECT_NEAR(rel.theta, -(std::numbers::pi / 2), 1e-15);
 }
 
 struct BadCase {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "helpers.hpp"
@@ -55,7 +56,7 @@ TEST(GraspContacts, SmoothedNormalsReduceNoise) {
   std::normal_distribution<double> noise(0.0, 0.3);
   std::vector<Vec2d> ring;
   for (int k = 0; k < 400; ++k) {
-    const double a = 2 * M_PI * k / 400;
+    const double a = 2 * std::numbers::pi * k / 400;
     const double r = 50 + noise(rng);
     ring.push_back({r * std::cos(a), r * std::sin(a)});
   }

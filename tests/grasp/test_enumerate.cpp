@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "helpers.hpp"
@@ -144,9 +145,9 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
     const int va = 3 + static_cast<int>(u(rng) * 10), vb = 3 + static_cast<int>(u(rng) * 10);
     auto a = random_star_polygon(rng, va, oa);
     auto b = random_star_polygon(rng, vb, ob);
-    const double ang = 2 * M_PI * u(rng), dist = (oa.radius + ob.radius) * (0.3 + 0.9 * u(rng));
+    const double ang = 2 * std::numbers::pi * u(rng), dist = (oa.radius + ob.radius) * (0.3 + 0.9 * u(rng));
     // b's centre goes near a's centre; theta a multiple of 90 deg on snapped cases.
-    const double th = (k % 4 == 1) ? M_PI / 2 * std::floor(4 * u(rng)) : 2 * M_PI * u(rng);
+    const double th = (k % 4 == 1) ? std::numbers::pi / 2 * std::floor(4 * u(rng)) : 2 * std::numbers::pi * u(rng);
     const Pose2d rot{0, 0, th};
     const Vec2d cb = rot.apply(ob.center);
     Vec2d t{dist * std::cos(ang) - cb.x, dist * std::sin(ang) - cb.y};
@@ -215,12 +216,12 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRealOutlines) {
   for (int k = 0; k < n_cases; ++k) {
     const auto& a = outlines[rng() % outlines.size()];
     const auto& b = outlines[rng() % outlines.size()];
-    const double th = 2 * M_PI * u(rng);
+    const double th = 2 * std::numbers::pi * u(rng);
     Scene s = pair_scene(a, b, {0, 0, 0}, true);
     // Put b's bbox centre near a's bbox centre, offset.
     const Pose2d rot{0, 0, th};
     const Vec2d cb = rot.apply({20, 20});
-    const double ang = 2 * M_PI * u(rng), dist = 20 + 40 * u(rng);
+    const double ang = 2 * std::numbers::pi * u(rng), dist = 20 + 40 * u(rng);
     s.goal.relative = Pose2d{20 + dist * std::cos(ang) - cb.x, 20 + dist * std::sin(ang) - cb.y, th};
     random_gripper(s, rng);
     try {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <algorithm>
@@ -33,7 +34,7 @@ std::vector<LabelledGrasp> toy_set(int n, std::uint64_t seed) {
     LabelledGrasp r;
     for (int k = 0; k < 3; ++k) {
       r.grasp.p[k] = {100 * u(rng), 100 * u(rng)};
-      r.grasp.n[k] = unit_at(2 * M_PI * u(rng));
+      r.grasp.n[k] = unit_at(2 * std::numbers::pi * u(rng));
     }
     const double d = r.grasp.n[0].dot(r.grasp.n[1]);
     if (std::abs(d) < 0.3) continue;
@@ -228,7 +229,7 @@ TEST(GraspSvm, FastDecisionEqualsLibsvmPredictOnRandomFeatureVectors) {
         std::vector<double> f;
         if (k % 2 == 0) {
           Grasp3 g;
-          for (int c = 0; c < 3; ++c) g.p[c] = {100 * u(rng), 100 * u(rng)}, g.n[c] = unit_at(M_PI * u(rng));
+          for (int c = 0; c < 3; ++c) g.p[c] = {100 * u(rng), 100 * u(rng)}, g.n[c] = unit_at(std::numbers::pi * u(rng));
           f = grasp_features(g, set);
         } else {
           for (std::size_t i = 0; i < d; ++i) f.push_back(u(rng));

@@ -1,4 +1,5 @@
 // Background model, foreground, components, normals, warnings.
+#include <numbers>
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -180,7 +181,7 @@ TEST(Detect, NormalsFromMaskGradientAndPolygonAgree) {
     if (s.norm() == 0) continue;
     s = s * (1.0 / s.norm());
     ++compared;
-    agree += s.dot(ng[i]) > std::cos(20.0 * M_PI / 180);
+    agree += s.dot(ng[i]) > std::cos(20.0 * std::numbers::pi / 180);
   }
   EXPECT_GE(outward, static_cast<int>(0.98 * ng.size()));
   EXPECT_GE(agree, static_cast<int>(0.9 * compared));
@@ -194,7 +195,7 @@ TEST(Detect, TouchingObjectsWarnNoForegroundWarns) {
   // Two discs (as 64-gons) touching at a narrow neck, and one alone.
   auto disc = [](Vec2d c, double r) {
     std::vector<Vec2d> v;
-    for (int i = 0; i < 64; ++i) v.push_back({c.x + r * std::cos(i * M_PI / 32), c.y + r * std::sin(i * M_PI / 32)});
+    for (int i = 0; i < 64; ++i) v.push_back({c.x + r * std::cos(i * std::numbers::pi / 32), c.y + r * std::sin(i * std::numbers::pi / 32)});
     return v;
   };
   const cv::Mat img = render({{"d1", disc({150, 160}, 20), {30, 30, 200}, 0.0},

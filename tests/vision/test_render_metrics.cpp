@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "jig/vision/metrics.hpp"
@@ -76,7 +77,7 @@ TEST(Metrics, IoUAgreesWithSampling) {
   auto star = [&](Vec2d c) {
     std::vector<Vec2d> v;
     for (int i = 0; i < 12; ++i) {
-      const double r = R(rng), t = i * M_PI / 6;
+      const double r = R(rng), t = i * std::numbers::pi / 6;
       v.push_back({c.x + r * std::cos(t), c.y + r * std::sin(t)});
     }
     return v;

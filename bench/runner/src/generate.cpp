@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "jig/core/error.hpp"
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kGap = 12.0;          // [mm] free space between bodies' bounding circles
 constexpr double kMinThickness = 10.0;  // [mm] shorter bounding-box side after scaling, if possible
 constexpr double kMaxLength = 120.0;   // [mm] longer side cap when scaling up thin outlines

@@ -19,6 +19,7 @@
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/contact.hpp"
 #include "jig/core/error.hpp"
+#include "jig/core/tolerances.hpp"
 #include "jig/geometry/predicates.hpp"
 #include "jig/geometry/transform.hpp"
 
@@ -42,10 +43,9 @@ constexpr double kPi = std::numbers::pi;
 // the written plan is not.
 constexpr double kMargin = 1e-7;
 // overlap = false: a slide may meet the partner this little before the goal
-// (a goal written in doubles) [mm]; its swept area is then checked.
-constexpr double kGrazeDepth = 1e-9;
+// (a goal written in doubles): kGrazeDepth (jig/core/tolerances.hpp); its
+// swept area is then checked.
 
-Vec2d unit(Vec2d v) { return v * (1.0 / v.norm()); }
 
 struct Sample {
   Vec2d p;      // on the boundary, the object's scene frame [mm]
@@ -128,7 +128,7 @@ struct Search {
   bool in_workspace(Vec2d x) const {
     if (!scene.workspace) return true;
     const double d = (x - scene.workspace->center).norm();
-    return d >= scene.workspace->min_radius - kCheckLengthTolerance && d <= scene.workspace->max_radius + kCheckLengthTolerance;
+    return d >= scene.workspace->min_radius - kSpecLengthTolerance && d <= scene.workspace->max_radius + kSpecLengthTolerance;
   }
 
   // The bodies other than object `self` during a move: fixed bodies, then the
@@ -147,7 +147,8 @@ struct Search {
     const double rd = scene.gripper.finger_radius;
     for (const Polygon* b : bodies) {
       const CGAL::Bbox_2 bb = b->bbox();  // (doubles) a disk clear of the box is clear of the body
-      if (c.x + rd < bb.xmin() - 1e-6 || c.x - rd > bb.xmax() + 1e-6 || c.y + rd < bb.ymin() - 1e-6 || c.y - rd > bb.ymax() + 1e-6)
+      if (c.x + rd < bb.xmin() - kSpecLengthTolerance || c.x - rd > bb.xmax() + kSpecLengthTolerance ||
+          c.y + rd < bb.ymin() - kSpecLengthTolerance || c.y - rd > bb.ymax() + kSpecLengthTolerance)
         continue;
       if (disk_overlaps(*b, to_exact(c), r)) return false;
     }
@@ -169,7 +170,7 @@ struct Search {
     for (const Polygon* b : bodies) {
       if (interiors_overlap(pre, *b)) return false;
       if (b == exempt) {
-        if (graze && CGAL::to_double(swept_intersection_area(pre, v, *b)) > kCheckAreaTolerance / 10) return false;
+        if (graze && CGAL::to_double(swept_intersection_area(pre, v, *b)) > kSpecAreaTolerance / 10) return false;
         continue;
       }
       if (swept_polygon_overlaps(pre, v, *b)) return false;
@@ -496,7 +497,7 @@ ReferenceResult reference_solve(const Scene& scene, const ReferenceOptions& opti
   {
     const Polygon b_asm = Transform::from_pose(goal_relative(scene)).apply(s.objects[s.ib]);
     if (!scene.goal.overlap && interiors_overlap(s.objects[s.ia], b_asm) &&
-        CGAL::to_double(intersection_area(s.objects[s.ia], b_asm)) > kCheckAreaTolerance)
+        CGAL::to_double(intersection_area(s.objects[s.ia], b_asm)) > kSpecAreaTolerance)
       throw InputError(fmt::format("goal: \"{}\" and \"{}\" overlap once assembled but goal.overlap is false",
                                    scene.goal.a, scene.goal.b));
   }

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "jig/core/assert.hpp"
+
 namespace jig {
 
 // A point or vector in the table frame [mm].
@@ -18,6 +20,13 @@ struct Vec2d {
   double cross(Vec2d o) const { return x * o.y - y * o.x; }
   double norm() const { return std::hypot(x, y); }
 };
+
+// The unit vector along v. Precondition: v is non-zero and finite (JIG_ASSERT).
+inline Vec2d unit(Vec2d v) {
+  const double n = v.norm();
+  JIG_ASSERT(n > 0 && std::isfinite(n), "unit() of a zero or non-finite vector");
+  return {v.x / n, v.y / n};
+}
 
 // A rigid transform [tx, ty, theta] (spec section 2): p -> R(theta) p + t.
 // tx, ty [mm], theta [rad], counter-clockwise positive.

@@ -8,13 +8,11 @@
 #include <vector>
 
 #include "jig/core/plan.hpp"
+#include "jig/core/tolerances.hpp"
 #include "jig/core/scene.hpp"
 
 namespace jig {
 
-inline constexpr double kCheckLengthTolerance = 1e-6;  // [mm], spec section 5
-inline constexpr double kCheckAreaTolerance = 1e-6;    // [mm^2]
-inline constexpr double kCheckAngleTolerance = 1e-9;   // [rad]
 
 struct Violation {
   int move = -1;        // 0-based move index, -1 for the plan as a whole

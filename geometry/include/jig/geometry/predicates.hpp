@@ -4,6 +4,7 @@
 // do not overlap.
 #include <optional>
 
+#include "jig/core/tolerances.hpp"
 #include "jig/geometry/polygon.hpp"
 
 namespace jig {
@@ -41,10 +42,9 @@ struct BoundaryLocation {
   bool at_vertex = false;     // then `vertex` is the vertex index
   std::size_t vertex = 0;
 };
-inline constexpr double kVertexTolerance = 1e-6;  // [mm], spec section 4
 // The nearest boundary location of x (x is expected on, or within a tolerance
 // of, the boundary).
-BoundaryLocation nearest_boundary_location(const Polygon& p, Vec2d x, double vertex_tol = kVertexTolerance);
+BoundaryLocation nearest_boundary_location(const Polygon& p, Vec2d x, double vertex_tol = kSpecLengthTolerance);
 // Unit outward normal at a boundary point (spec section 4 rule for vertices).
 Vec2d outward_normal(const Polygon& p, Vec2d x);
 // Exact, unnormalised outward normal of edge i (length = edge length).

@@ -16,7 +16,7 @@ struct SamplingOptions {
                                   // boundary within this arc length on each side (noisy outlines)
 };
 
-// One contact candidate. Samples never lie within kVertexTolerance of a
+// One contact candidate. Samples never lie within kSpecLengthTolerance of a
 // vertex, so the spec normal is always the normal of `edge`.
 struct ContactSample {
   Vec2d point;            // [mm] on the boundary (rounded from the exact edge point)

@@ -31,13 +31,13 @@
 #include <vector>
 
 #include "jig/core/scene.hpp"
+#include "jig/core/tolerances.hpp"
 #include "jig/grasp/closure.hpp"
 #include "jig/grasp/contacts.hpp"
 #include "jig/grasp/features.hpp"
 
 namespace jig::grasp {
 
-inline constexpr double kGraspTolerance = 1e-6;  // [mm], spec section 5
 
 struct GraspOptions {
   SamplingOptions sampling;     // contact candidates on both objects
