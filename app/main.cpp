@@ -62,7 +62,9 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "jig: device failure: {}\n", e.what());
     return 3;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "jig: internal error: {}\n", e.what());
+    // Every expected failure is an InputError or DeviceError: anything else is
+    // a bug (spec: "any other code is a bug"); say so rather than crash.
+    fmt::print(stderr, "jig: internal error (a bug, please report it): {}\n", e.what());
     return 4;
   }
 }

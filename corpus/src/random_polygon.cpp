@@ -1,17 +1,17 @@
 #include "jig/corpus/random_polygon.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numbers>
 
+#include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 
 namespace jig {
 
 std::vector<Vec2d> random_star_polygon(std::mt19937_64& rng, int n, const StarPolygonOptions& o) {
-  assert(n >= 3);
+  JIG_ASSERT(n >= 3, "random_star_polygon: n >= 3");
   constexpr double kTwoPi = 2 * std::numbers::pi;
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   for (int attempt = 0;; ++attempt) {

@@ -52,8 +52,13 @@ struct Raster {
     const double len = d.norm();
     if (len == 0) return;
     const Vec2d u = d * (1.0 / len);
-    for (double t = 0; t < len; t += kDash + kGap)
-      cv::line(img, at(a + u * t), at(a + u * std::min(len, t + kDash)), c, thickness(s.width), cv::LINE_AA, 4);
+    // OpenCV's lines have round caps: shorten each dash by half the width at
+    // both ends so that the gaps stay as wide as in the SVG (butt caps).
+    const double cap = 0.5 * s.width;
+    for (double t = 0; t < len; t += kDash + kGap) {
+      const double t0 = t + cap, t1 = std::min(len, t + kDash) - cap;
+      if (t1 > t0) cv::line(img, at(a + u * t0), at(a + u * t1), c, thickness(s.width), cv::LINE_AA, 4);
+    }
   }
   void path(const std::vector<Vec2d>& pts, bool closed, const Style& s) {
     for (std::size_t i = 0; i + 1 < pts.size(); ++i) segment(pts[i], pts[i + 1], s);

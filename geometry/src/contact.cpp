@@ -27,6 +27,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "jig/core/assert.hpp"
 #include "jig/geometry/predicates.hpp"
 
 namespace jig {
@@ -237,7 +238,7 @@ ContactResult contact_with(const Polygon& m, const Polygon& o, std::size_t k, co
 
 template <bool Indexed>
 ContactResult translate(const Polygon& moving, std::span<const Polygon> obstacles, const Vector& direction) {
-  if (direction == CGAL::NULL_VECTOR) throw std::invalid_argument("translate_until_contact: zero direction");
+  JIG_ASSERT(direction != CGAL::NULL_VECTOR, "translate_until_contact: zero direction");
   ContactResult best;
   for (std::size_t k = 0; k < obstacles.size(); ++k) {
     if constexpr (Indexed) {

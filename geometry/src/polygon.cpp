@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
 
 namespace jig {
@@ -70,7 +71,7 @@ Polygon Polygon::from_exact(std::vector<Point> pts, const std::string& name) {
     throw InvalidPolygon(fmt::format("{}: not simple", name));
   }
   const FT area2 = CGAL::polygon_area_2(v.begin(), v.end(), Kernel());
-  assert(area2 != 0);  // a simple polygon with a non-collinear vertex has area
+  JIG_ASSERT(area2 != 0, "a simple polygon with a non-collinear vertex has area");
   if (area2 < 0) std::reverse(v.begin(), v.end());
   return Polygon(std::move(v));
 }

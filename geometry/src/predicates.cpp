@@ -8,6 +8,8 @@
 // boundary), so one point-location per arc decides.
 #include "jig/geometry/predicates.hpp"
 
+#include "jig/core/assert.hpp"
+
 #include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/box_intersection_d.h>
 
@@ -73,7 +75,7 @@ bool meet_edges(const Polygon& p, std::size_t i, const Polygon& q, std::size_t j
   const auto x = CGAL::intersection(a, b);
   if (!x) return false;
   const Point* pt = boost::get<Point>(&*x);
-  assert(pt != nullptr);
+  JIG_ASSERT(pt != nullptr, "nearest-edge search found no edge");
   sp.add(i, *pt);
   sq.add(j, *pt);
   return false;

@@ -94,11 +94,16 @@ TEST(Contact, DirectionNeedNotBeUnit) {
   EXPECT_EQ(r.t, 9);
 }
 
-TEST(Contact, ZeroDirectionIsAnError) {
+#if JIG_ASSERTIONS
+// A zero direction is a caller's bug: JIG_ASSERT aborts naming it (assertions
+// are on in Debug and in the CI sanitizer build).
+TEST(ContactDeathTest, ZeroDirectionIsABug) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
   const std::vector<Polygon> obstacles{rect(4, 0, 5, 1)};
-  EXPECT_EQ(test::error_of([&] { translate_until_contact(rect(0, 0, 1, 1), obstacles, Vector(0, 0)); }),
-            "translate_until_contact: zero direction");
+  EXPECT_DEATH(translate_until_contact(rect(0, 0, 1, 1), obstacles, Vector(0, 0)),
+               "assertion failed \\(a bug\\): translate_until_contact: zero direction");
 }
+#endif
 
 TEST(Contact, HugeAndTinyCoordinates) {
   const ContactResult big = slide(rect(1e6, 1e6, 1e6 + 1, 1e6 + 1), {rect(1e6 + 3, 1e6, 1e6 + 4, 1e6 + 1)}, Vector(1, 0));

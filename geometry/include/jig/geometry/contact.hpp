@@ -33,7 +33,7 @@ struct ContactResult {
 
 // Largest t >= 0 such that moving + t*direction does not overlap the interior
 // of any obstacle, exactly. Non-convex polygons allowed. Precondition:
-// direction != 0 (checked; throws std::invalid_argument).
+// direction != 0 (JIG_ASSERT).
 // Spatial index (CGAL box intersection) on the edges.
 ContactResult translate_until_contact(const Polygon& moving, std::span<const Polygon> obstacles,
                                       const Vector& direction);
