@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "jig/core/enum_names.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
@@ -11,14 +12,12 @@
 
 namespace jig {
 
-const char* to_string(MoveRole role) {
-  switch (role) {
-    case MoveRole::support: return "support";
-    case MoveRole::insert: return "insert";
-    case MoveRole::clear: return "clear";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<MoveRole, 3> kRoleNames{
+    {{{MoveRole::support, "support"}, {MoveRole::insert, "insert"}, {MoveRole::clear, "clear"}}}};
+}  // namespace
+
+const char* to_string(MoveRole role) { return kRoleNames.name(role); }
 
 namespace {
 
@@ -27,9 +26,7 @@ using json::Json;
 
 MoveRole parse_role(const Field& f) {
   const std::string s = f.string();
-  if (s == "support") return MoveRole::support;
-  if (s == "insert") return MoveRole::insert;
-  if (s == "clear") return MoveRole::clear;
+  if (const auto role = kRoleNames.parse(s)) return *role;
   f.fail(fmt::format("unknown role \"{}\" (expected support, insert or clear)", s));
 }
 

@@ -2,6 +2,8 @@
 // (CGAL regularized intersection/difference on the project's Epeck kernel).
 #include "jig/corpus/cut.hpp"
 
+#include "jig/core/enum_names.hpp"
+
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
@@ -51,20 +53,13 @@ FT area_of(const std::vector<CgalPolygonWithHoles>& pieces) {
 }
 }  // namespace
 
-const char* to_string(CutKind kind) {
-  switch (kind) {
-    case CutKind::straight: return "straight";
-    case CutKind::stepped: return "stepped";
-    case CutKind::peg: return "peg";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<CutKind, 3> kCutNames{
+    {{{CutKind::straight, "straight"}, {CutKind::stepped, "stepped"}, {CutKind::peg, "peg"}}}};
+}  // namespace
 
-std::optional<CutKind> parse_cut_kind(const std::string& name) {
-  for (CutKind k : {CutKind::straight, CutKind::stepped, CutKind::peg})
-    if (name == to_string(k)) return k;
-  return std::nullopt;
-}
+const char* to_string(CutKind kind) { return kCutNames.name(kind); }
+std::optional<CutKind> parse_cut_kind(const std::string& name) { return kCutNames.parse(name); }
 
 double signed_area(const std::vector<Vec2d>& ring) {
   double a = 0;

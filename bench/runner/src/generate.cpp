@@ -8,6 +8,7 @@
 #include <numbers>
 #include <nlohmann/json.hpp>
 
+#include "jig/core/enum_names.hpp"
 #include "jig/core/error.hpp"
 #include "jig/geometry/scene_io.hpp"
 #include "jig/core/file_io.hpp"
@@ -133,20 +134,13 @@ SupportShape support_shape(SupportKind kind) {
 }
 }  // namespace
 
-const char* to_string(SupportKind kind) {
-  switch (kind) {
-    case SupportKind::wall: return "wall";
-    case SupportKind::corner: return "corner";
-    case SupportKind::post: return "post";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<SupportKind, 3> kSupportNames{
+    {{{SupportKind::wall, "wall"}, {SupportKind::corner, "corner"}, {SupportKind::post, "post"}}}};
+}  // namespace
 
-std::optional<SupportKind> parse_support_kind(const std::string& name) {
-  for (SupportKind k : {SupportKind::wall, SupportKind::corner, SupportKind::post})
-    if (name == to_string(k)) return k;
-  return std::nullopt;
-}
+const char* to_string(SupportKind kind) { return kSupportNames.name(kind); }
+std::optional<SupportKind> parse_support_kind(const std::string& name) { return kSupportNames.parse(name); }
 
 std::vector<Outline> load_outlines(const std::string& source, const fs::path& shared, const fs::path& project) {
   std::vector<Outline> out;

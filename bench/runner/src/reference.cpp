@@ -18,6 +18,7 @@
 
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/contact.hpp"
+#include "jig/core/enum_names.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/tolerances.hpp"
 #include "jig/geometry/predicates.hpp"
@@ -25,14 +26,13 @@
 
 namespace jig::bench {
 
-const char* to_string(ReferenceStatus s) {
-  switch (s) {
-    case ReferenceStatus::solvable: return "solvable";
-    case ReferenceStatus::unsolvable: return "unsolvable";
-    case ReferenceStatus::unknown: return "unknown";
-  }
-  return "unknown";
-}
+namespace {
+constexpr EnumNames<ReferenceStatus, 3> kStatusNames{{{{ReferenceStatus::solvable, "solvable"},
+                                                      {ReferenceStatus::unsolvable, "unsolvable"},
+                                                      {ReferenceStatus::unknown, "unknown"}}}};
+}  // namespace
+
+const char* to_string(ReferenceStatus s) { return kStatusNames.name(s); }
 
 namespace {
 
