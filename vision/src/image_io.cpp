@@ -24,31 +24,28 @@ cv::Mat to_bgr(const cv::Mat& image, const std::string& what) {
   return out;
 }
 
-cv::Mat read_image(const std::filesystem::path& path) {
+namespace {
+// Reads an image file with OpenCV `flags`; `what` ("image", "mask") names it in messages.
+cv::Mat read_with(const std::filesystem::path& path, int flags, const char* what) {
   const std::string s = path.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: image file not found", s));
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: {} file not found", s, what));
   cv::Mat img;
   try {
-    img = cv::imread(s, cv::IMREAD_COLOR);
+    img = cv::imread(s, flags);
   } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("{}: cannot decode image ({})", s, e.msg));
+    throw InputError(fmt::format("{}: cannot decode {} ({})", s, what, e.msg));
   }
-  if (img.empty()) throw InputError(fmt::format("{}: cannot decode image (corrupt or not an image)", s));
+  if (img.empty()) throw InputError(fmt::format("{}: cannot decode {} (corrupt or not an image)", s, what));
   return img;
 }
+}  // namespace
+
+cv::Mat read_image(const std::filesystem::path& path) { return read_with(path, cv::IMREAD_COLOR, "image"); }
 
 cv::Mat read_mask(const std::filesystem::path& path, cv::Size expected) {
   const std::string s = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: mask file not found", s));
-  cv::Mat m;
-  try {
-    m = cv::imread(s, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("{}: cannot decode mask ({})", s, e.msg));
-  }
-  if (m.empty()) throw InputError(fmt::format("{}: cannot decode mask (corrupt or not an image)", s));
+  const cv::Mat m = read_with(path, cv::IMREAD_GRAYSCALE, "mask");
   if (expected.area() > 0 && m.size() != expected)
     throw InputError(fmt::format("{}: mask is {}x{}, the image is {}x{}", s, m.cols, m.rows, expected.width,
                                  expected.height));
