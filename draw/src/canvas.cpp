@@ -34,28 +34,42 @@ std::string svg_points(const std::vector<Vec2d>& pts) {
 
 }  // namespace
 
+namespace {
+Item make_item(Item::Kind kind, std::vector<Vec2d> points, double radius, const Style& style) {
+  Item it;
+  it.kind = kind;
+  it.points = std::move(points);
+  it.radius = radius;
+  it.style = style;
+  return it;
+}
+}  // namespace
+
 Canvas::Canvas(double width, double height, std::string background)
     : width_(width), height_(height), background_(std::move(background)) {
   if (!(width > 0) || !(height > 0) || !std::isfinite(width) || !std::isfinite(height))
     throw InputError(fmt::format("picture size must be > 0 px, got {:g} x {:g}", width, height));
 }
 
-void Canvas::line(Vec2d from, Vec2d to, const Style& style) { items_.push_back({Item::Kind::line, {from, to}, 0, style}); }
+void Canvas::line(Vec2d from, Vec2d to, const Style& style) { items_.push_back(make_item(Item::Kind::line, {from, to}, 0, style)); }
 void Canvas::polyline(std::vector<Vec2d> points, const Style& style) {
-  items_.push_back({Item::Kind::polyline, std::move(points), 0, style});
+  items_.push_back(make_item(Item::Kind::polyline, std::move(points), 0, style));
 }
 void Canvas::polygon(std::vector<Vec2d> points, const Style& style) {
-  items_.push_back({Item::Kind::polygon, std::move(points), 0, style});
+  items_.push_back(make_item(Item::Kind::polygon, std::move(points), 0, style));
 }
 void Canvas::rect(Vec2d c, double w, double h, const Style& style) {
   polygon({c, {c.x + w, c.y}, {c.x + w, c.y + h}, {c.x, c.y + h}}, style);
 }
 void Canvas::circle(Vec2d centre, double r, const Style& style) {
-  items_.push_back({Item::Kind::circle, {centre}, r, style});
+  items_.push_back(make_item(Item::Kind::circle, {centre}, r, style));
 }
-void Canvas::arrow(Vec2d from, Vec2d to, const Style& style) { items_.push_back({Item::Kind::arrow, {from, to}, 0, style}); }
+void Canvas::arrow(Vec2d from, Vec2d to, const Style& style) { items_.push_back(make_item(Item::Kind::arrow, {from, to}, 0, style)); }
 void Canvas::text(Vec2d at, std::string text, double font_size, Anchor anchor, std::string colour) {
-  Item it{Item::Kind::text, {at}, 0, Style{"none", std::move(colour)}};
+  Style ink;
+  ink.stroke = "none";
+  ink.fill = std::move(colour);
+  Item it = make_item(Item::Kind::text, {at}, 0, ink);
   it.text = std::move(text);
   it.font_size = font_size;
   it.anchor = anchor;
