@@ -60,11 +60,11 @@ const bool registered = jig::app::add_command(
         }
         fmt::print(stderr, "{} ({}): {} candidates, {} force closed\n", a->scene, a->brute ? "brute force" : "indexed",
                    c.candidates, c.closed);
-        for (int role = 0; role < 2; ++role) {
+        for (const jig::grasp::Role role : jig::grasp::kRoles) {
           const int h = jig::grasp::GraspProblem::held_object(role), s = jig::grasp::GraspProblem::supported_object(role);
           fmt::print(stderr, "  fingers on {} ({} samples), support on {} ({} samples): {} candidates, {} closed\n",
                      problem.object_id(h), problem.samples(h).size(), problem.object_id(s), problem.samples(s).size(),
-                     c.per_role[role], c.closed_per_role[role]);
+                     c.per_role[jig::grasp::role_index(role)], c.closed_per_role[jig::grasp::role_index(role)]);
         }
         fmt::print(stderr, "  time: {:.1f} ms (sampling {:.1f}, enumeration {:.1f}, closure {:.1f})\n", total_ms, prep_ms,
                    c.enumerate_ms, c.closure_ms);

@@ -24,6 +24,7 @@
 
 namespace {
 using jig::grasp::GraspProblem;
+using jig::grasp::Role;
 using jig::grasp::Triple;
 using clock_type = std::chrono::steady_clock;
 
@@ -77,7 +78,7 @@ void BM_Indexed(benchmark::State& state) {
     const double c0 = thread_cpu_ms();
     count = 0;
     for (int role = 0; role < 2; ++role) {
-      const auto c = g.candidates(role);
+      const auto c = g.candidates(static_cast<Role>(role));
       count += c.size();
       benchmark::DoNotOptimize(c.data());
     }
@@ -85,7 +86,7 @@ void BM_Indexed(benchmark::State& state) {
     row.indexed_cpu_ms = std::min(row.indexed_cpu_ms, thread_cpu_ms() - c0);
   }
   row.candidates = count;
-  row.pairs = g.finger_pair_count(0) + g.finger_pair_count(1);
+  row.pairs = g.finger_pair_count(Role::fingers_on_a) + g.finger_pair_count(Role::fingers_on_b);
   state.counters["candidates"] = static_cast<double>(count);
   state.counters["candidates_per_s"] =
       benchmark::Counter(static_cast<double>(count), benchmark::Counter::kIsIterationInvariantRate);
@@ -93,7 +94,7 @@ void BM_Indexed(benchmark::State& state) {
   const auto t0 = clock_type::now();
   std::size_t closed = 0;
   for (int role = 0; role < 2; ++role)
-    for (const Triple& t : g.candidates(role)) closed += g.force_closed(role, t);
+    for (const Triple& t : g.candidates(static_cast<Role>(role))) closed += g.force_closed(static_cast<Role>(role), t);
   row.closure_ms = std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
   benchmark::DoNotOptimize(closed);
 }
@@ -106,12 +107,12 @@ void BM_Brute(benchmark::State& state) {
   std::array<std::vector<Triple>, 2> out;
   std::array<std::vector<std::uint32_t>, 2> subset;
   for (int role = 0; role < 2; ++role)
-    for (std::uint32_t k = 0; k < g.samples(GraspProblem::supported_object(role)).size(); k += row.brute_stride)
+    for (std::uint32_t k = 0; k < g.samples(GraspProblem::supported_object(static_cast<Role>(role))).size(); k += row.brute_stride)
       subset[role].push_back(k);
   for (auto _ : state) {
     const auto t0 = clock_type::now();
     const double c0 = thread_cpu_ms();
-    for (int role = 0; role < 2; ++role) out[role] = g.candidates_brute(role, subset[role]);
+    for (int role = 0; role < 2; ++role) out[role] = g.candidates_brute(static_cast<Role>(role), subset[role]);
     row.brute_ms = std::chrono::duration<double, std::milli>(clock_type::now() - t0).count() * row.brute_stride;
     row.brute_cpu_ms = (thread_cpu_ms() - c0) * row.brute_stride;
   }
@@ -119,7 +120,7 @@ void BM_Brute(benchmark::State& state) {
   row.same = true;
   for (int role = 0; role < 2; ++role) {
     std::vector<Triple> expect;
-    for (const Triple& t : g.candidates(role))
+    for (const Triple& t : g.candidates(static_cast<Role>(role)))
       if (t.s % row.brute_stride == 0) expect.push_back(t);
     row.same = row.same && expect == out[role];
     count += out[role].size();

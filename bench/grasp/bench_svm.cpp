@@ -146,7 +146,7 @@ void BM_RankVsEnumerate(benchmark::State& state, const std::string& scene_file) 
       for (int o = 0; o < 2; ++o) sink += static_cast<double>(sample_boundary(g.polygon(o), SamplingOptions{}).size());
       keep("sampling", cpu_ms() - t0);
       t0 = cpu_ms();
-      std::array<std::vector<Triple>, 2> c{g.candidates(0), g.candidates(1)};
+      std::array<std::vector<Triple>, 2> c{g.candidates(Role::fingers_on_a), g.candidates(Role::fingers_on_b)};
       keep("candidates", cpu_ms() - t0);
       n_cand = c[0].size() + c[1].size();
       for (const auto& [name, r] : rankers) {
@@ -163,7 +163,7 @@ void BM_RankVsEnumerate(benchmark::State& state, const std::string& scene_file) 
   g_results[key + "_candidates"] = static_cast<double>(n_cand);
   {
     const GraspProblem g = GraspProblem::from_scene(s);
-    g_results[key + "_finger_pairs"] = static_cast<double>(g.finger_pair_count(0) + g.finger_pair_count(1));
+    g_results[key + "_finger_pairs"] = static_cast<double>(g.finger_pair_count(Role::fingers_on_a) + g.finger_pair_count(Role::fingers_on_b));
   }
   const double enumerate_all = best["from_scene"] + best["candidates"];
   const double enumerate_no_sampling = enumerate_all - best["sampling"];

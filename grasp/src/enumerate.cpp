@@ -13,10 +13,11 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
-#include <stdexcept>
 
 #include "closure_core.hpp"
+#include "smoothing.hpp"
 #include "jig/geometry/check.hpp"
+#include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/predicates.hpp"
@@ -42,9 +43,9 @@ struct ExactSamples {
 
 void check_sampling(const SamplingOptions& o) {
   if (!(o.spacing > 0) || !std::isfinite(o.spacing))
-    throw std::invalid_argument(fmt::format("sampling spacing must be > 0 mm (got {})", o.spacing));
+    throw InputError(fmt::format("sampling spacing must be > 0 mm (got {})", o.spacing));
   if (!(o.smoothing_radius >= 0) || !std::isfinite(o.smoothing_radius))
-    throw std::invalid_argument(fmt::format("smoothing radius must be >= 0 mm (got {})", o.smoothing_radius));
+    throw InputError(fmt::format("smoothing radius must be >= 0 mm (got {})", o.smoothing_radius));
 }
 
 ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o) {
@@ -92,24 +93,7 @@ ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o) {
     c.point = to_double(q);
     if (o.smoothing_radius > 0) {
       // Length-weighted mean of the unit edge normals within +-R of arc length.
-      Vec2d acc{0, 0};
-      const double R = std::min(o.smoothing_radius, perimeter / 2);
-      auto add_window = [&](double lo, double hi) {  // lo <= hi within [0, perimeter]
-        for (std::size_t k = 0; k < m; ++k) {
-          const double ov = std::min(hi, start[k + 1]) - std::max(lo, start[k]);
-          if (ov > 0) acc = acc + unit_in[k] * ov;
-        }
-      };
-      double lo = c.arc - R, hi = c.arc + R;
-      if (lo < 0) {
-        add_window(lo + perimeter, perimeter);
-        lo = 0;
-      }
-      if (hi > perimeter) {
-        add_window(0, hi - perimeter);
-        hi = perimeter;
-      }
-      add_window(lo, hi);
+      const Vec2d acc = detail::smoothed_normal_sum(start, unit_in, c.arc, o.smoothing_radius);
       c.normal_in = acc.norm() > 0 ? unit(acc) : unit_in[edge];
       out.normals.emplace_back(detail::Q(c.normal_in.x), detail::Q(c.normal_in.y));
     } else {
@@ -233,14 +217,14 @@ GraspProblem::GraspProblem(GraspProblem&&) noexcept = default;
 GraspProblem& GraspProblem::operator=(GraspProblem&&) noexcept = default;
 GraspProblem::~GraspProblem() = default;
 
-GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& options) {
-  try {
-    check_sampling(options.sampling);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
-  auto impl = std::make_unique<Impl>();
-  Impl& m = *impl;
+namespace {
+
+using Impl = GraspProblem::Impl;
+
+// Step 1: the goal pair in its assembled state (a at identity, b at T_rel).
+// Throws InputError for missing or equal ids, or an overlapping pair with
+// goal.overlap = false.
+void assemble_pair(Impl& m, const Scene& scene) {
   m.scene = scene;
   m.ids = {scene.goal.a, scene.goal.b};
   std::array<const Body*, 2> bodies{};
@@ -265,22 +249,26 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
           "but goal.overlap is false: the pair cannot be assembled",
           m.ids[0], m.ids[1], area, rel.tx, rel.ty, rel.theta));
   }
-  const Gripper& g = scene.gripper;
-  const double lo = std::max(0.0, g.min_opening - kSpecLengthTolerance), hi = g.max_opening + kSpecLengthTolerance;
-  m.lo2 = lo * lo;
-  m.hi2 = hi * hi;
-  const FT r_eff = FT(std::max(0.0, g.finger_radius - kSpecLengthTolerance));
+}
 
-  // Convex hull of the assembled pair: where a flat support face can touch it.
+// The convex hull of the assembled pair (CCW) and its vertices sorted by (x, y).
+struct PairHull {
+  std::vector<Point> hull;
+  std::vector<std::size_t> by_xy;  // hull indices sorted by (x, y)
+};
+
+// Step 2: the pair's convex hull, where a flat support face can touch it; its
+// edges' support lines go to m.hull_in / m.hull_off.
+PairHull pair_hull(Impl& m) {
+  PairHull ph;
+  std::vector<Point>& hull = ph.hull;
   std::vector<Point> all(m.polys[0].vertices());
   all.insert(all.end(), m.polys[1].vertices().begin(), m.polys[1].vertices().end());
-  std::vector<Point> hull;
   CGAL::convex_hull_2(all.begin(), all.end(), std::back_inserter(hull));
-  m.finger_r = g.finger_radius;
   // Hull indices sorted by (x, y): which polygon vertices are hull vertices.
-  std::vector<std::size_t> hull_by_xy(hull.size());
-  std::iota(hull_by_xy.begin(), hull_by_xy.end(), std::size_t{0});
-  std::sort(hull_by_xy.begin(), hull_by_xy.end(),
+  ph.by_xy.resize(hull.size());
+  std::iota(ph.by_xy.begin(), ph.by_xy.end(), std::size_t{0});
+  std::sort(ph.by_xy.begin(), ph.by_xy.end(),
             [&](std::size_t x, std::size_t y) { return CGAL::compare_xy(hull[x], hull[y]) == CGAL::SMALLER; });
   for (std::size_t k = 0; k < hull.size(); ++k) {
     const Vec2d h0 = to_double(hull[k]), h1 = to_double(hull[(k + 1) % hull.size()]);
@@ -288,8 +276,11 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
     m.hull_in.push_back(in);
     m.hull_off.push_back(in.dot(h0));
   }
+  return ph;
+}
 
-  // Centroid (area-weighted over a and b) and torque scale.
+// Step 3: the area centroid (a and b's areas added) and the torque scale.
+void centroid_and_scale(Impl& m) {
   double area = 0;
   Vec2d acc{0, 0};
   for (const Polygon& p : m.polys) {
@@ -305,98 +296,114 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   m.torque_scale = 0;
   for (const Polygon& p : m.polys)
     for (const Vec2d v : p.to_doubles()) m.torque_scale = std::max(m.torque_scale, (v - m.centroid).norm());
+}
 
-  for (int o = 0; o < 2; ++o) {
-    SamplingOptions so = options.sampling;
-    if (options.samples_per_object > 0) {
-      double per = 0;
-      const auto v = m.polys[o].to_doubles();
-      for (std::size_t i = 0; i < v.size(); ++i) per += (v[(i + 1) % v.size()] - v[i]).norm();
-      so.spacing = per / options.samples_per_object;
-    }
-    m.ex[o] = sample_exact(m.polys[o], so);
-    const auto& S = m.ex[o];
-    const std::size_t n = S.samples.size();
-    m.free[o].assign(n, 0);
-    m.reach[o].assign(n, 0);
-    m.hull_edge[o].assign(n, -1);
-    m.by_hull_edge[o].assign(hull.size(), {});
-    m.centres[o].resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const ContactSample& c = S.samples[i];
-      m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, g.friction));
-      m.support_x[o].push_back(
-          detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, scene.support_friction));
-      m.centres[o][i] = c.point - c.normal_in * g.finger_radius;
-      const Point centre = to_exact(m.centres[o][i]);
-      m.free[o][i] = !disk_overlaps(m.polys[0], centre, r_eff) && !disk_overlaps(m.polys[1], centre, r_eff);
-      const Point& q = S.exact_points[i];
-      for (std::size_t k = 0; k < hull.size(); ++k) {
-        const Point& h0 = hull[k];
-        const Point& h1 = hull[(k + 1) % hull.size()];
-        if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {
-          m.reach[o][i] = 1;
-          m.hull_edge[o][i] = static_cast<int>(k);
-          m.by_hull_edge[o][k].push_back(static_cast<std::uint32_t>(i));
-          break;
-        }
+// Step 4: the boundary samples of object o with their contacts, the
+// finger-free test (condition 1, disk of radius r_eff) and hull reachability
+// (condition 4: the sample lies on a hull edge).
+void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& ph, const FT& r_eff) {
+  const Gripper& g = m.scene.gripper;
+  const std::vector<Point>& hull = ph.hull;
+  SamplingOptions so = options.sampling;
+  if (options.samples_per_object > 0) {
+    double per = 0;
+    const auto v = m.polys[o].to_doubles();
+    for (std::size_t i = 0; i < v.size(); ++i) per += (v[(i + 1) % v.size()] - v[i]).norm();
+    so.spacing = per / options.samples_per_object;
+  }
+  m.ex[o] = sample_exact(m.polys[o], so);
+  const auto& S = m.ex[o];
+  const std::size_t n = S.samples.size();
+  m.free[o].assign(n, 0);
+  m.reach[o].assign(n, 0);
+  m.hull_edge[o].assign(n, -1);
+  m.by_hull_edge[o].assign(hull.size(), {});
+  m.centres[o].resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ContactSample& c = S.samples[i];
+    m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, g.friction));
+    m.support_x[o].push_back(
+        detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, m.scene.support_friction));
+    m.centres[o][i] = c.point - c.normal_in * g.finger_radius;
+    const Point centre = to_exact(m.centres[o][i]);
+    m.free[o][i] = !disk_overlaps(m.polys[0], centre, r_eff) && !disk_overlaps(m.polys[1], centre, r_eff);
+    const Point& q = S.exact_points[i];
+    for (std::size_t k = 0; k < hull.size(); ++k) {
+      const Point& h0 = hull[k];
+      const Point& h1 = hull[(k + 1) % hull.size()];
+      if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {
+        m.reach[o][i] = 1;
+        m.hull_edge[o][i] = static_cast<int>(k);
+        m.by_hull_edge[o][k].push_back(static_cast<std::uint32_t>(i));
+        break;
       }
     }
-    // Support-only samples at the object's vertices that are vertices of the
-    // pair's hull: a pair resting on a corner touches the support there, and
-    // the samples above never lie on a vertex. Only at a corner of the hull (it
-    // turns by kCornerTurn or more), or where neither adjacent edge has a
-    // sample on the hull: elsewhere resting on the vertex is nearly resting
-    // flush on an edge, and a densely sampled convex outline (every vertex on
-    // the hull) would multiply the candidates. Normal: the spec's vertex rule
-    // (normalised sum of the two edge normals); no finger there (free = 0);
-    // each has its own support line, perpendicular to that normal, for 5.
-    if (!options.hull_vertex_supports) continue;
-    ExactSamples& X = m.ex[o];
-    const std::size_t nv = m.polys[o].size();
-    std::vector<char> edge_on_hull(nv, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (m.reach[o][i]) edge_on_hull[S.samples[i].edge] = 1;
-    double arc = 0;
-    for (std::size_t v = 0; v < nv; ++v) {
-      const Point& q = m.polys[o].vertex(v);
-      const Vector dp = q - m.polys[o].vertex(v + nv - 1), dn = m.polys[o].vertex(v + 1) - q;
-      const double arc_v = arc;
-      arc += std::sqrt(CGAL::to_double(dn.squared_length()));
-      const auto hv = std::lower_bound(hull_by_xy.begin(), hull_by_xy.end(), q, [&](std::size_t k, const Point& x) {
-        return CGAL::compare_xy(hull[k], x) == CGAL::SMALLER;
-      });
-      if (hv == hull_by_xy.end() || hull[*hv] != q) continue;
-      const std::size_t hk = *hv;
-      const Vec2d hin = to_double(hull[hk]) - to_double(hull[(hk + hull.size() - 1) % hull.size()]),
-                  hout = to_double(hull[(hk + 1) % hull.size()]) - to_double(hull[hk]);
-      const double turn = std::atan2(hin.cross(hout), hin.dot(hout));  // the hull turns by this at q
-      if (turn < kCornerTurn && (edge_on_hull[v] || edge_on_hull[(v + nv - 1) % nv])) continue;
-      const Vec2d n_in = unit(unit(to_double(Vector(-dp.y(), dp.x()))) + unit(to_double(Vector(-dn.y(), dn.x()))));
-      ContactSample c;
-      c.point = to_double(q);
-      c.normal_in = n_in;
-      c.edge = v;
-      c.t = 0;
-      c.arc = arc_v;
-      const auto i = static_cast<std::uint32_t>(X.samples.size());
-      X.samples.push_back(c);
-      X.normals.emplace_back(detail::Q(n_in.x), detail::Q(n_in.y));
-      X.exact_points.push_back(q);
-      m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, X.normals.back().first, X.normals.back().second, g.friction));
-      m.support_x[o].push_back(detail::make_contact(c.point.x, c.point.y, X.normals.back().first, X.normals.back().second,
-                                                    scene.support_friction));
-      m.centres[o].push_back(c.point - n_in * g.finger_radius);
-      m.free[o].push_back(0);
-      m.reach[o].push_back(1);
-      const int k = static_cast<int>(m.hull_in.size());
-      m.hull_in.push_back(n_in);
-      m.hull_off.push_back(n_in.dot(c.point));
-      m.hull_edge[o].push_back(k);
-      m.by_hull_edge[o].resize(static_cast<std::size_t>(k) + 1);
-      m.by_hull_edge[o][static_cast<std::size_t>(k)].push_back(i);
-    }
   }
+}
+
+// Step 5: support-only samples at the object's vertices that are vertices of
+// the pair's hull: a pair resting on a corner touches the support there, and
+// the samples above never lie on a vertex. Only at a corner of the hull (it
+// turns by kCornerTurn or more), or where neither adjacent edge has a
+// sample on the hull: elsewhere resting on the vertex is nearly resting
+// flush on an edge, and a densely sampled convex outline (every vertex on
+// the hull) would multiply the candidates. Normal: the spec's vertex rule
+// (normalised sum of the two edge normals); no finger there (free = 0);
+// each has its own support line, perpendicular to that normal, for 5.
+// Runs right after sample_object(m, o, ...).
+void add_hull_vertex_supports(Impl& m, int o, const PairHull& ph) {
+  const Gripper& g = m.scene.gripper;
+  const std::vector<Point>& hull = ph.hull;
+  const std::vector<std::size_t>& hull_by_xy = ph.by_xy;
+  ExactSamples& X = m.ex[o];
+  const std::size_t n = X.samples.size();  // the boundary samples
+  const std::size_t nv = m.polys[o].size();
+  std::vector<char> edge_on_hull(nv, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (m.reach[o][i]) edge_on_hull[X.samples[i].edge] = 1;
+  double arc = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const Point& q = m.polys[o].vertex(v);
+    const Vector dp = q - m.polys[o].vertex(v + nv - 1), dn = m.polys[o].vertex(v + 1) - q;
+    const double arc_v = arc;
+    arc += std::sqrt(CGAL::to_double(dn.squared_length()));
+    const auto hv = std::lower_bound(hull_by_xy.begin(), hull_by_xy.end(), q, [&](std::size_t k, const Point& x) {
+      return CGAL::compare_xy(hull[k], x) == CGAL::SMALLER;
+    });
+    if (hv == hull_by_xy.end() || hull[*hv] != q) continue;
+    const std::size_t hk = *hv;
+    const Vec2d hin = to_double(hull[hk]) - to_double(hull[(hk + hull.size() - 1) % hull.size()]),
+                hout = to_double(hull[(hk + 1) % hull.size()]) - to_double(hull[hk]);
+    const double turn = std::atan2(hin.cross(hout), hin.dot(hout));  // the hull turns by this at q
+    if (turn < kCornerTurn && (edge_on_hull[v] || edge_on_hull[(v + nv - 1) % nv])) continue;
+    const Vec2d n_in = unit(unit(to_double(Vector(-dp.y(), dp.x()))) + unit(to_double(Vector(-dn.y(), dn.x()))));
+    ContactSample c;
+    c.point = to_double(q);
+    c.normal_in = n_in;
+    c.edge = v;
+    c.t = 0;
+    c.arc = arc_v;
+    const auto i = static_cast<std::uint32_t>(X.samples.size());
+    X.samples.push_back(c);
+    X.normals.emplace_back(detail::Q(n_in.x), detail::Q(n_in.y));
+    X.exact_points.push_back(q);
+    m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, X.normals.back().first, X.normals.back().second, g.friction));
+    m.support_x[o].push_back(detail::make_contact(c.point.x, c.point.y, X.normals.back().first, X.normals.back().second,
+                                                  m.scene.support_friction));
+    m.centres[o].push_back(c.point - n_in * g.finger_radius);
+    m.free[o].push_back(0);
+    m.reach[o].push_back(1);
+    const int k = static_cast<int>(m.hull_in.size());
+    m.hull_in.push_back(n_in);
+    m.hull_off.push_back(n_in.dot(c.point));
+    m.hull_edge[o].push_back(k);
+    m.by_hull_edge[o].resize(static_cast<std::size_t>(k) + 1);
+    m.by_hull_edge[o][static_cast<std::size_t>(k)].push_back(i);
+  }
+}
+
+// Step 6: maximal runs of consecutive reachable samples on one hull edge.
+void build_runs(Impl& m) {
   for (int o = 0; o < 2; ++o) {
     for (std::uint32_t i = 0; i < m.hull_edge[o].size(); ++i) {
       const int k = m.hull_edge[o][i];
@@ -408,6 +415,28 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
       }
     }
   }
+}
+
+}  // namespace
+
+GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& options) {
+  check_sampling(options.sampling);
+  auto impl = std::make_unique<Impl>();
+  Impl& m = *impl;
+  assemble_pair(m, scene);
+  const Gripper& g = scene.gripper;
+  const double lo = std::max(0.0, g.min_opening - kSpecLengthTolerance), hi = g.max_opening + kSpecLengthTolerance;
+  m.lo2 = lo * lo;
+  m.hi2 = hi * hi;
+  const FT r_eff = FT(std::max(0.0, g.finger_radius - kSpecLengthTolerance));
+  const PairHull ph = pair_hull(m);
+  m.finger_r = g.finger_radius;
+  centroid_and_scale(m);
+  for (int o = 0; o < 2; ++o) {
+    sample_object(m, o, options, ph, r_eff);
+    if (options.hull_vertex_supports) add_hull_vertex_supports(m, o, ph);
+  }
+  build_runs(m);
   return GraspProblem(std::move(impl));
 }
 
@@ -418,16 +447,16 @@ const std::vector<ContactSample>& GraspProblem::samples(int o) const { return im
 bool GraspProblem::finger_free(int o, std::size_t i) const { return impl_->free.at(o).at(i); }
 bool GraspProblem::support_reachable(int o, std::size_t i) const { return impl_->reach.at(o).at(i); }
 bool GraspProblem::finger_pair_ok(int o, std::size_t i, std::size_t j) const {
-  if (i >= samples(o).size() || j >= samples(o).size()) throw std::out_of_range("finger_pair_ok: sample index");
+  JIG_ASSERT(i < samples(o).size() && j < samples(o).size(), "finger_pair_ok: sample index");
   return impl_->pair_ok(o, i, j);
 }
 bool GraspProblem::fingers_clear_of_support(int held, std::size_t i, std::size_t j, std::size_t s) const {
   const int k = impl_->hull_edge.at(1 - held).at(s);
-  if (k < 0) throw std::invalid_argument("fingers_clear_of_support: sample is not support-reachable");
+  JIG_ASSERT(k >= 0, "fingers_clear_of_support: sample is not support-reachable");
   return impl_->clear_of_support(held, i, j, k);
 }
 bool GraspProblem::opening_ok(int o, std::size_t i, std::size_t j) const {
-  if (i >= samples(o).size() || j >= samples(o).size()) throw std::out_of_range("opening_ok: sample index");
+  JIG_ASSERT(i < samples(o).size() && j < samples(o).size(), "opening_ok: sample index");
   return impl_->opening(o, i, j);
 }
 Vec2d GraspProblem::centroid() const { return impl_->centroid; }
@@ -472,13 +501,13 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> indexed_pairs(const GraspPr
 }
 }  // namespace
 
-std::size_t GraspProblem::finger_pair_count(int role) const {
-  if (role != 0 && role != 1) throw std::invalid_argument("role must be 0 or 1");
+std::size_t GraspProblem::finger_pair_count(Role role) const {
+  JIG_ASSERT(role == Role::fingers_on_a || role == Role::fingers_on_b, "finger_pair_count: role out of range");
   return indexed_pairs(*impl_, held_object(role)).size();
 }
 
-std::vector<Triple> GraspProblem::candidates(int role) const {
-  if (role != 0 && role != 1) throw std::invalid_argument("role must be 0 or 1");
+std::vector<Triple> GraspProblem::candidates(Role role) const {
+  JIG_ASSERT(role == Role::fingers_on_a || role == Role::fingers_on_b, "candidates: role out of range");
   const Impl& m = *impl_;
   const int h = held_object(role), s = supported_object(role);
   const auto pairs = indexed_pairs(m, h);
@@ -510,8 +539,8 @@ std::vector<Triple> GraspProblem::candidates(int role) const {
   return out;  // sorted: pairs sorted, runs in index order
 }
 
-std::vector<Triple> GraspProblem::candidates_brute(int role, std::span<const std::uint32_t> supports) const {
-  if (role != 0 && role != 1) throw std::invalid_argument("role must be 0 or 1");
+std::vector<Triple> GraspProblem::candidates_brute(Role role, std::span<const std::uint32_t> supports) const {
+  JIG_ASSERT(role == Role::fingers_on_a || role == Role::fingers_on_b, "candidates_brute: role out of range");
   const Impl& m = *impl_;
   const int h = held_object(role), s = supported_object(role);
   const auto nh = static_cast<std::uint32_t>(m.ex[h].samples.size());
@@ -522,7 +551,7 @@ std::vector<Triple> GraspProblem::candidates_brute(int role, std::span<const std
   }
   std::vector<Triple> out;
   for (const std::uint32_t k : supports) {
-    if (k >= m.ex[s].samples.size()) throw std::out_of_range("candidates_brute: support index");
+    JIG_ASSERT(k < m.ex[s].samples.size(), "candidates_brute: support index");
     for (std::uint32_t i = 0; i < nh; ++i)
       for (std::uint32_t j = i + 1; j < nh; ++j)
         if (m.free[h][i] && m.free[h][j] && m.pair_ok(h, i, j) && m.reach[s][k] &&
@@ -533,7 +562,7 @@ std::vector<Triple> GraspProblem::candidates_brute(int role, std::span<const std
   return out;
 }
 
-Grasp3 GraspProblem::grasp(int role, const Triple& t) const {
+Grasp3 GraspProblem::grasp(Role role, const Triple& t) const {
   const int h = held_object(role), s = supported_object(role);
   const auto& H = samples(h);
   const auto& S = samples(s);
@@ -543,14 +572,14 @@ Grasp3 GraspProblem::grasp(int role, const Triple& t) const {
   return Grasp3{{a.point, b.point, c.point}, {a.normal_in, b.normal_in, c.normal_in}};
 }
 
-std::array<PointContact, 3> GraspProblem::contacts(int role, const Triple& t) const {
+std::array<PointContact, 3> GraspProblem::contacts(Role role, const Triple& t) const {
   const Grasp3 g = grasp(role, t);
   const auto& gr = impl_->scene.gripper;
   return {PointContact{g.p[0], g.n[0], gr.friction}, PointContact{g.p[1], g.n[1], gr.friction},
           PointContact{g.p[2], g.n[2], impl_->scene.support_friction}};
 }
 
-bool GraspProblem::force_closed(int role, const Triple& t) const {
+bool GraspProblem::force_closed(Role role, const Triple& t) const {
   const Impl& m = *impl_;
   const int h = held_object(role), s = supported_object(role);
   const detail::XContact& f1 = m.finger_x[h].at(t.f1);
@@ -561,22 +590,22 @@ bool GraspProblem::force_closed(int role, const Triple& t) const {
   return detail::force_closed({&f1, &f2, &m.support_x[s].at(t.s)});
 }
 
-double GraspProblem::epsilon(int role, const Triple& t) const {
+double GraspProblem::epsilon(Role role, const Triple& t) const {
   return ferrari_canny(contacts(role, t), impl_->centroid, impl_->torque_scale);
 }
 
 GraspCounts count_grasps(const GraspProblem& problem, bool brute) {
   GraspCounts c;
   using clock = std::chrono::steady_clock;
-  for (int role = 0; role < 2; ++role) {
+  for (const Role role : kRoles) {
     const auto t0 = clock::now();
     const std::vector<Triple> cand = brute ? problem.candidates_brute(role) : problem.candidates(role);
     const auto t1 = clock::now();
     std::size_t closed = 0;
     for (const Triple& t : cand) closed += problem.force_closed(role, t);
     const auto t2 = clock::now();
-    c.per_role[role] = cand.size();
-    c.closed_per_role[role] = closed;
+    c.per_role[role_index(role)] = cand.size();
+    c.closed_per_role[role_index(role)] = closed;
     c.candidates += cand.size();
     c.closed += closed;
     c.enumerate_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -13,6 +13,7 @@
 #include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/transform.hpp"
+#include "smoothing.hpp"
 
 namespace jig::grasp {
 namespace {
@@ -21,6 +22,15 @@ namespace {
 // of the dropped ones' chain. Hand-written because a jittered dense ring often
 // crosses itself, and CGAL's simplifier (geometry/simplify.hpp, which vision
 // uses on its contours) needs a simple polygon; measuring needs no simplicity.
+// Not boost::geometry::simplify either: it cannot give the same output. On a
+// ring (Boost 1.74, simplify_ring) it starts at the vertex farthest from
+// vertex 0 and splits its closed chain at the vertex farthest from that one,
+// so vertex 0 need not be kept, while this one always keeps vertex 0 and its
+// farthest vertex (the two anchors below); Boost also retries other starting
+// points, or returns an empty ring, when the simplified area changes sign,
+// where this one returns the input when fewer than 3 vertices remain. The
+// kept vertices, and so the noisy contours, the labels and the models
+// trained on them, would change.
 void dp_chain(const std::vector<Vec2d>& p, std::size_t i, std::size_t j, double tol, std::vector<char>& keep) {
   const std::size_t n = p.size();
   const Vec2d a = p[i % n], b = p[j % n];
@@ -109,18 +119,7 @@ struct NoisyContour {
       if (d < best) best = d, best_e = i, best_p = q, best_arc = start[i] + t * std::sqrt(l2);
     }
     if (radius <= 0) return {best_p, unit_in[best_e]};
-    Vec2d acc{0, 0};
-    const double R = std::min(radius, perimeter / 2);
-    auto add = [&](double lo, double hi) {
-      for (std::size_t k = 0; k < pts.size(); ++k) {
-        const double ov = std::min(hi, start[k + 1]) - std::max(lo, start[k]);
-        if (ov > 0) acc = acc + unit_in[k] * ov;
-      }
-    };
-    double lo = best_arc - R, hi = best_arc + R;
-    if (lo < 0) add(lo + perimeter, perimeter), lo = 0;
-    if (hi > perimeter) add(0, hi - perimeter), hi = perimeter;
-    add(lo, hi);
+    const Vec2d acc = detail::smoothed_normal_sum(start, unit_in, best_arc, radius);
     const double l = acc.norm();
     return {best_p, l > 0 ? Vec2d{acc.x / l, acc.y / l} : unit_in[best_e]};
   }
@@ -161,7 +160,7 @@ std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o
   std::vector<LabelledGrasp> out;
   const std::size_t max_tries = 400 * static_cast<std::size_t>(std::max(1, o.per_scene));
   for (std::size_t attempt = 0; attempt < max_tries && (good < quota || bad < quota); ++attempt) {
-    const int role = static_cast<int>(rng() % 2);
+    const Role role = static_cast<Role>(rng() % 2);
     const int h = GraspProblem::held_object(role), s = GraspProblem::supported_object(role);
     if (free[h].size() < 2 || reach[s].empty()) continue;
     std::uint32_t i = free[h][rng() % free[h].size()], j = free[h][rng() % free[h].size()];

@@ -23,6 +23,7 @@
 #include <optional>
 #include <set>
 
+#include "jig/core/error.hpp"
 #include "jig/geometry/check.hpp"
 #include "jig/geometry/contact.hpp"
 #include "jig/geometry/predicates.hpp"
@@ -30,6 +31,28 @@
 #include "jig/grasp/ranker.hpp"
 
 namespace jig::grasp {
+
+void validate(const SearchParams& p) {
+  auto bad = [](const char* field, auto value, const char* range) {
+    throw InputError(fmt::format("planner search.{} must be {} (got {})", field, range, value));
+  };
+  for (double u : p.edge_positions)
+    if (!(u >= 0 && u <= 1)) bad("edge_positions", u, "in [0, 1]");
+  if (p.positions_per_edge < 1 || p.positions_per_edge > static_cast<int>(p.edge_positions.size()))
+    bad("positions_per_edge", p.positions_per_edge, fmt::format("1..{}", p.edge_positions.size()).c_str());
+  if (!(p.short_edge_fingers >= 0) || !std::isfinite(p.short_edge_fingers))
+    bad("short_edge_fingers", p.short_edge_fingers, ">= 0");
+  if (p.insert_edge_directions < 0) bad("insert_edge_directions", p.insert_edge_directions, ">= 0");
+  if (p.insert_directions < 0) bad("insert_directions", p.insert_directions, ">= 0");
+  if (!(p.insert_start_margin >= 0) || !std::isfinite(p.insert_start_margin))
+    bad("insert_start_margin", p.insert_start_margin, ">= 0 mm");
+  if (p.max_finger_pairs < 1) bad("max_finger_pairs", p.max_finger_pairs, ">= 1");
+  if (p.clear_rings < 0) bad("clear_rings", p.clear_rings, ">= 0");
+  if (!(p.clear_ring_step > 0) || !std::isfinite(p.clear_ring_step))
+    bad("clear_ring_step", p.clear_ring_step, "> 0");
+  if (p.clear_directions < 1) bad("clear_directions", p.clear_directions, ">= 1");
+  if (p.clear_attempts < 1) bad("clear_attempts", p.clear_attempts, ">= 1");
+}
 
 namespace {
 
@@ -74,6 +97,7 @@ struct Finger {
 struct Planner {
   const Scene& scene;
   const PlannerOptions& opt;
+  const SearchParams& sp;  // opt.search
   const GraspProblem& gp;
   Clock::time_point start;
   std::vector<BodyState> bodies;  // fixed first, then objects
@@ -188,7 +212,7 @@ struct Planner {
     const double r = scene.gripper.finger_radius;
     int tried = 0;
     for (std::size_t k : order) {
-      if (++tried > 400 || expired()) break;
+      if (++tried > sp.max_finger_pairs || expired()) break;
       const auto [i, j] = pairs[k];
       bool ok = true;
       std::array<Vec2d, 2> pick{};
@@ -256,10 +280,10 @@ struct Planner {
     Vec2d ctr{0, 0};
     for (const Vec2d& v : b.now.to_doubles()) ctr = ctr + v;
     ctr = ctr * (1.0 / static_cast<double>(b.now.size()));
-    for (int step = 1; step <= 8; ++step)
-      for (int k = 0; k < 8; ++k) {
+    for (int step = 1; step <= sp.clear_rings; ++step)
+      for (int k = 0; k < sp.clear_directions; ++k) {
         if (expired()) return false;
-        const double ang = k * kPi / 4, dist = step * 0.5 * size;
+        const double ang = k * (2 * kPi) / sp.clear_directions, dist = step * sp.clear_ring_step * size;
         const Vector shift(std::round(std::cos(ang) * dist), std::round(std::sin(ang) * dist));
         if (scene.workspace && !in_workspace(ctr + to_double(shift))) continue;  // its grasp would be out of reach
         const Transform X_spot = Transform::translation(shift).compose(b.X);
@@ -296,11 +320,12 @@ struct Planner {
       edges.emplace_back(-e.norm(), e);
     }
     std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (std::size_t i = 0; i < std::min<std::size_t>(2, edges.size()); ++i) {
+    for (std::size_t i = 0; i < std::min<std::size_t>(static_cast<std::size_t>(sp.insert_edge_directions), edges.size()); ++i) {
       const Vec2d e = unit(edges[i].second);
       dirs.push_back(e.dot(towards) >= 0 ? e : e * -1.0);
     }
-    for (int k = 0; k < 16; ++k) dirs.push_back({std::cos(k * kPi / 8), std::sin(k * kPi / 8)});
+    const int n = sp.insert_directions;
+    for (int k = 0; k < n; ++k) dirs.push_back({std::cos(k * (2 * kPi) / n), std::sin(k * (2 * kPi) / n)});
     return dirs;
   }
 
@@ -328,7 +353,8 @@ struct Planner {
     }
     const CGAL::Bbox_2 hb_box = goal.bbox(), sb = bodies[s].now.bbox();
     const double far = std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
-                       std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + 1;
+                       std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance +
+                       sp.insert_start_margin;
     const std::vector<Polygon> partner{bodies[s].now};
     for (const Vec2d& dd : insertion_directions(goal, bodies[s].now)) {
       if (expired()) return std::nullopt;
@@ -377,13 +403,13 @@ struct Planner {
     std::vector<Move> moves;
     std::vector<BodyState> after;
   };
-  std::map<std::tuple<int, std::uint32_t, std::size_t, std::size_t, int>, SupportPhase> phase_cache;
+  std::map<std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int>, SupportPhase> phase_cache;
 
   // One placement X of the assembled pair (S touching support at sX): the
   // support move of S (with a clear move first if needed), then the insert.
-  std::optional<std::vector<Move>> at_placement(int role, const Triple& t, const Grasp3& g, const Transform& X,
+  std::optional<std::vector<Move>> at_placement(Role role, const Triple& t, const Grasp3& g, const Transform& X,
                                                 const Vector& slide, int support, const Point& sX,
-                                                std::tuple<int, std::uint32_t, std::size_t, std::size_t, int> key) {
+                                                std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int> key) {
     const std::vector<BodyState> initial = bodies;
     auto [it, fresh] = phase_cache.try_emplace(key);
     if (fresh) {
@@ -419,7 +445,7 @@ struct Planner {
   }
 
   // The support move of S to X_S (after clearing what lies in the pair's way).
-  std::optional<std::vector<Move>> support_phase(int role, const Transform& X, const Vector& slide, int support,
+  std::optional<std::vector<Move>> support_phase(Role role, const Transform& X, const Vector& slide, int support,
                                                  const Point& sX) {
     const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
     const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
@@ -441,7 +467,7 @@ struct Planner {
         return std::nullopt;
       }
     }
-    for (int attempt = 0; attempt < 3; ++attempt) {
+    for (int attempt = 0; attempt < sp.clear_attempts; ++attempt) {
       // Support move of S: pre, slide, and fingers.
       const Polygon s_pre = X_S_pre.apply(bodies[s].base);
       int blocker = polygon_blocker(s_pre, CGAL::NULL_VECTOR, s);
@@ -477,59 +503,110 @@ struct Planner {
     return moves;
   }
 
-  // All viable placements of the pair for grasp g, tried in order.
-  std::optional<std::vector<Move>> try_grasp(int role, const Triple& t, double score) {
-    const Grasp3 g = gp.grasp(role, t);
-    const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
-    const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
-    {
-      // Cheap early test: the held object's fingers at pick must be reachable.
-      const Transform pick = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
-      const Vec2d f0 = to_double(pick.apply(to_exact(g.p[0]))), f1 = to_double(pick.apply(to_exact(g.p[1])));
-      if (!yaw_ok(f0, f1) || !in_workspace((f0 + f1) * 0.5)) {
-        reach(Stage::unreachable);
-        return std::nullopt;
-      }
+  // The pair in its assembled frame (held and supported object), placed
+  // against the fixed bodies only: movable objects in the way are cleared
+  // afterwards (at_placement).
+  struct PairShape {
+    Polygon h_asm, s_asm;             // the assembled pair at the grasp problem's frame
+    std::vector<Polygon> obstacles;   // every fixed body, now
+  };
+
+  // Support edge e of `sup` for grasp g: the rotation R that turns the grasp's
+  // support normal against the edge's outward normal n_e, and the slide d = -n_e.
+  struct EdgeFrame {
+    Vec2d n_e;           // unit outward normal of the edge
+    Transform R;         // rotation of the pair about the origin
+    Point Rs;            // R(support contact)
+    Vector d;            // slide direction, towards the edge
+    bool short_edge;     // shorter than short_edge_fingers finger radii: the middle only
+    int positions;       // positions tried along it
+  };
+  EdgeFrame edge_frame(const BodyState& sup, std::size_t e, const Grasp3& g) const {
+    EdgeFrame f;
+    f.n_e = unit(to_double(edge_outward_normal(sup.now, e)));
+    const double theta = std::atan2(f.n_e.y, f.n_e.x) - std::atan2(g.n[2].y, g.n[2].x);
+    f.R = Transform::from_pose({0, 0, theta});
+    f.Rs = f.R.apply(to_exact(g.p[2]));
+    f.d = Vector(-f.n_e.x, -f.n_e.y);
+    // positions_per_edge positions along a long edge; the middle only on a
+    // short one (a traced outline has many).
+    const double edge_len = std::sqrt(CGAL::to_double(CGAL::squared_distance(sup.now.vertex(e), sup.now.vertex(e + 1))));
+    f.short_edge = edge_len < sp.short_edge_fingers * scene.gripper.finger_radius;
+    f.positions = f.short_edge ? 1 : sp.positions_per_edge;
+    return f;
+  }
+
+  // A viable placement X of the pair (support contact sX on the support's boundary).
+  struct Placement {
+    Transform X;    // assembled frame -> table
+    Vector slide;   // the exact slide that brought the pair into contact
+    Point sX;       // the support contact, placed
+  };
+  // Evaluates position `pos` along edge e: the pair is lifted by the
+  // clearance off the edge at that point and slid along d until it meets a
+  // fixed body; viable when the grasp's support contact then lies on the
+  // support's boundary (within kViableTolerance).
+  std::optional<Placement> place_at(const BodyState& sup, std::size_t e, const EdgeFrame& f, int pos, const Grasp3& g,
+                                    const PairShape& pair) const {
+    const double u = f.short_edge ? 0.5 : sp.edge_positions[static_cast<std::size_t>(pos)];
+    const Point q = sup.now.vertex(e) + FT(u) * (sup.now.vertex(e + 1) - sup.now.vertex(e));
+    const Vector lift(f.n_e.x * scene.clearance, f.n_e.y * scene.clearance);
+    const Transform X0 = Transform::translation((q + lift) - f.Rs).compose(f.R);
+    const Polygon s0 = X0.apply(pair.s_asm), h0 = X0.apply(pair.h_asm);
+    const ContactResult rs = translate_until_contact(s0, pair.obstacles, f.d);
+    const ContactResult rh = translate_until_contact(h0, pair.obstacles, f.d);
+    if (rs.status == ContactStatus::overlap_at_start || rh.status == ContactStatus::overlap_at_start) return std::nullopt;
+    if (rs.status != ContactStatus::contact) return std::nullopt;
+    FT tt = rs.t;
+    if (rh.status == ContactStatus::contact && rh.t < tt) tt = rh.t;
+    const Transform X = Transform::translation(tt * f.d).compose(X0);
+    const Point sX = X.apply(to_exact(g.p[2]));
+    if (squared_distance_to_boundary(sup.now, sX) > FT(kViableTolerance) * FT(kViableTolerance)) return std::nullopt;
+    return Placement{X, tt * f.d, sX};
+  }
+
+  // Cheap early test: the held object's fingers at pick must be reachable.
+  bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
+    const int held_go = GraspProblem::held_object(role);
+    const Transform pick = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
+    const Vec2d f0 = to_double(pick.apply(to_exact(g.p[0]))), f1 = to_double(pick.apply(to_exact(g.p[1])));
+    if (!yaw_ok(f0, f1) || !in_workspace((f0 + f1) * 0.5)) {
+      reach(Stage::unreachable);
+      return false;
     }
-    const Polygon h_asm = Transform::from_pose(gp.pose(held_go)).apply(bodies[h].base);
-    const Polygon s_asm = Transform::from_pose(gp.pose(sup_go)).apply(bodies[s].base);
-    // The pair is placed against fixed bodies only: movable objects in the way
-    // are cleared afterwards (at_placement).
-    std::vector<Polygon> obstacles;
+    return true;
+  }
+
+  PairShape pair_shape(Role role, int h, int s) const {
+    PairShape pair;
+    pair.h_asm = Transform::from_pose(gp.pose(GraspProblem::held_object(role))).apply(bodies[h].base);
+    pair.s_asm = Transform::from_pose(gp.pose(GraspProblem::supported_object(role))).apply(bodies[s].base);
     for (const BodyState& b : bodies)
-      if (b.fixed) obstacles.push_back(b.now);
+      if (b.fixed) pair.obstacles.push_back(b.now);
+    return pair;
+  }
+
+  // All viable placements of the pair for grasp g, tried in order: each fixed
+  // support body (the scene's support only, when it names one), each of its
+  // edges, each position along the edge.
+  std::optional<std::vector<Move>> try_grasp(Role role, const Triple& t, double score) {
+    const Grasp3 g = gp.grasp(role, t);
+    const int h = index(gp.object_id(GraspProblem::held_object(role)));
+    const int s = index(gp.object_id(GraspProblem::supported_object(role)));
+    if (!held_fingers_reachable(role, g, h)) return std::nullopt;
+    const PairShape pair = pair_shape(role, h, s);
     for (std::size_t bi = 0; bi < bodies.size(); ++bi) {
       const BodyState& sup = bodies[bi];
       if (!sup.fixed || (scene.support && sup.id != *scene.support)) continue;
       for (std::size_t e = 0; e < sup.now.size(); ++e) {
-        const Vec2d n_e = unit(to_double(edge_outward_normal(sup.now, e)));
-        const double theta = std::atan2(n_e.y, n_e.x) - std::atan2(g.n[2].y, g.n[2].x);
-        const Transform R = Transform::from_pose({0, 0, theta});
-        const Point Rs = R.apply(to_exact(g.p[2]));
-        const Vector d(-n_e.x, -n_e.y);
-        // Five positions along a long edge; the middle only on a short one (a
-        // traced outline has many).
-        const double edge_len = std::sqrt(CGAL::to_double(CGAL::squared_distance(sup.now.vertex(e), sup.now.vertex(e + 1))));
-        const std::vector<double> positions =
-            edge_len < 4 * scene.gripper.finger_radius ? std::vector<double>{0.5} : std::vector<double>{0.5, 0.3, 0.7, 0.15, 0.85};
-        for (double u : positions) {
+        const EdgeFrame f = edge_frame(sup, e, g);
+        for (int pos = 0; pos < f.positions; ++pos) {
           if (expired()) return std::nullopt;
-          const Point q = sup.now.vertex(e) + FT(u) * (sup.now.vertex(e + 1) - sup.now.vertex(e));
-          const Vector lift(n_e.x * scene.clearance, n_e.y * scene.clearance);
-          const Transform X0 = Transform::translation((q + lift) - Rs).compose(R);
-          const Polygon s0 = X0.apply(s_asm), h0 = X0.apply(h_asm);
-          const ContactResult rs = translate_until_contact(s0, obstacles, d);
-          const ContactResult rh = translate_until_contact(h0, obstacles, d);
-          if (rs.status == ContactStatus::overlap_at_start || rh.status == ContactStatus::overlap_at_start) continue;
-          if (rs.status != ContactStatus::contact) continue;
-          FT tt = rs.t;
-          if (rh.status == ContactStatus::contact && rh.t < tt) tt = rh.t;
-          const Transform X = Transform::translation(tt * d).compose(X0);
-          const Point sX = X.apply(to_exact(g.p[2]));
-          if (squared_distance_to_boundary(sup.now, sX) > FT(kViableTolerance) * FT(kViableTolerance)) continue;
+          const std::optional<Placement> pl = place_at(sup, e, f, pos, g, pair);
+          if (!pl) continue;
           reach(Stage::blocked);
-          auto moves = at_placement(role, t, g, X, tt * d, static_cast<int>(bi), sX,
-                                    {role, t.s, bi, e, static_cast<int>(u * 100)});
+          auto moves = at_placement(role, t, g, pl->X, pl->slide, static_cast<int>(bi), pl->sX,
+                                    {role, t.s, bi, e, pos});
           if (moves) {
             moves->back().score = score;
             return moves;
@@ -546,10 +623,11 @@ struct Planner {
 
 Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
   const auto start = Clock::now();
+  validate(options.search);
   const GraspProblem gp = GraspProblem::from_scene(scene, options.grasp);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, gp, start, {}, {}, Stage::none, false, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};
     s.now = s.base;
@@ -568,12 +646,12 @@ Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
     return out;
   };
   p.reach(Stage::no_grasp);
-  for (int role : {0, 1}) {
+  for (const Role role : kRoles) {
     const std::vector<Triple> cands = options.brute ? gp.candidates_brute(role) : gp.candidates(role);
     p.stats.candidates += static_cast<long long>(cands.size());
     if (cands.empty()) continue;
     p.reach(Stage::no_placement);
-    const std::vector<double> scores = ranker->score(gp, role, cands);
+    const std::vector<double> scores = ranker->score(gp, static_cast<int>(role), cands);  // Ranker takes the role as 0 / 1
     p.stats.ranked += static_cast<long long>(scores.size());
     std::vector<std::size_t> order(cands.size());
     std::iota(order.begin(), order.end(), 0);

@@ -24,7 +24,7 @@ class QualityRanker final : public Ranker {
   std::vector<double> score(const GraspProblem& p, int role, std::span<const Triple> t) const override {
     std::vector<double> s;
     s.reserve(t.size());
-    for (const Triple& x : t) s.push_back(p.epsilon(role, x));
+    for (const Triple& x : t) s.push_back(p.epsilon(static_cast<Role>(role), x));
     return s;
   }
   std::string name() const override { return "quality"; }
@@ -229,7 +229,7 @@ class SvmRanker final : public Ranker {
     if (ext2_) return score_fast(*ext2_, p, role, t);
     std::vector<Grasp3> g;
     g.reserve(t.size());
-    for (const Triple& x : t) g.push_back(p.grasp(role, x));
+    for (const Triple& x : t) g.push_back(p.grasp(static_cast<Role>(role), x));
     return model_.probabilities(g);
   }
   std::string name() const override { return "svm:" + path_; }
@@ -242,8 +242,8 @@ class SvmRanker final : public Ranker {
                                                                                   const GraspProblem& p, int role,
                                                                                   std::span<const Triple> t) const {
     constexpr std::size_t kChunk = FastQuadratic<L>::kChunk;
-    const auto& H = p.samples(GraspProblem::held_object(role));
-    const auto& S = p.samples(GraspProblem::supported_object(role));
+    const auto& H = p.samples(GraspProblem::held_object(static_cast<Role>(role)));
+    const auto& S = p.samples(GraspProblem::supported_object(static_cast<Role>(role)));
     std::vector<double> out(t.size());
     // The support samples as arrays (contiguous loads in the gather below).
     const std::size_t ns = S.size();
@@ -281,7 +281,7 @@ class SvmRanker final : public Ranker {
       // Coincident points (the features' precondition) give a non-finite value:
       // the generic path then throws as SvmModel::probability does.
       if (!finite)
-        for (std::size_t q = 0; q < n; ++q) out[i + q] = model_.probability(p.grasp(role, t[i + q]));
+        for (std::size_t q = 0; q < n; ++q) out[i + q] = model_.probability(p.grasp(static_cast<Role>(role), t[i + q]));
       i = end;
     }
     return out;

@@ -76,8 +76,8 @@ TEST(GraspContacts, SmoothedNormalsReduceNoise) {
 
 TEST(GraspContacts, BadInput) {
   const std::vector<Vec2d> sq{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
-  EXPECT_THROW(sample_boundary(sq, {0.0, true, 0.0}), std::invalid_argument);
-  EXPECT_THROW(sample_boundary(sq, {1.0, true, -1.0}), std::invalid_argument);
+  EXPECT_THROW(sample_boundary(sq, {0.0, true, 0.0}), InputError);
+  EXPECT_THROW(sample_boundary(sq, {1.0, true, -1.0}), InputError);
   const std::vector<Vec2d> bow{{0, 0}, {10, 10}, {10, 0}, {0, 10}};
   const std::string msg = test::error_of<InvalidPolygon>([&] { (void)sample_boundary(bow, {1.0, true, 0.0}); });
   EXPECT_FALSE(msg.empty());

@@ -29,11 +29,11 @@ double perimeter(const std::vector<Vec2d>& p) {
 // Indexed == brute for both roles; returns the number of candidates.
 std::size_t expect_same_sets(const GraspProblem& g, const std::string& what) {
   std::size_t total = 0;
-  for (int role = 0; role < 2; ++role) {
+  for (const Role role : kRoles) {
     const auto fast = g.candidates(role);
     const auto ref = g.candidates_brute(role);
-    EXPECT_EQ(fast.size(), ref.size()) << what << " role " << role;
-    EXPECT_TRUE(fast == ref) << what << " role " << role;
+    EXPECT_EQ(fast.size(), ref.size()) << what << " role " << role_index(role);
+    EXPECT_TRUE(fast == ref) << what << " role " << role_index(role);
     total += fast.size();
   }
   return total;
@@ -58,7 +58,7 @@ bool inside(Vec2d c, const std::vector<Vec2d>& p) {
   return in;
 }
 
-void recheck(const GraspProblem& g, int role, const std::vector<Triple>& cand) {
+void recheck(const GraspProblem& g, Role role, const std::vector<Triple>& cand) {
   const Scene& s = g.scene();
   const double r = s.gripper.finger_radius;
   const auto held = g.polygon(GraspProblem::held_object(role));
@@ -122,7 +122,7 @@ TEST(GraspEnumerate, PenAndCapScene) {
     }
   }
   std::size_t closed = 0;
-  for (int role = 0; role < 2; ++role) {
+  for (const Role role : kRoles) {
     const auto c = g.candidates(role);
     recheck(g, role, c);
     for (const Triple& t : c) closed += g.force_closed(role, t);
@@ -162,7 +162,7 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
       total += n;
       nonempty += n > 0;
       if (k % 50 == 0)
-        for (int role = 0; role < 2; ++role) recheck(g, role, g.candidates(role));
+        for (const Role role : kRoles) recheck(g, role, g.candidates(role));
     } catch (const InputError& e) {
       ASSERT_FALSE(s.goal.overlap) << e.what();
       EXPECT_NE(std::string(e.what()).find("cannot be assembled"), std::string::npos) << e.what();
@@ -233,7 +233,7 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRealOutlines) {
       nonempty += n > 0;
       ++ran;
       if (k % 50 == 0)
-        for (int role = 0; role < 2; ++role) recheck(g, role, g.candidates(role));
+        for (const Role role : kRoles) recheck(g, role, g.candidates(role));
     } catch (const InvalidPolygon&) {
       // an outline that is not simple as given: skipped (counted below)
     }
@@ -247,7 +247,7 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRealOutlines) {
 TEST(GraspEnumerate, SampledBruteMatchesTheIndexRestrictedToThoseSupports) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
   const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{1.0, true, 0.0}});
-  for (int role = 0; role < 2; ++role) {
+  for (const Role role : kRoles) {
     const auto all = g.candidates(role);
     std::vector<std::uint32_t> subset;
     for (std::uint32_t k = 0; k < g.samples(GraspProblem::supported_object(role)).size(); k += 3) subset.push_back(k);
@@ -263,8 +263,8 @@ TEST(GraspEnumerate, FrictionlessFingersGiveNoCandidates) {
   Scene s = pair_scene(rect(0, 0, 60, 10), rect(0, 0, 30, 14), {50, -2, 0});
   s.gripper.friction = 0.0;
   const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{1.0, true, 0.0}});
-  EXPECT_TRUE(g.candidates(0).empty());
-  EXPECT_TRUE(g.candidates(1).empty());
+  EXPECT_TRUE(g.candidates(Role::fingers_on_a).empty());
+  EXPECT_TRUE(g.candidates(Role::fingers_on_b).empty());
 }
 
 TEST(GraspEnumerate, UnassemblablePairIsAClearError) {

@@ -304,7 +304,7 @@ TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
       for (const char* f : {"pen_cap.json", "screwdriver_sheath.json"}) {
         const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / f));
         for (int role = 0; role < 2; ++role) {
-          auto c = g.candidates(role);
+          auto c = g.candidates(static_cast<Role>(role));
           ASSERT_GT(c.size(), 100u) << f;
           // Enumerator order (runs of one finger pair) and a shuffled order (runs broken).
           std::vector<Triple> shuffled = c;
@@ -314,7 +314,7 @@ TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
             ASSERT_EQ(p.size(), order->size());
             double worst = 0;
             for (std::size_t i = 0; i < p.size(); ++i)
-              worst = std::max(worst, std::abs(p[i] - m.probability(g.grasp(role, (*order)[i]))));
+              worst = std::max(worst, std::abs(p[i] - m.probability(g.grasp(static_cast<Role>(role), (*order)[i]))));
             EXPECT_LT(worst, 1e-9) << kernel << " " << set << " " << f << " role " << role;
           }
         }
@@ -326,10 +326,10 @@ TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
 TEST(GraspRanker, QualityRandomAndSvm) {
   Scene s = test::pair_scene(test::rect(0, 0, 60, 10), test::rect(0, 0, 30, 14), {50, -2, 0});
   const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{2.0, true, 0.0}});
-  const auto c = g.candidates(1);
+  const auto c = g.candidates(Role::fingers_on_b);
   ASSERT_FALSE(c.empty());
   const auto q = make_ranker("quality")->score(g, 1, c);
-  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(q[i], g.epsilon(1, c[i]));
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(q[i], g.epsilon(Role::fingers_on_b, c[i]));
   const auto r1 = make_ranker("random", 5)->score(g, 1, c), r2 = make_ranker("random", 5)->score(g, 1, c);
   const auto r3 = make_ranker("random", 6)->score(g, 1, c);
   EXPECT_EQ(r1, r2);
@@ -340,7 +340,7 @@ TEST(GraspRanker, QualityRandomAndSvm) {
   EXPECT_EQ(svm->name(), "svm:" + tmp("rank.model").string());
   const auto p = svm->score(g, 1, c);
   const SvmModel m = SvmModel::load(tmp("rank.model"));
-  for (std::size_t i = 0; i < c.size(); i += 7) EXPECT_NEAR(p[i], m.probability(g.grasp(1, c[i])), 1e-12);
+  for (std::size_t i = 0; i < c.size(); i += 7) EXPECT_NEAR(p[i], m.probability(g.grasp(Role::fingers_on_b, c[i])), 1e-12);
   EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("best"); }).find("unknown ranker \"best\""), std::string::npos);
   EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("svm:"); }).find("needs a model file"), std::string::npos);
   SvmModel::fit(toy_set(100, 11), "paper9", 10, 0.5, false).save(tmp("noprob.model"));

@@ -125,6 +125,69 @@ TEST(Planner, ABuiltRankerIsUsedInsteadOfTheSpec) {
             std::string::npos);
 }
 
+TEST(PlannerSearchParams, DefaultsAreTheTunedValues) {
+  const SearchParams d;
+  EXPECT_EQ(d.edge_positions, (std::vector<double>{0.5, 0.3, 0.7, 0.15, 0.85}));
+  EXPECT_EQ(d.positions_per_edge, 5);
+  EXPECT_EQ(d.short_edge_fingers, 4.0);
+  EXPECT_EQ(d.insert_edge_directions, 2);
+  EXPECT_EQ(d.insert_directions, 16);
+  EXPECT_EQ(d.insert_start_margin, 1.0);
+  EXPECT_EQ(d.max_finger_pairs, 400);
+  EXPECT_EQ(d.clear_rings, 8);
+  EXPECT_EQ(d.clear_ring_step, 0.5);
+  EXPECT_EQ(d.clear_directions, 8);
+  EXPECT_EQ(d.clear_attempts, 3);
+  EXPECT_EQ(PlannerOptions{}.max_grasps_per_role, 400);
+}
+
+TEST(PlannerSearchParams, NoClearSpotsMakesTheBlockedSceneInfeasible) {
+  // needs_clear.json is solved only by moving the box (ClearsABlockingObject):
+  // with no ring of clear spots to move it to, it is infeasible, as with
+  // allow_clear = false.
+  PlannerOptions o;
+  o.search.clear_rings = 0;
+  const Plan p = plan_checked(load("needs_clear.json"), o);
+  EXPECT_FALSE(p.solved);
+  EXPECT_TRUE(p.moves.empty());
+}
+
+TEST(PlannerSearchParams, FewerPositionsPerEdgeTriesFewerPlacements) {
+  // enclosed_support.json is infeasible whatever is tried: every grasp is
+  // tried, and fewer placements per edge means fewer backtracks.
+  const Scene s = load("enclosed_support.json");
+  PlannerOptions all, one;
+  one.search.positions_per_edge = 1;
+  const Plan a = plan_checked(s, all), b = plan_checked(s, one);
+  EXPECT_FALSE(a.solved);
+  EXPECT_FALSE(b.solved);
+  EXPECT_EQ(a.stats.tried, b.stats.tried);
+  EXPECT_LE(b.stats.backtracks, a.stats.backtracks);
+}
+
+TEST(PlannerSearchParams, MaxGraspsBoundsTried) {
+  PlannerOptions o;
+  o.max_grasps_per_role = 1;
+  const Plan p = plan_checked(load("enclosed_support.json"), o);
+  EXPECT_FALSE(p.solved);
+  EXPECT_LE(p.stats.tried, 2);  // one per role
+}
+
+TEST(PlannerSearchParams, AnInvalidValueIsRejectedByName) {
+  const Scene s = load("l_corner.json");
+  PlannerOptions o;
+  o.search.positions_per_edge = 0;
+  EXPECT_EQ(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }),
+            "planner search.positions_per_edge must be 1..5 (got 0)");
+  o = {};
+  o.search.insert_directions = -3;
+  EXPECT_EQ(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }),
+            "planner search.insert_directions must be >= 0 (got -3)");
+  o = {};
+  o.search.clear_ring_step = 0;
+  EXPECT_NE(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }).find("clear_ring_step"), std::string::npos);
+}
+
 TEST(Planner, TimeLimitGivesInfeasibleWithReason) {
   PlannerOptions o;
   o.time_limit_s = 1e-9;
@@ -301,6 +364,36 @@ TEST(PlanCommand, ExitCodesAndFiles) {
   EXPECT_EQ(WEXITSTATUS(st), 2);
   EXPECT_EQ(out, "jig: " + (dir / "bad.json").string() + ": missing required field 'fixed'\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "b.json"));
+}
+
+// Runs `cmd` with stderr captured; returns the exit code and sets `out`.
+int run_capture(const std::string& cmd, std::string& out) {
+  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+  out.clear();
+  char buf[256];
+  while (fgets(buf, sizeof buf, f)) out += buf;
+  const int st = pclose(f);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+TEST(PlanCommand, SearchFlags) {
+  const std::filesystem::path dir = std::filesystem::path(JIG_TEST_TMP) / "plan_cmd_search";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string plan = std::string(JIG_BINARY) + " plan " + std::string(JIG_GEOMETRY_DATA) +
+                           "/pen_cap_scene.json -o " + (dir / "p.json").string();
+  std::string out;
+  EXPECT_EQ(run_capture(plan + " --max-grasps 50 --positions-per-edge 3 --insert-directions 8 --finger-pairs 100"
+                               " --clear-attempts 2",
+                        out),
+            0)
+      << out;
+  EXPECT_EQ(run_capture(plan + " --positions-per-edge 9", out), 2);
+  EXPECT_EQ(out, "jig: --positions-per-edge must be in 1..5 (got 9)\n");
+  EXPECT_EQ(run_capture(plan + " --max-grasps 0", out), 2);
+  EXPECT_EQ(out, "jig: --max-grasps must be in 1..1000000 (got 0)\n");
+  EXPECT_EQ(run_capture(plan + " --insert-directions -1", out), 2);
+  EXPECT_NE(out.find("--insert-directions"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -29,8 +29,8 @@ struct ContactSample {
 // Samples at arc lengths k*spacing from vertex 0 (skipping those within
 // 1e-6 mm of a vertex) plus edge midpoints, in boundary order.
 // `polygon`: simple, either orientation (stored CCW). Throws InvalidPolygon
-// (an InputError) for a bad polygon, std::invalid_argument for spacing <= 0 or
-// smoothing_radius < 0.
+// (an InputError) for a bad polygon, InputError (naming the value) for
+// spacing <= 0 or smoothing_radius < 0 [mm].
 std::vector<ContactSample> sample_boundary(const std::vector<Vec2d>& polygon, const SamplingOptions& options);
 
 }  // namespace jig::grasp

@@ -4,7 +4,8 @@
 //
 // Frame: the table frame with object a at its scene placement and b at
 // T_rel (the assembled state T_b = T_a o T_rel with T_a = identity).
-// Role 0: the fingers hold a, the support touches b. Role 1: the reverse.
+// Role::fingers_on_a: the fingers hold a, the support touches b.
+// Role::fingers_on_b: the reverse.
 //
 // A candidate (f1, f2, s) is a pair f1 < f2 of samples on the held object and
 // a sample s on the supported object such that
@@ -45,6 +46,12 @@ struct GraspOptions {
   bool hull_vertex_supports = true;  // also support samples at the pair's hull vertices (see above)
 };
 
+// Which goal object the fingers hold (the other one touches the support).
+enum class Role : int { fingers_on_a = 0, fingers_on_b = 1 };
+inline constexpr std::array<Role, 2> kRoles{Role::fingers_on_a, Role::fingers_on_b};  // in search order
+// 0 or 1: an index for per-role arrays.
+constexpr std::size_t role_index(Role r) { return static_cast<std::size_t>(r); }
+
 // Indices: f1 < f2 into the held object's samples, s into the supported one's.
 struct Triple {
   std::uint32_t f1 = 0, f2 = 0, s = 0;
@@ -70,8 +77,8 @@ class GraspProblem {
   bool support_reachable(int object, std::size_t sample) const;  // condition 4
   // Condition 5 for fingers i, j on `held` and a reachable sample s on the other object.
   bool fingers_clear_of_support(int held, std::size_t i, std::size_t j, std::size_t s) const;
-  static int held_object(int role) { return role; }
-  static int supported_object(int role) { return 1 - role; }
+  static int held_object(Role role) { return static_cast<int>(role); }         // 0: a, 1: b
+  static int supported_object(Role role) { return 1 - static_cast<int>(role); }  // the other one
 
   // Condition 2 alone (opening) for samples i, j of `object`.
   bool opening_ok(int object, std::size_t i, std::size_t j) const;
@@ -82,27 +89,27 @@ class GraspProblem {
   // normal) of the free finger samples answers, for each sample, a box query
   // enclosing the friction-cone sector within reach and the matching normal
   // arc; the exact tests above then decide. Work ~ n log n + pairs tried +
-  // output. Precondition: role 0 or 1.
-  std::vector<Triple> candidates(int role) const;
+  // output.
+  std::vector<Triple> candidates(Role role) const;
   // The paper's method: every triple (s outermost, then f1 < f2) is tested
   // with the same predicates. O(n_held^2 n_supported). `supports` restricts s
   // to the given sample indices (for sampled timing); empty = all.
-  std::vector<Triple> candidates_brute(int role, std::span<const std::uint32_t> supports = {}) const;
+  std::vector<Triple> candidates_brute(Role role, std::span<const std::uint32_t> supports = {}) const;
   // Number of finger pairs passing conditions 1-3 found by the index (for stats).
-  std::size_t finger_pair_count(int role) const;
+  std::size_t finger_pair_count(Role role) const;
 
   // The grasp of a triple (fingers, then support; inward unit normals).
-  Grasp3 grasp(int role, const Triple& t) const;
+  Grasp3 grasp(Role role, const Triple& t) const;
   // The contacts for closure: fingers with gripper.friction, support with
   // support_friction; normals are the exact edge normals (or smoothed ones).
-  std::array<PointContact, 3> contacts(int role, const Triple& t) const;
+  std::array<PointContact, 3> contacts(Role role, const Triple& t) const;
   // Exact 3-contact force closure (spec section 4). Note: condition 3 (closed
   // fingers) already implies it, so every candidate is force closed; the
   // epsilon below is what tells candidates apart.
-  bool force_closed(int role, const Triple& t) const;
+  bool force_closed(Role role, const Triple& t) const;
   // Ferrari-Canny epsilon, torque about the assembled pair's area centroid,
   // scaled by the largest centroid-vertex distance (torque_scale()).
-  double epsilon(int role, const Triple& t) const;
+  double epsilon(Role role, const Triple& t) const;
   Vec2d centroid() const;       // [mm] area centroid of the assembled pair (a and b's areas added)
   double torque_scale() const;  // [mm]
   const Scene& scene() const;
@@ -118,8 +125,8 @@ class GraspProblem {
 struct GraspCounts {
   std::size_t candidates = 0;  // both roles
   std::size_t closed = 0;      // force closed among them
-  std::array<std::size_t, 2> per_role{};
-  std::array<std::size_t, 2> closed_per_role{};
+  std::array<std::size_t, 2> per_role{};         // indexed by role_index
+  std::array<std::size_t, 2> closed_per_role{};  // indexed by role_index
   double enumerate_ms = 0.0, closure_ms = 0.0;
 };
 GraspCounts count_grasps(const GraspProblem& problem, bool brute);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "jig/core/plan.hpp"
 #include "jig/core/scene.hpp"
@@ -29,6 +30,33 @@ struct ArmReach {
   double yaw_tolerance = 0.087; // [rad]
 };
 
+// The numbers that steer the search (how many candidates, directions and
+// positions it tries, in what order). Defaults are the planner's tuned values;
+// validate() (below) names a bad field. The number of ranked grasps tried per
+// role is PlannerOptions::max_grasps_per_role (kept there for its callers).
+struct SearchParams {
+  // Support placements: positions along each support edge, tried in this order
+  // [fraction of the edge from its first vertex].
+  std::vector<double> edge_positions{0.5, 0.3, 0.7, 0.15, 0.85};
+  int positions_per_edge = 5;        // [count] the first this many of edge_positions (1..size)
+  double short_edge_fingers = 4;     // [finger radii] an edge shorter than this gets only its middle (0.5)
+  // Insertion of the held object: directions tried after the centroid line and
+  // H's longest edges.
+  int insert_edge_directions = 2;    // [count] H's longest edges used as directions (both ways: towards S)
+  int insert_directions = 16;        // [count] further directions, evenly spaced around the circle
+  double insert_start_margin = 1.0;  // [mm] extra distance beyond both boxes' diagonals to start the slide from
+  // Two-finger grasps of a moved body (support, clear moves).
+  int max_finger_pairs = 400;        // [count] finger pairs tried, nearest the centroid first
+  // Clear moves (a blocker relocated out of the way).
+  int clear_rings = 8;               // [count] distances tried, ring k at k * clear_ring_step
+  double clear_ring_step = 0.5;      // [body diagonals] spacing of the rings
+  int clear_directions = 8;          // [count] directions per ring, evenly spaced from +x
+  int clear_attempts = 3;            // [count] support-move attempts of S, each after clearing one blocker
+};
+
+// Throws InputError naming the field and its value when `p` is out of range.
+void validate(const SearchParams& p);
+
 struct PlannerOptions {
   std::string ranker = "quality";  // quality | svm:MODEL | random (ranker.hpp)
   // Optional: a ranker built once (make_ranker) and shared by many plans, also
@@ -40,7 +68,8 @@ struct PlannerOptions {
   bool brute = false;              // enumerate candidates with the brute-force reference
   bool allow_clear = true;         // relocate a blocking object (beyond the paper)
   GraspOptions grasp;              // contact sampling
-  int max_grasps_per_role = 400;   // ranked candidates tried per role before giving up on it
+  int max_grasps_per_role = 400;   // [count] ranked candidates tried per role before giving up on it
+  SearchParams search;             // the rest of the numbers that steer the search
   std::optional<ArmReach> arm;     // restrict finger yaw to what such an arm can do
 };
 
