@@ -59,10 +59,7 @@ const bool registered = jig::app::add_command(
         if (a->port.empty()) throw jig::InputError("jig exec: --port DEV is required (or --dry-run)");
         const unsigned baud = a->baud ? a->baud : arm.bus.baud;
         auto transport = jig::arm::open_serial(a->port, baud);
-        jig::arm::BusOptions bo;
-        bo.timeout = std::chrono::microseconds(static_cast<long>(arm.bus.timeout_ms * 1000));
-        bo.retries = arm.bus.retries;
-        jig::arm::Bus bus(*transport, bo);
+        jig::arm::Bus bus(*transport, jig::arm::bus_options(arm));
         jig::arm::ExecLog log(a->log);
         fmt::print(stderr, "jig exec: {} moves, {} steps on {} ({} baud)\n", traj.moves, traj.steps.size(), a->port, baud);
         const auto rep = jig::arm::execute(traj, arm, bus, &log);

@@ -6,6 +6,11 @@
 
 namespace jig::arm {
 
+namespace {
+constexpr std::size_t kReadChunk = 256;                      // bytes taken from the transport per read_some [bytes]
+constexpr std::chrono::microseconds kLeastReadWait{1};       // added to what is left of the timeout [us]
+}  // namespace
+
 const char* to_string(BusStatus s) {
   switch (s) {
     case BusStatus::ok: return "ok";
@@ -50,7 +55,7 @@ BusResult Bus::transact(const Bytes& packet, std::uint8_t id, bool expects_reply
   BusResult result;
   result.id = id;
   const std::string desc = describe_instruction(*decode_exact(packet, StreamKind::instruction));
-  const long timeout_ms = static_cast<long>(options_.timeout.count() / 1000);
+  const auto timeout_ms = std::chrono::duration_cast<std::chrono::milliseconds>(options_.timeout).count();
   BusStatus last = BusStatus::timeout;
   for (int attempt = 1; attempt <= options_.retries + 1; ++attempt) {
     result.attempts = attempt;
@@ -75,9 +80,9 @@ BusResult Bus::transact(const Bytes& packet, std::uint8_t id, bool expects_reply
       // At least one read, even when this thread was descheduled past the deadline:
       // a reply already waiting is taken, not counted as a timeout.
       const auto left = std::max(clock::duration::zero(), deadline - clock::now());
-      std::uint8_t buf[256];
-      const IoResult r = transport_.read_some(
-          buf, std::chrono::duration_cast<std::chrono::microseconds>(left) + std::chrono::microseconds(1));
+      std::uint8_t buf[kReadChunk];
+      const IoResult r =
+          transport_.read_some(buf, std::chrono::duration_cast<std::chrono::microseconds>(left) + kLeastReadWait);
       if (r.status == IoStatus::closed) {
         result.status = BusStatus::port_error;
         result.cause = fmt::format("servo {}: port lost waiting for the reply to {} ({})", id, desc, r.cause);

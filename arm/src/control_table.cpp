@@ -1,7 +1,8 @@
 #include "jig/arm/control_table.hpp"
 
 #include <array>
-#include <cassert>
+
+#include "jig/core/assert.hpp"
 
 namespace jig::arm {
 
@@ -55,7 +56,7 @@ std::optional<ControlEntry> control_entry_at(std::uint8_t address) {
 const ControlEntry& control_entry(std::string_view name) {
   for (const auto& e : ax12a_control_table())
     if (e.name == name) return e;
-  assert(false && "unknown control table entry");
+  JIG_ASSERT(false, "unknown control table entry");
   return kTable.front();
 }
 

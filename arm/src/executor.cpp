@@ -13,11 +13,17 @@ namespace jig::arm {
 
 namespace {
 using clock = std::chrono::steady_clock;
-constexpr int kMaxGoalResends = 3;
+constexpr int kMaxGoalResends = 3;    // SYNC_WRITEs of one step's goals sent again before it stops [count]
 constexpr int kStallPolls = 3;        // gripper unchanged this many polls while closing: it holds the object
 constexpr int kStallUnits = 1;        // "unchanged" [position units]
 constexpr std::uint8_t kPollAddress = reg::goal_position;                      // 30
 constexpr std::uint8_t kPollLength = reg::moving - reg::goal_position + 1;     // 30..46: 17 bytes
+constexpr std::uint8_t kModelNumberLength = 2;         // one word [bytes]
+constexpr std::uint8_t kStatusReturnLevelLength = 1;   // [bytes]
+constexpr std::uint8_t kGoalLength = 4;   // per servo per step: goal position and moving speed, two words [bytes]
+constexpr std::uint8_t kHoldLength = 2;   // hold on stop: goal position, one word [bytes]
+constexpr int kLoadMagnitudeMask = 0x3FF;  // present load bits 0..9: magnitude; bit 10: direction
+constexpr double kVoltageUnitsPerVolt = 10;  // present voltage is in 0.1 V units
 
 struct Poll {
   int goal, present, load, voltage, temperature, moving;
@@ -39,138 +45,136 @@ std::vector<SyncEntry> goal_entries(const ArmConfig& arm, const std::array<int, 
   return e;
 }
 
-std::string step_name(const Trajectory&, const Waypoint& w) {
-  return w.move < 0 ? w.phase : fmt::format("move {} {}", w.move + 1, w.phase);
-}
-}  // namespace
+std::string step_name(const Waypoint& w) { return w.move < 0 ? w.phase : fmt::format("move {} {}", w.move + 1, w.phase); }
 
-ExecReport execute(const Trajectory& traj, const ArmConfig& arm, Bus& bus, ExecLog* log) {
-  const auto t0 = clock::now();
-  ExecReport rep;
-  rep.moves = traj.moves;
-  rep.steps_total = static_cast<int>(traj.steps.size());
-  auto emit = [&](nlohmann::json j) {
-    if (log) log->write(std::move(j));
-  };
-  bus.log = [&](const nlohmann::json& j) { emit(j); };
-  const auto ids = arm.servo_ids();
-  bool have_present = false;
+nlohmann::json servo_json(std::optional<std::uint8_t> servo) { return servo ? nlohmann::json(*servo) : nlohmann::json(); }
 
-  auto finish = [&]() {
-    rep.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
-    rep.bus = bus.stats();
-    emit({{"type", "end"}, {"status", rep.status == ExecStatus::done ? "done" : "stopped"}, {"reason", rep.reason},
-          {"servo", rep.servo ? nlohmann::json(*rep.servo) : nlohmann::json()}, {"steps_done", rep.steps_done},
-          {"steps_total", rep.steps_total}, {"nominal_motion_s", rep.nominal_motion_s}, {"wall_s", rep.wall_s},
-          {"commands", rep.bus.commands}, {"retries", rep.bus.retries}, {"timeouts", rep.bus.timeouts}});
-    bus.log = nullptr;
-    return rep;
-  };
-  auto stop = [&](std::optional<std::uint8_t> servo, std::string reason, bool port_lost) {
-    rep.status = ExecStatus::stopped;
-    rep.servo = servo;
-    rep.reason = std::move(reason);
-    emit({{"type", "stop"}, {"servo", servo ? nlohmann::json(*servo) : nlohmann::json()}, {"reason", rep.reason},
-          {"mode", arm.bus.on_stop == StopMode::torque_off ? "torque_off" : "hold"}});
-    if (!port_lost) {
-      // One broadcast reaches every servo at once; then each one is asked (and answers, where it can).
-      const int retries = bus.options().retries;
-      bus.options().retries = 0;
-      if (arm.bus.on_stop == StopMode::torque_off) {
-        const std::uint8_t off[] = {0};
-        bus.transact(encode_write(kBroadcastId, reg::torque_enable, off), kBroadcastId, false, 0);
-        for (auto id : ids) bus.write(id, reg::torque_enable, off);
-      } else if (have_present) {
-        std::vector<SyncEntry> hold;
-        for (std::size_t i = 0; i < kServos; ++i)
-          hold.push_back({ids[i], {lo(rep.last_present[i]), hi(rep.last_present[i])}});
-        bus.sync_write(reg::goal_position, 2, hold);
-      }
-      bus.options().retries = retries;
-    }
+// One run of `execute`: the report and the bus state it builds. Each step
+// returns false when it has stopped the run (stop() recorded why).
+class Execution {
+ public:
+  Execution(const Trajectory& traj, const ArmConfig& arm, Bus& bus, ExecLog* log)
+      : traj_(traj), arm_(arm), bus_(bus), log_(log), ids_(arm.servo_ids()) {
+    rep_.moves = traj.moves;
+    rep_.steps_total = static_cast<int>(traj.steps.size());
+  }
+
+  ExecReport run() {
+    const ScopedBusLog sink(bus_, [this](const nlohmann::json& j) { emit(j); });
+    emit({{"type", "start"}, {"arm", arm_.name}, {"servos", ids_}, {"steps", rep_.steps_total}, {"moves", rep_.moves}});
+    if (probe() && torque_on()) stream();
     return finish();
-  };
-  auto failed = [&](const BusResult& r) { return stop(r.id, r.cause, r.status == BusStatus::port_error); };
-  auto alarm = [&](const BusResult& r, const std::string& when) {
-    return stop(r.id, fmt::format("servo {}: {} ({})", r.id, describe_error(r.error), when), false);
-  };
-
-  // Probe: every servo answers, is an AX-12, and its alarms are clear.
-  emit({{"type", "start"}, {"arm", arm.name}, {"servos", ids}, {"steps", rep.steps_total}, {"moves", rep.moves}});
-  for (std::size_t i = 0; i < kServos; ++i) {
-    const auto id = ids[i];
-    auto r = bus.ping(id);
-    if (!r.ok()) return failed(r);
-    r = bus.read(id, reg::model_number, 2);
-    if (!r.ok()) {
-      if (r.status == BusStatus::timeout) r.cause += " (it answers PING: status return level 0? jig needs 1 or 2)";
-      return failed(r);
-    }
-    const int model = word(r.data[0], r.data[1]);
-    if (model != kAx12aModelNumber) emit({{"type", "warning"}, {"id", id}, {"what", fmt::format("model number {} is not an AX-12 (12)", model)}});
-    r = bus.read(id, reg::status_return_level, 1);
-    if (!r.ok()) return failed(r);
-    if (r.data[0] < 2) {  // level 1: only READ and PING answer; the bus must not wait for WRITE replies
-      emit({{"type", "warning"}, {"id", id}, {"what", fmt::format("status return level {}", r.data[0])}});
-      bus.options().status_return_level = std::min<int>(bus.options().status_return_level, r.data[0]);
-    }
-    r = bus.read(id, kPollAddress, kPollLength);
-    if (!r.ok()) return failed(r);
-    if (r.error & kStopErrors) return alarm(r, "before the first motion");
-    rep.last_present[i] = decode_poll(r.data).present;
-  }
-  have_present = true;
-  for (auto id : ids) {
-    const std::uint8_t on[] = {1};
-    const auto r = bus.write(id, reg::torque_enable, on);
-    if (!r.ok()) return failed(r);
-    if (r.error & kStopErrors) return alarm(r, "torque on");
   }
 
-  std::array<int, kServos> prev = rep.last_present;
-  const auto poll_interval = std::chrono::duration<double, std::milli>(arm.bus.poll_interval_ms);
-  for (std::size_t s = 0; s < traj.steps.size(); ++s) {
-    const Waypoint& w = traj.steps[s];
-    for (int i = 0; i < kServos; ++i) {  // last guard before the wire
-      const auto [lo_lim, hi_lim] = position_limits(arm, i);
+ private:
+  // Writes one line to the execution log, if there is one.
+  void emit(nlohmann::json j) {
+    if (log_) log_->write(std::move(j));
+  }
+
+  // Every servo answers, is an AX-12, and its alarms are clear; records its position.
+  bool probe() {
+    for (std::size_t i = 0; i < kServos; ++i) {
+      const auto id = ids_[i];
+      auto r = bus_.ping(id);
+      if (!r.ok()) return failed(r);
+      r = bus_.read(id, reg::model_number, kModelNumberLength);
+      if (!r.ok()) {
+        if (r.status == BusStatus::timeout) r.cause += " (it answers PING: status return level 0? jig needs 1 or 2)";
+        return failed(r);
+      }
+      const int model = word(r.data[0], r.data[1]);
+      if (model != kAx12aModelNumber)
+        emit({{"type", "warning"}, {"id", id}, {"what", fmt::format("model number {} is not an AX-12 (12)", model)}});
+      r = bus_.read(id, reg::status_return_level, kStatusReturnLevelLength);
+      if (!r.ok()) return failed(r);
+      if (r.data[0] < 2) {  // level 1: only READ and PING answer; the bus must not wait for WRITE replies
+        emit({{"type", "warning"}, {"id", id}, {"what", fmt::format("status return level {}", r.data[0])}});
+        bus_.options().status_return_level = std::min<int>(bus_.options().status_return_level, r.data[0]);
+      }
+      r = bus_.read(id, kPollAddress, kPollLength);
+      if (!r.ok()) return failed(r);
+      if (r.error & kStopErrors) return alarm(r, "before the first motion");
+      rep_.last_present[i] = decode_poll(r.data).present;
+    }
+    have_present_ = true;
+    return true;
+  }
+
+  // Torque on, servo by servo.
+  bool torque_on() {
+    for (auto id : ids_) {
+      const std::uint8_t on[] = {1};
+      const auto r = bus_.write(id, reg::torque_enable, on);
+      if (!r.ok()) return failed(r);
+      if (r.error & kStopErrors) return alarm(r, "torque on");
+    }
+    return true;
+  }
+
+  // Every step of the trajectory in order, each from where the last one ended.
+  void stream() {
+    std::array<int, kServos> prev = rep_.last_present;
+    for (std::size_t s = 0; s < traj_.steps.size(); ++s) {
+      const Waypoint& w = traj_.steps[s];
+      if (!within_limits(w)) return;
+      const double nominal = step_duration(arm_, prev, w.goal);
+      if (!run_step(s, prev, nominal)) return;
+      prev = w.goal;
+      if (w.closing) prev[kArmJoints] = rep_.last_present[kArmJoints];
+      rep_.nominal_motion_s += nominal;
+      ++rep_.steps_done;
+    }
+  }
+
+  // The last guard before the wire: every goal of `w` within its servo's position limits.
+  bool within_limits(const Waypoint& w) {
+    for (int i = 0; i < kServos; ++i) {
+      const auto [lo_lim, hi_lim] = position_limits(arm_, i);
       const int g = w.goal[static_cast<std::size_t>(i)];
       if (g < lo_lim || g > hi_lim)
-        return stop(ids[static_cast<std::size_t>(i)],
-                    fmt::format("refusing goal {} outside {}..{} ({})", g, lo_lim, hi_lim, step_name(traj, w)), false);
+        return stop(ids_[static_cast<std::size_t>(i)],
+                    fmt::format("refusing goal {} outside {}..{} ({})", g, lo_lim, hi_lim, step_name(w)), false);
     }
-    const auto speed = step_speeds(arm, prev, w.goal);
-    const double nominal = step_duration(arm, prev, w.goal);
+    return true;
+  }
+
+  // Step `s`: one SYNC_WRITE of goals and speeds, then polls until every servo
+  // arrives (the gripper also when it stalls closing on the object), the
+  // goals are resent when a poll shows them lost, or the step times out.
+  bool run_step(std::size_t s, const std::array<int, kServos>& prev, double nominal_s) {
+    const Waypoint& w = traj_.steps[s];
+    const auto speed = step_speeds(arm_, prev, w.goal);
     emit({{"type", "step"}, {"index", s}, {"move", w.move}, {"phase", w.phase}, {"goal", w.goal}, {"speed", speed},
-          {"nominal_s", nominal}});
-    const auto entries = goal_entries(arm, w.goal, speed);
-    auto r = bus.sync_write(kPollAddress, 4, entries);
-    ++rep.sync_writes;
-    if (!r.ok()) return failed(r);
-    const auto deadline = clock::now() + std::chrono::duration<double>(nominal * arm.bus.step_timeout_factor +
-                                                                       arm.bus.step_timeout_margin_s);
+          {"nominal_s", nominal_s}});
+    const auto entries = goal_entries(arm_, w.goal, speed);
+    if (!send_goals(entries)) return false;
+    const double timeout_s = nominal_s * arm_.bus.step_timeout_factor + arm_.bus.step_timeout_margin_s;
+    const auto deadline = clock::now() + std::chrono::duration<double>(timeout_s);
+    const auto poll_interval = std::chrono::duration<double, std::milli>(arm_.bus.poll_interval_ms);
     std::array<bool, kServos> arrived{};
     std::array<int, kServos> stall{};
-    std::array<int, kServos> last = rep.last_present;
+    std::array<int, kServos> last = rep_.last_present;
     int resends = 0;
     for (;;) {
       std::this_thread::sleep_for(poll_interval);
       bool resend = false;
       for (std::size_t i = 0; i < kServos; ++i) {
         if (arrived[i]) continue;
-        r = bus.read(ids[i], kPollAddress, kPollLength);
-        ++rep.polls;
+        const auto r = bus_.read(ids_[i], kPollAddress, kPollLength);
+        ++rep_.polls;
         if (!r.ok()) return failed(r);
         const Poll p = decode_poll(r.data);
-        rep.last_present[i] = p.present;
+        rep_.last_present[i] = p.present;
         if (r.error & kStopErrors)
-          return alarm(r, fmt::format("{}: present {} goal {} load {} temperature {} C voltage {:.1f} V",
-                                      step_name(traj, w), p.present, w.goal[i], p.load & 0x3FF, p.temperature,
-                                      p.voltage / 10.0));
+          return alarm(r, fmt::format("{}: present {} goal {} load {} temperature {} C voltage {:.1f} V", step_name(w),
+                                      p.present, w.goal[i], p.load & kLoadMagnitudeMask, p.temperature,
+                                      p.voltage / kVoltageUnitsPerVolt));
         if (p.goal != w.goal[i]) {
           resend = true;  // the broadcast was lost on the wire
           continue;
         }
-        if (!p.moving && std::abs(p.present - w.goal[i]) <= arm.motion.arrive_tolerance) arrived[i] = true;
+        if (!p.moving && std::abs(p.present - w.goal[i]) <= arm_.motion.arrive_tolerance) arrived[i] = true;
         if (w.closing && i == kArmJoints) {
           stall[i] = std::abs(p.present - last[i]) <= kStallUnits ? stall[i] + 1 : 0;
           if (stall[i] >= kStallPolls) arrived[i] = true;  // closed on the object
@@ -179,33 +183,106 @@ ExecReport execute(const Trajectory& traj, const ArmConfig& arm, Bus& bus, ExecL
       }
       if (resend) {
         if (++resends > kMaxGoalResends) {
-          std::size_t i = 0;
-          while (arrived[i]) ++i;
-          return stop(ids[i], fmt::format("servo {}: goal not taken after {} SYNC_WRITEs ({})", ids[i], resends,
-                                          step_name(traj, w)), false);
+          const auto id = ids_[first_not_arrived(arrived)];
+          return stop(id, fmt::format("servo {}: goal not taken after {} SYNC_WRITEs ({})", id, resends, step_name(w)),
+                      false);
         }
-        ++rep.goal_resends;
+        ++rep_.goal_resends;
         emit({{"type", "resend"}, {"index", s}});
-        r = bus.sync_write(kPollAddress, 4, entries);
-        ++rep.sync_writes;
-        if (!r.ok()) return failed(r);
+        if (!send_goals(entries)) return false;
         continue;
       }
-      if (std::all_of(arrived.begin(), arrived.end(), [](bool a) { return a; })) break;
+      if (std::all_of(arrived.begin(), arrived.end(), [](bool a) { return a; })) return true;
       if (clock::now() > deadline) {
-        std::size_t i = 0;
-        while (arrived[i]) ++i;
-        return stop(ids[i], fmt::format("servo {}: did not reach goal {} within {:.2f} s (present {}, {})", ids[i],
-                                        w.goal[i], nominal * arm.bus.step_timeout_factor + arm.bus.step_timeout_margin_s,
-                                        rep.last_present[i], step_name(traj, w)), false);
+        const std::size_t i = first_not_arrived(arrived);
+        return stop(ids_[i], fmt::format("servo {}: did not reach goal {} within {:.2f} s (present {}, {})", ids_[i],
+                                         w.goal[i], timeout_s, rep_.last_present[i], step_name(w)), false);
       }
     }
-    prev = w.goal;
-    if (w.closing) prev[kArmJoints] = rep.last_present[kArmJoints];
-    rep.nominal_motion_s += nominal;
-    ++rep.steps_done;
   }
-  return finish();
+
+  // One broadcast of the step's goals and speeds.
+  bool send_goals(const std::vector<SyncEntry>& entries) {
+    const auto r = bus_.sync_write(kPollAddress, kGoalLength, entries);
+    ++rep_.sync_writes;
+    return r.ok() || failed(r);
+  }
+
+  // Index of the first servo that has not arrived. Precondition: there is one.
+  static std::size_t first_not_arrived(const std::array<bool, kServos>& arrived) {
+    std::size_t i = 0;
+    while (arrived[i]) ++i;
+    return i;
+  }
+
+  // A failed transaction stops the run (no stop commands when the port is gone).
+  bool failed(const BusResult& r) { return stop(r.id, r.cause, r.status == BusStatus::port_error); }
+  // A servo alarm stops the run, naming the alarm and when it came.
+  bool alarm(const BusResult& r, const std::string& when) {
+    return stop(r.id, fmt::format("servo {}: {} ({})", r.id, describe_error(r.error), when), false);
+  }
+
+  // Records why the run stops, logs it and, unless the port is lost, makes the arm safe.
+  bool stop(std::optional<std::uint8_t> servo, std::string reason, bool port_lost) {
+    rep_.status = ExecStatus::stopped;
+    rep_.servo = servo;
+    rep_.reason = std::move(reason);
+    emit({{"type", "stop"}, {"servo", servo_json(servo)}, {"reason", rep_.reason},
+          {"mode", arm_.bus.on_stop == StopMode::torque_off ? "torque_off" : "hold"}});
+    if (!port_lost) safe_stop();
+    return false;
+  }
+
+  // One broadcast reaches every servo at once; then each one is asked (and
+  // answers, where it can). No retries: a servo that does not answer is not waited for.
+  void safe_stop() {
+    const int retries = bus_.options().retries;
+    bus_.options().retries = 0;
+    if (arm_.bus.on_stop == StopMode::torque_off) {
+      const std::uint8_t off[] = {0};
+      bus_.transact(encode_write(kBroadcastId, reg::torque_enable, off), kBroadcastId, false, 0);
+      for (auto id : ids_) bus_.write(id, reg::torque_enable, off);
+    } else if (have_present_) {
+      std::vector<SyncEntry> hold;
+      for (std::size_t i = 0; i < kServos; ++i)
+        hold.push_back({ids_[i], {lo(rep_.last_present[i]), hi(rep_.last_present[i])}});
+      bus_.sync_write(reg::goal_position, kHoldLength, hold);
+    }
+    bus_.options().retries = retries;
+  }
+
+  // Completes the report and logs the "end" line.
+  ExecReport finish() {
+    rep_.wall_s = std::chrono::duration<double>(clock::now() - t0_).count();
+    rep_.bus = bus_.stats();
+    emit({{"type", "end"}, {"status", rep_.status == ExecStatus::done ? "done" : "stopped"}, {"reason", rep_.reason},
+          {"servo", servo_json(rep_.servo)}, {"steps_done", rep_.steps_done}, {"steps_total", rep_.steps_total},
+          {"nominal_motion_s", rep_.nominal_motion_s}, {"wall_s", rep_.wall_s}, {"commands", rep_.bus.commands},
+          {"retries", rep_.bus.retries}, {"timeouts", rep_.bus.timeouts}});
+    return rep_;
+  }
+
+  const clock::time_point t0_ = clock::now();
+  const Trajectory& traj_;
+  const ArmConfig& arm_;
+  Bus& bus_;
+  ExecLog* log_;
+  const std::vector<std::uint8_t> ids_;
+  ExecReport rep_;
+  bool have_present_ = false;  // rep_.last_present holds every servo's position
+};
+}  // namespace
+
+BusOptions bus_options(const ArmConfig& arm) {
+  constexpr double kMicrosecondsPerMillisecond = 1000;
+  BusOptions o;
+  o.timeout = std::chrono::microseconds(static_cast<long>(arm.bus.timeout_ms * kMicrosecondsPerMillisecond));
+  o.retries = arm.bus.retries;
+  return o;
+}
+
+ExecReport execute(const Trajectory& traj, const ArmConfig& arm, Bus& bus, ExecLog* log) {
+  return Execution(traj, arm, bus, log).run();
 }
 
 std::vector<std::string> dry_run_lines(const Trajectory& traj, const ArmConfig& arm) {
@@ -217,8 +294,8 @@ std::vector<std::string> dry_run_lines(const Trajectory& traj, const ArmConfig& 
   out.push_back("# probe");
   for (auto id : ids) {
     packet(encode_ping(id));
-    packet(encode_read(id, reg::model_number, 2));
-    packet(encode_read(id, reg::status_return_level, 1));
+    packet(encode_read(id, reg::model_number, kModelNumberLength));
+    packet(encode_read(id, reg::status_return_level, kStatusReturnLevelLength));
     packet(encode_read(id, kPollAddress, kPollLength));
   }
   out.push_back("# torque on");
@@ -233,8 +310,8 @@ std::vector<std::string> dry_run_lines(const Trajectory& traj, const ArmConfig& 
     const double t = step_duration(arm, prev, w.goal);
     total += t;
     out.push_back(fmt::format("# step {}/{}: {} ({:.3f} s nominal); then READ addr {} len {} from each servo until it arrives",
-                              s + 1, traj.steps.size(), step_name(traj, w), t, kPollAddress, kPollLength));
-    packet(encode_sync_write(kPollAddress, 4, goal_entries(arm, w.goal, step_speeds(arm, prev, w.goal))));
+                              s + 1, traj.steps.size(), step_name(w), t, kPollAddress, kPollLength));
+    packet(encode_sync_write(kPollAddress, kGoalLength, goal_entries(arm, w.goal, step_speeds(arm, prev, w.goal))));
     prev = w.goal;
   }
   out.push_back(fmt::format("# {} moves, {} steps, {:.2f} s of motion at the configured speeds (from home)", traj.moves,

@@ -2,7 +2,7 @@
 
 #include <fmt/core.h>
 
-#include <cassert>
+#include "jig/core/assert.hpp"
 
 namespace jig::arm {
 
@@ -64,7 +64,7 @@ std::uint8_t checksum(std::span<const std::uint8_t> bytes) {
 }
 
 Bytes encode(std::uint8_t id, std::uint8_t code, std::span<const std::uint8_t> params) {
-  assert(params.size() + 2 <= kMaxLength);
+  JIG_ASSERT(params.size() + 2 <= kMaxLength, "encode: too many parameters for one packet");
   Bytes out;
   out.reserve(params.size() + 6);
   out.push_back(kHeader);
@@ -111,7 +111,7 @@ Bytes encode_sync_write(std::uint8_t address, std::uint8_t length, std::span<con
   p.push_back(address);
   p.push_back(length);
   for (const auto& e : entries) {
-    assert(e.data.size() == length);
+    JIG_ASSERT(e.data.size() == length, "encode_sync_write: an entry's data is not `length` bytes");
     p.push_back(e.id);
     p.insert(p.end(), e.data.begin(), e.data.end());
   }

@@ -15,9 +15,10 @@ option(JIG_FUZZ "Build the libFuzzer targets (clang)" OFF)
 if(JIG_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   # The parser's own sources are compiled in, so that libFuzzer's coverage instrumentation sees them.
   add_executable(fuzz_arm_parser fuzz/parser_fuzz.cpp
-    ${PROJECT_SOURCE_DIR}/arm/src/parser.cpp ${PROJECT_SOURCE_DIR}/arm/src/protocol.cpp)
+    ${PROJECT_SOURCE_DIR}/arm/src/parser.cpp ${PROJECT_SOURCE_DIR}/arm/src/protocol.cpp
+    ${PROJECT_SOURCE_DIR}/core/src/assert.cpp)  # protocol.cpp's JIG_ASSERT
   jig_target(fuzz_arm_parser)
-  target_include_directories(fuzz_arm_parser PRIVATE ${PROJECT_SOURCE_DIR}/arm/include)
+  target_include_directories(fuzz_arm_parser PRIVATE ${PROJECT_SOURCE_DIR}/arm/include ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(fuzz_arm_parser PRIVATE fmt::fmt)
   target_compile_options(fuzz_arm_parser PRIVATE -fsanitize=fuzzer,address)
   target_link_options(fuzz_arm_parser PRIVATE -fsanitize=fuzzer,address)

@@ -6,6 +6,7 @@
 #include "jig/arm/control_table.hpp"
 #include "jig/arm/sim.hpp"
 #include "jig/arm/error.hpp"
+#include "test_util.hpp"
 
 using namespace jig::arm;
 using namespace std::chrono_literals;
@@ -59,10 +60,7 @@ TEST(Bus, TimeoutIsAResultNamingServoAndCause) {
 }
 
 TEST(Bus, CorruptRepliesAreRetriedThenReported) {
-  SimOptions o;
-  o.corrupt = 1.0;
-  o.seed = 5;
-  SimTransport t(o);
+  SimTransport t(test::faulty_sim(0.0, 1.0, 5));
   Bus bus(t, fast());
   const auto r = bus.ping(1);
   EXPECT_NE(r.status, BusStatus::ok);
@@ -71,11 +69,7 @@ TEST(Bus, CorruptRepliesAreRetriedThenReported) {
 }
 
 TEST(Bus, RetriesRecoverFromDropsAndCorruption) {
-  SimOptions o;
-  o.drop = 0.2;
-  o.corrupt = 0.1;
-  o.seed = 11;
-  SimTransport t(o);
+  SimTransport t(test::faulty_sim(0.2, 0.1, 11));
   Bus bus(t, fast());
   int ok = 0;
   for (int i = 0; i < 500; ++i) ok += bus.read(1 + i % 5, reg::present_position, 2).ok();
@@ -123,10 +117,6 @@ TEST(Bus, SerialPortAgainstPtySim) {
 }
 
 TEST(Bus, OpenMissingPortThrowsDeviceErrorNamingIt) {
-  try {
-    open_serial("/dev/jig-no-such-port");
-    FAIL();
-  } catch (const jig::arm::DeviceError& e) {
-    EXPECT_NE(std::string(e.what()).find("/dev/jig-no-such-port: cannot open serial port"), std::string::npos) << e.what();
-  }
+  const std::string e = jig::test::error_of<DeviceError>([] { open_serial("/dev/jig-no-such-port"); });
+  EXPECT_NE(e.find("/dev/jig-no-such-port: cannot open serial port"), std::string::npos) << e;
 }

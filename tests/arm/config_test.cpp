@@ -17,13 +17,9 @@ std::string edited(const std::string& from, const std::string& to) {
   EXPECT_NE(at, std::string::npos) << from;
   return s.replace(at, from.size(), to);
 }
+// The message of the InputError that parsing `text` as arm.json throws.
 std::string error_of(const std::string& text) {
-  try {
-    parse_arm_config(text, "arm.json");
-  } catch (const jig::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return jig::test::error_of<jig::InputError>([&] { parse_arm_config(text, "arm.json"); });
 }
 }  // namespace
 
@@ -63,12 +59,8 @@ TEST(ArmConfig, ErrorsNameFileFieldAndValue) {
   EXPECT_EQ(error_of(edited("\"home_deg\": [0, 0, 90, 90]", "\"home_deg\": [0, 0, 130, 90]")),
             "arm.json: motion.home_deg[2]: 130 deg is outside the elbow limits");
   EXPECT_EQ(error_of("{").rfind("arm.json: not JSON", 0), 0u) << error_of("{");
-  try {
-    read_arm_config("/nonexistent/arm.json");
-    FAIL();
-  } catch (const jig::InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/arm.json: cannot read file", 0), 0u) << e.what();
-  }
+  const std::string missing = jig::test::error_of<jig::InputError>([] { read_arm_config("/nonexistent/arm.json"); });
+  EXPECT_EQ(missing.rfind("/nonexistent/arm.json: cannot read file", 0), 0u) << missing;
 }
 
 TEST(ArmConfig, UnknownFieldsWarn) {

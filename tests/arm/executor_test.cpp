@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "jig/arm/control_table.hpp"
+#include "jig/arm/error.hpp"
 #include "jig/arm/executor.hpp"
 #include "jig/arm/sim.hpp"
 #include "test_util.hpp"
@@ -18,10 +19,11 @@ Trajectory fixture_trajectory(const ArmConfig& arm) {
   return *r.trajectory;
 }
 
-BusOptions bus_options(const ArmConfig& arm) {
-  BusOptions o;
-  o.timeout = std::chrono::microseconds(static_cast<long>(arm.bus.timeout_ms * 1000));
-  o.retries = arm.bus.retries;
+// The simulator, kFastTime times faster than real time, with these faults.
+SimOptions fast_sim(std::vector<SimFault> faults = {}) {
+  SimOptions o;
+  o.time_scale = kFastTime;
+  o.faults = std::move(faults);
   return o;
 }
 
@@ -101,14 +103,67 @@ class LossyBroadcastTransport final : public Transport {
   Transport& inner_;
   int every_, syncs_ = 0;
 };
+// A transport whose `throw_at`-th write throws DeviceError (a driver giving up); the others pass.
+class ThrowingTransport final : public Transport {
+ public:
+  ThrowingTransport(Transport& inner, int throw_at) : inner_(inner), left_(throw_at) {}
+  IoResult write(std::span<const std::uint8_t> b) override {
+    if (--left_ == 0) throw DeviceError("write failed");
+    return inner_.write(b);
+  }
+  IoResult read_some(std::span<std::uint8_t> b, std::chrono::microseconds t) override { return inner_.read_some(b, t); }
+  void discard_input() override { inner_.discard_input(); }
+
+ private:
+  Transport& inner_;
+  int left_;
+};
 }  // namespace
+
+// The executor's bus log sink lives only while execute() runs: afterwards the
+// bus logs to the sink it had before, never into the (finished) execution log.
+TEST(Executor, RestoresTheBusLogSinkOnReturn) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimTransport t(fast_sim({{1, kOverload, 2}}));
+  Bus bus(t, bus_options(arm));
+  int before = 0;
+  bus.log = [&](const nlohmann::json&) { ++before; };
+  {
+    ExecLog log(test::tmp("exec-sink.jsonl"));
+    const auto rep = execute(traj, arm, bus, &log);
+    EXPECT_EQ(rep.status, ExecStatus::stopped);
+    EXPECT_EQ(before, 0) << "while it runs, the bus logs into the execution log only";
+    const std::size_t lines = log.lines();
+    EXPECT_GT(lines, 0u);
+    ASSERT_TRUE(bus.ping(1).ok());
+    EXPECT_EQ(log.lines(), lines) << "a transaction after execute() is not in its log";
+  }
+  EXPECT_EQ(before, 2) << "the PING's cmd and reply go to the previous sink";
+}
+
+TEST(Executor, RestoresTheBusLogSinkWhenItThrows) {
+  const ArmConfig arm = test::fast_arm();
+  const Trajectory traj = fixture_trajectory(arm);
+  SimTransport sim(fast_sim());
+  ThrowingTransport t(sim, 3);
+  Bus bus(t, bus_options(arm));
+  int before = 0;
+  bus.log = [&](const nlohmann::json&) { ++before; };
+  {
+    ExecLog log(test::tmp("exec-throw.jsonl"));
+    EXPECT_EQ(jig::test::error_of<DeviceError>([&] { (void)execute(traj, arm, bus, &log); }), "write failed");
+    EXPECT_EQ(before, 0);
+  }
+  // The execution log is gone: a sink still writing into it would be a use after free.
+  ASSERT_TRUE(bus.ping(1).ok());
+  EXPECT_EQ(before, 2);
+}
 
 TEST(Executor, LostBroadcastGoalsAreSeenInThePollAndSentAgain) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
-  SimOptions o;
-  o.time_scale = kFastTime;
-  SimTransport sim(o);
+  SimTransport sim(fast_sim());
   LossyBroadcastTransport t(sim, 5);
   Bus bus(t, bus_options(arm));
   const auto rep = execute(traj, arm, bus, nullptr);
@@ -122,9 +177,7 @@ TEST(Executor, LostBroadcastGoalsAreSeenInThePollAndSentAgain) {
 TEST(Executor, FixturePlanEndsWithEveryServoAtItsFinalTarget) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
-  SimOptions o;
-  o.time_scale = kFastTime;
-  SimTransport t(o);
+  SimTransport t(fast_sim());
   GoalAudit audit{&arm};
   t.bus().log = std::ref(audit);
   Bus bus(t, bus_options(arm));
@@ -166,10 +219,7 @@ TEST(Executor, FixturePlanEndsWithEveryServoAtItsFinalTarget) {
 TEST(Executor, OverloadStopsWithTorqueOffNamingTheServo) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
-  SimOptions o;
-  o.time_scale = kFastTime;
-  o.faults = {{3, kOverload, 6}};
-  SimTransport t(o);
+  SimTransport t(fast_sim({{3, kOverload, 6}}));
   Bus bus(t, bus_options(arm));
   const auto rep = execute(traj, arm, bus, nullptr);
   ASSERT_EQ(rep.status, ExecStatus::stopped);
@@ -184,10 +234,7 @@ TEST(Executor, HoldModeKeepsTorqueAndFreezesGoals) {
   ArmConfig arm = test::fast_arm();
   arm.bus.on_stop = StopMode::hold;
   const Trajectory traj = fixture_trajectory(arm);
-  SimOptions o;
-  o.time_scale = kFastTime;
-  o.faults = {{5, kOverheating, 4}};
-  SimTransport t(o);
+  SimTransport t(fast_sim({{5, kOverheating, 4}}));
   Bus bus(t, bus_options(arm));
   const auto rep = execute(traj, arm, bus, nullptr);
   ASSERT_EQ(rep.status, ExecStatus::stopped);
@@ -205,11 +252,8 @@ TEST(Executor, DropsAndCorruptionCompleteOrStopSafelyNeverOutsideLimits) {
   const Trajectory traj = fixture_trajectory(arm);
   int done = 0;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    SimOptions o;
+    SimOptions o = test::faulty_sim(0.05, 0.01, seed);
     o.time_scale = kFastTime;
-    o.drop = 0.05;
-    o.corrupt = 0.01;
-    o.seed = seed;
     SimTransport t(o);
     GoalAudit audit{&arm};
     t.bus().log = std::ref(audit);
@@ -233,9 +277,7 @@ TEST(Executor, DropsAndCorruptionCompleteOrStopSafelyNeverOutsideLimits) {
 TEST(Executor, LostPortStopsWithACompleteLog) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
-  SimOptions o;
-  o.time_scale = kFastTime;
-  SimTransport sim(o);
+  SimTransport sim(fast_sim());
   LosingTransport t(sim, 120);
   Bus bus(t, bus_options(arm));
   const auto log_path = test::tmp("exec-lost.jsonl");
@@ -261,9 +303,7 @@ TEST(Executor, LostPortStopsWithACompleteLog) {
 TEST(Executor, StatusReturnLevel1IsDetectedAndHonoured) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
-  SimOptions o;
-  o.time_scale = kFastTime;
-  SimTransport t(o);
+  SimTransport t(fast_sim());
   Bus bus(t, bus_options(arm));
   for (auto id : arm.servo_ids()) {
     const std::uint8_t one[] = {1};

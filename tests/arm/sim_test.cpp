@@ -3,6 +3,7 @@
 #include "jig/arm/control_table.hpp"
 #include "jig/arm/sim.hpp"
 #include "jig/core/error.hpp"
+#include "test_util.hpp"
 
 using namespace jig::arm;
 
@@ -134,11 +135,7 @@ TEST(Sim, StatusReturnLevelRegWriteActionSyncWriteReset) {
 }
 
 TEST(Sim, DropAndCorruptAtTheirRates) {
-  SimOptions o;
-  o.drop = 0.05;
-  o.corrupt = 0.01;
-  o.seed = 99;
-  BusSim bus(o);
+  BusSim bus(test::faulty_sim(0.05, 0.01, 99));
   int good = 0, bad = 0, none = 0;
   const int n = 20000;
   for (int i = 0; i < n; ++i) {
@@ -154,22 +151,16 @@ TEST(Sim, DropAndCorruptAtTheirRates) {
 
 TEST(Sim, IdListAndFaultParsing) {
   EXPECT_EQ(parse_id_list("1-3,7", "--servos"), (std::vector<std::uint8_t>{1, 2, 3, 7}));
-  try {
-    parse_id_list("1,x", "--servos");
-    FAIL();
-  } catch (const jig::InputError& e) {
-    EXPECT_STREQ(e.what(), "--servos: \"1,x\": expected ids like 1,2,3 or 1-5");
-  }
-  EXPECT_THROW(parse_id_list("1,1", "--servos"), jig::InputError);
-  EXPECT_THROW(parse_id_list("300", "--servos"), jig::InputError);
+  auto id_list_error = [](const std::string& text) {
+    return jig::test::error_of<jig::InputError>([&] { parse_id_list(text, "--servos"); });
+  };
+  EXPECT_EQ(id_list_error("1,x"), "--servos: \"1,x\": expected ids like 1,2,3 or 1-5");
+  EXPECT_EQ(id_list_error("1,1"), "--servos: \"1,1\": an id is listed twice");
+  EXPECT_EQ(id_list_error("300"), "--servos: \"300\": id 300 out of range 0..253");
   const auto f = parse_fault("3:overload@5");
   EXPECT_EQ(f.id, 3);
   EXPECT_EQ(f.error_bit, kOverload);
   EXPECT_EQ(f.after_goals, 5);
-  try {
-    parse_fault("3:fire@1");
-    FAIL();
-  } catch (const jig::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown alarm \"fire\""), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(jig::test::error_of<jig::InputError>([] { parse_fault("3:fire@1"); }),
+            "--fault: \"3:fire@1\": unknown alarm \"fire\" (overload, overheating, voltage)");
 }

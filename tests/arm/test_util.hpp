@@ -3,7 +3,9 @@
 #include <filesystem>
 #include <string>
 
+#include "../common/test_support.hpp"
 #include "jig/arm/config.hpp"
+#include "jig/arm/sim.hpp"
 #include "jig/core/file_io.hpp"
 
 namespace jig::arm::test {
@@ -22,6 +24,14 @@ inline ArmConfig fast_arm() {
   a.bus.timeout_ms = 2;
   a.bus.poll_interval_ms = 1;
   return a;
+}
+// A simulator that drops and corrupts replies at these rates [probability], seeded.
+inline SimOptions faulty_sim(double drop, double corrupt, std::uint64_t seed) {
+  SimOptions o;
+  o.drop = drop;
+  o.corrupt = corrupt;
+  o.seed = seed;
+  return o;
 }
 
 }  // namespace jig::arm::test

@@ -7,6 +7,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "jig/arm/parser.hpp"
 #include "jig/arm/protocol.hpp"
@@ -62,7 +63,9 @@ class Bus {
   const BusStats& stats() const { return stats_; }
   BusOptions& options() { return options_; }
   // Every command, reply, timeout and garbage, as one JSON object each.
-  std::function<void(const nlohmann::json&)> log;
+  // Installed for a while by ScopedBusLog; empty: nothing is logged.
+  using LogSink = std::function<void(const nlohmann::json&)>;
+  LogSink log;
 
  private:
   bool expects_reply(std::uint8_t id, Instruction inst) const;
@@ -73,6 +76,21 @@ class Bus {
   BusOptions options_;
   PacketParser parser_{StreamKind::status};
   BusStats stats_;
+};
+
+// Installs `sink` as the bus's log for its lifetime; the destructor puts the
+// previous sink back (also when an exception unwinds), so no sink outlives
+// what it refers to.
+class ScopedBusLog {
+ public:
+  ScopedBusLog(Bus& bus, Bus::LogSink sink) : bus_(bus), previous_(std::exchange(bus.log, std::move(sink))) {}
+  ~ScopedBusLog() { bus_.log = std::move(previous_); }
+  ScopedBusLog(const ScopedBusLog&) = delete;
+  ScopedBusLog& operator=(const ScopedBusLog&) = delete;
+
+ private:
+  Bus& bus_;
+  Bus::LogSink previous_;
 };
 
 }  // namespace jig::arm

@@ -32,7 +32,12 @@ struct ExecReport {
   BusStats bus;
 };
 
-// Preconditions: the trajectory came from plan_trajectory(…, arm). `log` may be null.
+// The bus settings of the arm's config: timeout per attempt and retries.
+BusOptions bus_options(const ArmConfig& arm);
+
+// Preconditions: the trajectory came from plan_trajectory(…, arm). `log` may be
+// null. While it runs, the bus logs into `log` (ScopedBusLog); on return or an
+// exception the bus's previous log sink is back.
 ExecReport execute(const Trajectory& trajectory, const ArmConfig& arm, Bus& bus, ExecLog* log);
 
 // The instruction packets `execute` sends, in order, without a port (polls
