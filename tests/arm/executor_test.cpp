@@ -65,16 +65,21 @@ std::vector<nlohmann::json> read_log(const std::filesystem::path& path) {
   return out;
 }
 
-// A transport that loses the port after `writes_left` writes.
-class LosingTransport final : public Transport {
+// A transport that fails after `writes_left` writes: from then on the port is
+// lost (lose_port), or only that next write throws DeviceError, a driver giving up (throw_once).
+enum class Failure { lose_port, throw_once };
+class FailingTransport final : public Transport {
  public:
-  LosingTransport(Transport& inner, int writes_left) : inner_(inner), left_(writes_left) {}
+  FailingTransport(Transport& inner, int writes_left, Failure failure = Failure::lose_port)
+      : inner_(inner), left_(writes_left), failure_(failure) {}
   IoResult write(std::span<const std::uint8_t> b) override {
-    if (left_-- <= 0) return {IoStatus::closed, 0, "Input/output error"};
+    const int left = left_--;
+    if (failure_ == Failure::lose_port && left <= 0) return {IoStatus::closed, 0, "Input/output error"};
+    if (failure_ == Failure::throw_once && left == 0) throw DeviceError("write failed");
     return inner_.write(b);
   }
   IoResult read_some(std::span<std::uint8_t> b, std::chrono::microseconds t) override {
-    if (left_ <= 0) return {IoStatus::closed, 0, "Input/output error"};
+    if (failure_ == Failure::lose_port && left_ <= 0) return {IoStatus::closed, 0, "Input/output error"};
     return inner_.read_some(b, t);
   }
   void discard_input() override { inner_.discard_input(); }
@@ -82,6 +87,7 @@ class LosingTransport final : public Transport {
  private:
   Transport& inner_;
   int left_;
+  Failure failure_;
 };
 // A transport that loses every `every`-th SYNC_WRITE on the wire (it never reaches the servos).
 class LossyBroadcastTransport final : public Transport {
@@ -102,21 +108,6 @@ class LossyBroadcastTransport final : public Transport {
  private:
   Transport& inner_;
   int every_, syncs_ = 0;
-};
-// A transport whose `throw_at`-th write throws DeviceError (a driver giving up); the others pass.
-class ThrowingTransport final : public Transport {
- public:
-  ThrowingTransport(Transport& inner, int throw_at) : inner_(inner), left_(throw_at) {}
-  IoResult write(std::span<const std::uint8_t> b) override {
-    if (--left_ == 0) throw DeviceError("write failed");
-    return inner_.write(b);
-  }
-  IoResult read_some(std::span<std::uint8_t> b, std::chrono::microseconds t) override { return inner_.read_some(b, t); }
-  void discard_input() override { inner_.discard_input(); }
-
- private:
-  Transport& inner_;
-  int left_;
 };
 }  // namespace
 
@@ -146,7 +137,7 @@ TEST(Executor, RestoresTheBusLogSinkWhenItThrows) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
   SimTransport sim(fast_sim());
-  ThrowingTransport t(sim, 3);
+  FailingTransport t(sim, 2, Failure::throw_once);
   Bus bus(t, bus_options(arm));
   int before = 0;
   bus.log = [&](const nlohmann::json&) { ++before; };
@@ -278,7 +269,7 @@ TEST(Executor, LostPortStopsWithACompleteLog) {
   const ArmConfig arm = test::fast_arm();
   const Trajectory traj = fixture_trajectory(arm);
   SimTransport sim(fast_sim());
-  LosingTransport t(sim, 120);
+  FailingTransport t(sim, 120);
   Bus bus(t, bus_options(arm));
   const auto log_path = test::tmp("exec-lost.jsonl");
   std::filesystem::remove(log_path);
