@@ -2,12 +2,14 @@
 // exact rationals (CGAL number types; the predicates are polynomial in the
 // inputs because friction-cone edges n -/+ mu t are not normalised).
 #include <CGAL/FPU.h>
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "closure_core.hpp"
+#include "jig/core/assert.hpp"
+#include "jig/core/error.hpp"
 
 namespace jig::grasp {
 namespace detail {
@@ -282,7 +284,7 @@ ClosureCertificate certificate(const std::array<const XContact*, 3>& c) {
           found = true;
         }
       }
-      if (!found) throw std::logic_error("closure_certificate: no simplicial cone holds -w_k (bug)");
+      JIG_ASSERT(found, "closure_certificate: no simplicial cone holds -w_k (bug)");
     }
     for (int k = 0; k < 6; ++k) cert.lambda[k] = CGAL::to_double(lambda[k]);
   } else if (!cert.rank_deficient) {
@@ -313,7 +315,9 @@ namespace {
 void check_contact(const PointContact& c) {
   if (!std::isfinite(c.p.x) || !std::isfinite(c.p.y) || !std::isfinite(c.n_in.x) || !std::isfinite(c.n_in.y) ||
       !std::isfinite(c.mu) || c.mu < 0 || (c.n_in.x == 0 && c.n_in.y == 0))
-    throw std::invalid_argument("grasp closure: contact needs finite values, a non-zero normal and mu >= 0");
+    throw InputError(fmt::format("grasp closure: contact needs finite values, a non-zero normal and mu >= 0 "
+                                 "(p = ({}, {}), n = ({}, {}), mu = {})",
+                                 c.p.x, c.p.y, c.n_in.x, c.n_in.y, c.mu));
 }
 }  // namespace
 
@@ -356,7 +360,7 @@ ClosureCertificate closure_certificate(const std::array<PointContact, 3>& c) {
 }
 
 double ferrari_canny(const std::array<PointContact, 3>& c, Vec2d origin, double torque_scale) {
-  if (!(torque_scale > 0)) throw std::invalid_argument("ferrari_canny: torque_scale must be > 0");
+  if (!(torque_scale > 0)) throw InputError(fmt::format("ferrari_canny: torque_scale must be > 0 (got {})", torque_scale));
   for (const auto& x : c) check_contact(x);
   std::array<std::array<double, 3>, 6> w;
   for (int k = 0; k < 3; ++k) {

@@ -5,19 +5,22 @@
 
 #include <algorithm>
 #include <array>
-#include <cassert>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 #include <utility>
 
 #include <Eigen/Core>
 
+#include "feature_formulas.hpp"
+#include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
 #include "jig/grasp/svm.hpp"
+#include "ranker_fast.hpp"
 
 namespace jig::grasp {
 namespace {
+
+namespace fm = formulas;
 
 class QualityRanker final : public Ranker {
  public:
@@ -33,33 +36,41 @@ class QualityRanker final : public Ranker {
 // The fast path's feature layouts. A layout splits its feature set into the
 // features fixed by the finger pair (kPair) and those that vary with the
 // support contact (kVar), and computes both straight from the samples
-// (points [mm], inward unit normals), in the order of features.cpp.
+// (points [mm], inward unit normals) with the formulas of feature_formulas.hpp
+// (the ones features.cpp uses), sharing reciprocals between the divisions.
 struct FingerPair {
   double p1x, p1y, n1x, n1y, p2x, p2y, n2x, n2y;
   double l12;      // |p1 - p2| [mm]
   double inv_l12;  // 1 / l12 [1/mm]
 };
 
+[[gnu::always_inline]] inline FingerPair finger_pair(Vec2d p1, Vec2d n1, Vec2d p2, Vec2d n2) {
+  FingerPair fp{p1.x, p1.y, n1.x, n1.y, p2.x, p2.y, n2.x, n2.y, 0, 0};
+  fp.l12 = std::sqrt((fp.p1x - fp.p2x) * (fp.p1x - fp.p2x) + (fp.p1y - fp.p2y) * (fp.p1y - fp.p2y));
+  fp.inv_l12 = 1.0 / fp.l12;
+  return fp;
+}
+
 struct Paper9Layout {
-  static constexpr int kN = 9, kP = 2, kV = 7;
+  static constexpr int kN = fm::kPaper9, kP = 2, kV = 7;
   static constexpr std::array<int, kP> kPair = {0, 3};
   static constexpr int kVar[kV] = {1, 2, 4, 5, 6, 7, 8};
   [[gnu::always_inline]] static void pair(const FingerPair& a, double* x) {
-    x[0] = a.n1x * a.n2x + a.n1y * a.n2y;
-    x[1] = ((a.p1x - a.p2x) * a.n1x + (a.p1y - a.p2y) * a.n1y) / a.l12;
+    x[0] = fm::normals(a.n1x, a.n1y, a.n2x, a.n2y);
+    x[1] = fm::side_along(a.p1x - a.p2x, a.p1y - a.p2y, a.n1x, a.n1y) / a.l12;
   }
   // The varying features of one triple, support contact (p3, n3); the loop over triples vectorises.
   // Divisions are the costly part: the five lengths share one reciprocal.
   [[gnu::always_inline]] static void var(const FingerPair& a, double p3x, double p3y, double n3x, double n3y, double* f) {
-    f[0] = a.n1x * n3x + a.n1y * n3y;
-    f[1] = a.n2x * n3x + a.n2y * n3y;
+    f[0] = fm::normals(a.n1x, a.n1y, n3x, n3y);
+    f[1] = fm::normals(a.n2x, a.n2y, n3x, n3y);
     const double ex = a.p2x - p3x, ey = a.p2y - p3y, l23 = std::sqrt(ex * ex + ey * ey);
     const double gx = p3x - a.p1x, gy = p3y - a.p1y, l31 = std::sqrt(gx * gx + gy * gy);
     Centroid c(a, p3x, p3y);
     const double l2331 = l23 * l31, inv = 1.0 / (l2331 * c.l123);
     const double inv23 = l31 * c.l123 * inv, inv31 = l23 * c.l123 * inv;
-    f[2] = (ex * a.n2x + ey * a.n2y) * inv23;
-    f[3] = (gx * n3x + gy * n3y) * inv31;
+    f[2] = fm::side_along(ex, ey, a.n2x, a.n2y) * inv23;
+    f[3] = fm::side_along(gx, gy, n3x, n3y) * inv31;
     c.terms(a, n3x, n3y, l2331 * inv, f + 4);
   }
   // (c - p_i).n_i / |c - p_i| for i = 1, 2, 3, computed on 3 (c - p_i): the factor cancels.
@@ -74,9 +85,9 @@ struct Paper9Layout {
     }
     // inv123 = 1 / (l1 l2 l3).
     [[gnu::always_inline]] void terms(const FingerPair& a, double n3x, double n3y, double inv123, double* f) const {
-      f[0] = (u1x * a.n1x + u1y * a.n1y) * (l2 * l3 * inv123);
-      f[1] = (u2x * a.n2x + u2y * a.n2y) * (l1 * l3 * inv123);
-      f[2] = (u3x * n3x + u3y * n3y) * (l1 * l2 * inv123);
+      f[0] = fm::centroid_along(u1x, u1y, a.n1x, a.n1y) * (l2 * l3 * inv123);
+      f[1] = fm::centroid_along(u2x, u2y, a.n2x, a.n2y) * (l1 * l3 * inv123);
+      f[2] = fm::centroid_along(u3x, u3y, n3x, n3y) * (l1 * l2 * inv123);
     }
   };
 };
@@ -85,7 +96,7 @@ struct Paper9Layout {
 // "ext2" (kMargins): then min and max of (u.n1, -u.n2), both fixed by the finger pair.
 template <bool kMargins>
 struct ExtLayout {
-  static constexpr int kN = kMargins ? 22 : 20, kP = kMargins ? 7 : 5, kV = 15;
+  static constexpr int kN = kMargins ? fm::kExt2 : fm::kExt, kP = kMargins ? 7 : 5, kV = 15;
   static constexpr std::array<int, kP> kPair = [] {
     std::array<int, kP> p{};
     const int base[5] = {0, 3, 9, 16, 17};
@@ -97,42 +108,68 @@ struct ExtLayout {
   [[gnu::always_inline]] static void pair(const FingerPair& a, double* x) {
     const double dx = a.p1x - a.p2x, dy = a.p1y - a.p2y;
     const double ux = -dx / a.l12, uy = -dy / a.l12;
-    x[0] = a.n1x * a.n2x + a.n1y * a.n2y;
-    x[1] = (dx * a.n1x + dy * a.n1y) / a.l12;
-    x[2] = (dx * a.n1y - dy * a.n1x) / a.l12;
-    x[3] = ux * a.n1x + uy * a.n1y;
-    x[4] = -(ux * a.n2x + uy * a.n2y);
-    if constexpr (kMargins) x[5] = std::min(x[3], x[4]), x[6] = std::max(x[3], x[4]);
+    x[0] = fm::normals(a.n1x, a.n1y, a.n2x, a.n2y);
+    x[1] = fm::side_along(dx, dy, a.n1x, a.n1y) / a.l12;
+    x[2] = fm::side_across(dx, dy, a.n1x, a.n1y) / a.l12;
+    x[3] = fm::finger1_on_axis(ux, uy, a.n1x, a.n1y);
+    x[4] = fm::finger2_on_axis(ux, uy, a.n2x, a.n2y);
+    if constexpr (kMargins) x[5] = fm::worse_finger(x[3], x[4]), x[6] = fm::better_finger(x[3], x[4]);
   }
   // As Paper9Layout::var, with one reciprocal for all seven divisors.
   [[gnu::always_inline]] static void var(const FingerPair& a, double p3x, double p3y, double n3x, double n3y, double* f) {
-    f[0] = a.n1x * n3x + a.n1y * n3y;
-    f[1] = a.n2x * n3x + a.n2y * n3y;
+    f[0] = fm::normals(a.n1x, a.n1y, n3x, n3y);
+    f[1] = fm::normals(a.n2x, a.n2y, n3x, n3y);
     const double ex = a.p2x - p3x, ey = a.p2y - p3y, l23 = std::sqrt(ex * ex + ey * ey);
     const double gx = p3x - a.p1x, gy = p3y - a.p1y, l31 = std::sqrt(gx * gx + gy * gy);
     const double la = a.l12, inv_la = a.inv_l12;
-    const double squares = la * la + l23 * l23 + l31 * l31;
-    const double longest = std::max(std::max(la, l23), l31);
+    const double squares = fm::sum_squared_sides(la, l23, l31);
+    const double longest = fm::longest_side(la, l23, l31);
     const Paper9Layout::Centroid c(a, p3x, p3y);
     const double l2331 = l23 * l31, sl = squares * longest;
     const double inv = 1.0 / (l2331 * c.l123 * sl);
     const double inv23 = l31 * c.l123 * sl * inv, inv31 = l23 * c.l123 * sl * inv;
-    f[2] = (ex * a.n2x + ey * a.n2y) * inv23;
-    f[3] = (gx * n3x + gy * n3y) * inv31;
+    f[2] = fm::side_along(ex, ey, a.n2x, a.n2y) * inv23;
+    f[3] = fm::side_along(gx, gy, n3x, n3y) * inv31;
     c.terms(a, n3x, n3y, l2331 * sl * inv, f + 4);
-    f[7] = (ex * a.n2y - ey * a.n2x) * inv23;
-    f[8] = (gx * n3y - gy * n3x) * inv31;
+    f[7] = fm::side_across(ex, ey, a.n2x, a.n2y) * inv23;
+    f[8] = fm::side_across(gx, gy, n3x, n3y) * inv31;
     const double ax = a.p2x - a.p1x, ay = a.p2y - a.p1y;
     const double ux = ax * inv_la, uy = ay * inv_la;
-    f[9] = std::abs(ux * n3x + uy * n3y);
-    f[10] = ux * n3y - uy * n3x;
-    f[11] = (ux * gy - uy * gx) * inv_la;
-    f[12] = (ux * gx + uy * gy) * inv_la;
+    f[9] = fm::support_normal_along_axis(ux, uy, n3x, n3y);
+    f[10] = fm::support_normal_across_axis(ux, uy, n3x, n3y);
+    f[11] = fm::support_offset(ux, uy, gx, gy) * inv_la;
+    f[12] = fm::support_position(ux, uy, gx, gy) * inv_la;
     const double inv_sl = l2331 * c.l123 * inv;  // 1 / (squares * longest)
-    f[13] = std::abs(ax * gy - ay * gx) * (longest * inv_sl);
-    f[14] = std::min(std::min(la, l23), l31) * (squares * inv_sl);
+    f[13] = fm::triangle_area2(ax, ay, gx, gy) * (longest * inv_sl);
+    f[14] = fm::shortest_side(la, l23, l31) * (squares * inv_sl);
   }
 };
+
+// Every feature of a layout is either fixed by the finger pair or varies with the support.
+template <class L>
+constexpr bool covers_all_features() {
+  std::array<int, L::kN> seen{};
+  for (int i : L::kPair) ++seen[static_cast<std::size_t>(i)];
+  for (int i : L::kVar) ++seen[static_cast<std::size_t>(i)];
+  for (int n : seen)
+    if (n != 1) return false;
+  return true;
+}
+static_assert(covers_all_features<Paper9Layout>() && covers_all_features<ExtLayout<false>>() &&
+              covers_all_features<ExtLayout<true>>());
+
+// One grasp's features the way the fast path computes them, in grasp_features order.
+template <class L>
+std::vector<double> layout_features(const Grasp3& g) {
+  const FingerPair fp = finger_pair(g.p[0], g.n[0], g.p[1], g.n[1]);
+  double xp[L::kP], xv[L::kV];
+  L::pair(fp, xp);
+  L::var(fp, g.p[2].x, g.p[2].y, g.n[2].x, g.n[2].y, xv);
+  std::vector<double> f(static_cast<std::size_t>(L::kN));
+  for (int i = 0; i < L::kP; ++i) f[static_cast<std::size_t>(L::kPair[static_cast<std::size_t>(i)])] = xp[i];
+  for (int k = 0; k < L::kV; ++k) f[static_cast<std::size_t>(L::kVar[k])] = xv[k];
+  return f;
+}
 
 // A poly2 model's quadratic form x^T A x + b.x + c regrouped for a layout:
 // the part fixed by the finger pair (once per run of triples with the same
@@ -146,7 +183,7 @@ class FastQuadratic {
   static constexpr int kV = L::kV, kP = L::kP;
 
   explicit FastQuadratic(const SvmModel::QuadraticForm& q) {
-    assert(q.d == static_cast<std::size_t>(L::kN));
+    JIG_ASSERT(q.d == static_cast<std::size_t>(L::kN), "svm ranker: quadratic form of the wrong size (bug)");
     const auto A = [&](int i, int j) { return q.a[static_cast<std::size_t>(i * L::kN + j)]; };
     for (int k = 0; k < kV; ++k) {
       bv_[k] = q.b[static_cast<std::size_t>(L::kVar[k])];
@@ -257,16 +294,14 @@ class SvmRanker final : public Ranker {
       const std::uint32_t f1 = t[i].f1, f2 = t[i].f2;
       const ContactSample& a = H.at(f1);
       const ContactSample& b = H.at(f2);
-      FingerPair fp{a.point.x, a.point.y, a.normal_in.x, a.normal_in.y, b.point.x, b.point.y, b.normal_in.x, b.normal_in.y, 0, 0};
-      fp.l12 = std::sqrt((fp.p1x - fp.p2x) * (fp.p1x - fp.p2x) + (fp.p1y - fp.p2y) * (fp.p1y - fp.p2y));
-      fp.inv_l12 = 1.0 / fp.l12;
+      const FingerPair fp = finger_pair(a.point, a.normal_in, b.point, b.normal_in);
       // The run of triples with this finger pair, in chunks.
       std::size_t end = i;
       while (end < t.size() && end - i < kChunk && t[end].f1 == f1 && t[end].f2 == f2) ++end;
       const std::size_t n = end - i;
       for (std::size_t q = 0; q < n; ++q) {
         const std::uint32_t k = t[i + q].s;
-        if (k >= ns) throw std::out_of_range("svm ranker: support sample index");
+        JIG_ASSERT(k < ns, "svm ranker: support sample index out of range (bug)");
         sx[q] = soa[0][k], sy[q] = soa[1][k], snx[q] = soa[2][k], sny[q] = soa[3][k];
       }
       form.decisions(fp, n, sx, sy, snx, sny, dec);
@@ -320,6 +355,15 @@ class RandomRanker final : public Ranker {
 };
 
 }  // namespace
+
+namespace detail {
+std::vector<double> fast_path_features(const Grasp3& g, const std::string& set) {
+  if (set == "paper9") return layout_features<Paper9Layout>(g);
+  if (set == "ext") return layout_features<ExtLayout<false>>(g);
+  if (set == "ext2") return layout_features<ExtLayout<true>>(g);
+  throw InputError(fmt::format("svm ranker: no fast path for feature set \"{}\"", set));
+}
+}  // namespace detail
 
 std::unique_ptr<Ranker> make_ranker(const std::string& spec, std::uint64_t seed) {
   if (spec == "quality") return std::make_unique<QualityRanker>();

@@ -17,8 +17,9 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-#include <stdexcept>
+#include <memory>
 
+#include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
@@ -168,6 +169,14 @@ double term_scale(const SvmModel::Impl& m, const std::vector<double>& x) {
   return s;
 }
 
+// A model from svm_train, owned: svm_free_and_destroy_model on every path out.
+struct LibsvmModelDeleter {
+  void operator()(svm_model* m) const noexcept { svm_free_and_destroy_model(&m); }
+};
+using LibsvmModel = std::unique_ptr<svm_model, LibsvmModelDeleter>;
+
+// A libsvm problem whose node rows and pointer arrays are owned by the vectors
+// (svm_problem itself only points into them; libsvm never frees it).
 struct Problem {
   std::vector<std::vector<svm_node>> nodes;
   std::vector<svm_node*> x;
@@ -241,17 +250,15 @@ std::unique_ptr<SvmModel::Impl> train_rows(const std::vector<std::vector<double>
   Problem p;
   make_problem(p, scaled, labels, rows);
   const svm_parameter prm = params(c, gamma, probability, kernel);
-  if (const char* err = svm_check_parameter(&p.prob, &prm)) throw std::invalid_argument(fmt::format("libsvm: {}", err));
+  if (const char* err = svm_check_parameter(&p.prob, &prm)) throw InputError(fmt::format("libsvm: {} (C = {}, gamma = {})", err, c, gamma));
   std::srand(static_cast<unsigned>(seed));  // libsvm's probability CV shuffles with rand()
-  svm_model* m = svm_train(&p.prob, &prm);
+  const LibsvmModel m(svm_train(&p.prob, &prm));
+  JIG_ASSERT(m != nullptr, "libsvm: svm_train returned no model (bug)");
   auto impl = std::make_unique<SvmModel::Impl>();
   impl->kernel = kernel;
   impl->c = c;
   impl->gamma = gamma;
-  if (m->nr_class != 2) {
-    svm_free_and_destroy_model(&m);
-    throw InputError("training data must hold both labels (1 and -1)");
-  }
+  if (m->nr_class != 2) throw InputError(fmt::format("training data must hold both labels (1 and -1), got {} class(es)", m->nr_class));
   impl->label0 = m->label[0];
   impl->rho = m->rho[0];
   const std::size_t d = scaled.front().size();
@@ -265,16 +272,14 @@ std::unique_ptr<SvmModel::Impl> train_rows(const std::vector<std::vector<double>
   if (impl->has_prob) impl->prob_a = m->probA[0], impl->prob_b = m->probB[0];
   impl->finalize_kernel();
   // Self-check: our decision function equals libsvm's on a few training rows.
-  for (std::size_t k = 0; k < std::min<std::size_t>(rows.size(), 5); ++k) {
+  for (std::size_t k = 0; JIG_ASSERTIONS && k < std::min<std::size_t>(rows.size(), 5); ++k) {
     double dec = 0;
-    svm_predict_values(m, p.x[k], &dec);
+    svm_predict_values(m.get(), p.x[k], &dec);
     const double ours = impl->decision_scaled(scaled[rows[k]]);
-    if (std::abs(dec - ours) > 1e-9 * (1 + term_scale(*impl, scaled[rows[k]]))) {
-      svm_free_and_destroy_model(&m);
-      throw std::logic_error(fmt::format("svm: decision mismatch with libsvm ({} vs {})", ours, dec));
-    }
+    JIG_ASSERT(std::abs(dec - ours) <= 1e-9 * (1 + term_scale(*impl, scaled[rows[k]])),
+               "svm: our decision function differs from libsvm's (bug)");
+    (void)ours;
   }
-  svm_free_and_destroy_model(&m);
   return impl;
 }
 
@@ -378,12 +383,12 @@ SvmModel SvmModel::fit(const std::vector<LabelledGrasp>& data, const std::string
 int SvmModel::predict(const Grasp3& g) const { return impl_->good_decision(g) > 0 ? 1 : -1; }
 double SvmModel::decision(const Grasp3& g) const { return impl_->good_decision(g); }
 double SvmModel::probability(const Grasp3& g) const {
-  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  if (!impl_->has_prob) throw InputError("svm model has no probability estimates (retrain with probability)");
   return impl_->p_good(impl_->decision_scaled(impl_->scaled(g)));
 }
 
 std::vector<double> SvmModel::probabilities(std::span<const Grasp3> grasps) const {
-  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  if (!impl_->has_prob) throw InputError("svm model has no probability estimates (retrain with probability)");
   const Impl& m = *impl_;
   const auto d = static_cast<Eigen::Index>(m.lo.size());
   std::vector<double> out;
@@ -412,12 +417,12 @@ std::vector<double> SvmModel::probabilities(std::span<const Grasp3> grasps) cons
 }
 bool SvmModel::has_probability() const { return impl_->has_prob; }
 double SvmModel::probability_of_decision(double good_decision) const {
-  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  if (!impl_->has_prob) throw InputError("svm model has no probability estimates (retrain with probability)");
   return impl_->p_good(impl_->label0 == 1 ? good_decision : -good_decision);
 }
 const std::string& SvmModel::kernel() const { return impl_->kernel; }
 SvmModel::Platt SvmModel::platt() const {
-  if (!impl_->has_prob) throw std::logic_error("svm model has no probability estimates");
+  if (!impl_->has_prob) throw InputError("svm model has no probability estimates (retrain with probability)");
   // label0 = 1: P(good) = p0(g); label0 = -1: 1 - p0(-g) = 1 / (1 + exp(A g - B)).
   return Platt{impl_->prob_a, impl_->label0 == 1 ? impl_->prob_b : -impl_->prob_b};
 }
@@ -426,7 +431,7 @@ const SvmModel::QuadraticForm* SvmModel::quadratic_form() const { return impl_->
 double SvmModel::decision_of_features(std::span<const double> f) const {
   const Impl& m = *impl_;
   if (f.size() != m.lo.size())
-    throw std::invalid_argument(fmt::format("svm: {} features given, the model has {}", f.size(), m.lo.size()));
+    throw InputError(fmt::format("svm: {} features given, the model has {}", f.size(), m.lo.size()));
   if (m.poly()) return m.raw_decision(f);
   std::vector<double> x(f.begin(), f.end());
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = m.hi[i] > m.lo[i] ? 2 * (x[i] - m.lo[i]) / (m.hi[i] - m.lo[i]) - 1 : 0.0;
@@ -437,7 +442,7 @@ double SvmModel::decision_of_features(std::span<const double> f) const {
 double SvmModel::libsvm_decision_of_features(std::span<const double> f) const {
   const Impl& m = *impl_;
   if (f.size() != m.lo.size())
-    throw std::invalid_argument(fmt::format("svm: {} features given, the model has {}", f.size(), m.lo.size()));
+    throw InputError(fmt::format("svm: {} features given, the model has {}", f.size(), m.lo.size()));
   // libsvm's model struct filled from ours (dense nodes), then its own predictor.
   auto nodes_of = [](const std::vector<double>& v) {
     std::vector<svm_node> n;

@@ -1,7 +1,9 @@
 jig_test(grasp_tests
   SOURCES test_closure.cpp test_features.cpp test_contacts.cpp test_enumerate.cpp test_learning.cpp
   LIBS jig::grasp jig::geometry jig::corpus)
-target_link_libraries(grasp_tests PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(grasp_tests PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+# Internal headers of jig::grasp (the SVM fast path's features, for test_learning.cpp).
+target_include_directories(grasp_tests PRIVATE ${CMAKE_SOURCE_DIR}/grasp/src)
 
 # The CLI's exit codes and messages (cli.md): bad input is one line on stderr, exit 2.
 if(TARGET jig)

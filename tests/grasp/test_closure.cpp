@@ -6,6 +6,7 @@
 #include <random>
 
 #include "helpers.hpp"
+#include "jig/core/error.hpp"
 #include "jig/grasp/closure.hpp"
 
 namespace jig::grasp {
@@ -205,16 +206,19 @@ TEST(GraspFerrariCanny, SymmetricGraspScoresHigherThanSkewed) {
   EXPECT_GT(centred, skewed);
   EXPECT_LE(centred, 1.0);
   EXPECT_EQ(ferrari_canny({pc(0, -1, 0, 1, 0), pc(0, 1, 0, -1, 0), pc(1, 0, -1, 0, 0)}, {0, 0}, 1.0), 0.0);
-  EXPECT_THROW(ferrari_canny({pc(0, -1, 0, 1, 0), pc(0, 1, 0, -1, 0), pc(1, 0, -1, 0, 0)}, {0, 0}, 0.0),
-               std::invalid_argument);
+  const std::string msg = test::error_of<InputError>(
+      [] { (void)ferrari_canny({pc(0, -1, 0, 1, 0), pc(0, 1, 0, -1, 0), pc(1, 0, -1, 0, 0)}, {0, 0}, 0.0); });
+  EXPECT_NE(msg.find("torque_scale must be > 0 (got 0)"), std::string::npos) << msg;
 }
 
 TEST(GraspClosure, RejectsBadContacts) {
-  const std::string msg = test::error_of<std::invalid_argument>(
+  const std::string msg = test::error_of<InputError>(
       [] { (void)two_finger_closed(pc(0, 0, 0, 0, 0.5), pc(0, 1, 0, -1, 0.5)); });
   EXPECT_NE(msg.find("non-zero normal"), std::string::npos) << msg;
-  EXPECT_THROW((void)force_closed({pc(0, 0, 0, 1, -0.1), pc(0, 1, 0, -1, 0.5), pc(1, 0, -1, 0, 0)}),
-               std::invalid_argument);
+  EXPECT_NE(msg.find("n = (0, 0), mu = 0.5"), std::string::npos) << msg;
+  const std::string msg2 = test::error_of<InputError>(
+      [] { (void)force_closed({pc(0, 0, 0, 1, -0.1), pc(0, 1, 0, -1, 0.5), pc(1, 0, -1, 0, 0)}); });
+  EXPECT_NE(msg2.find("mu = -0.1"), std::string::npos) << msg2;
 }
 
 }  // namespace

@@ -34,23 +34,20 @@ TEST(GraspFeatures, SecondHandComputedCase) {
   // p1 = (0,-5) n1 = (0,1); p2 = (0,5) n2 = (0,-1); p3 = (30,0) n3 = (-1,0); c = (10,0).
   const Grasp3 g{{Vec2d{0, -5}, Vec2d{0, 5}, Vec2d{30, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
   const auto f = paper_features(g);
-  const double l23 = std::sqrt(30.0 * 30 + 25), l1c = std::sqrt(125.0);
-  const double expected[9] = {-1, 0, 0,
-                              -1,                   // (0,-10).(0,1)/10
-                              (-30.0 * 0 + 5 * -1) / l23 * 1.0,  // (p2-p3) = (-30,5); .(0,-1) = -5
-                              -1,                   // (p3-p1) = (30,5); .(-1,0) = -30 / sqrt(925)... see below
-                              5 / l1c,              // (c-p1) = (10,5); .(0,1) = 5
-                              5 / l1c,              // (c-p2) = (10,-5); .(0,-1) = 5
-                              1};                   // (c-p3) = (-20,0); .(-1,0) = 20 / 20
-  EXPECT_NEAR(f[0], expected[0], 1e-15);
-  EXPECT_NEAR(f[1], expected[1], 1e-15);
-  EXPECT_NEAR(f[2], expected[2], 1e-15);
-  EXPECT_NEAR(f[3], expected[3], 1e-15);
-  EXPECT_NEAR(f[4], -5 / l23, 1e-15);
-  EXPECT_NEAR(f[5], -30 / l23, 1e-15);
-  EXPECT_NEAR(f[6], expected[6], 1e-15);
-  EXPECT_NEAR(f[7], expected[7], 1e-15);
-  EXPECT_NEAR(f[8], expected[8], 1e-15);
+  // |p2 - p3| = |p3 - p1| = sqrt(30^2 + 5^2) = sqrt(925); |c - p1| = |c - p2| = sqrt(10^2 + 5^2) = sqrt(125).
+  const double l23 = std::sqrt(925.0), l1c = std::sqrt(125.0);
+  const double expected[9] = {
+      -1,          // n1.n2 = (0,1).(0,-1)
+      0,           // n1.n3 = (0,1).(-1,0)
+      0,           // n2.n3 = (0,-1).(-1,0)
+      -1,          // (p1-p2).n1/|p1-p2| = (0,-10).(0,1)/10
+      -5 / l23,    // (p2-p3).n2/|p2-p3| = (-30,5).(0,-1)/sqrt(925) = -5/sqrt(925)
+      -30 / l23,   // (p3-p1).n3/|p3-p1| = (30,5).(-1,0)/sqrt(925) = -30/sqrt(925)
+      5 / l1c,     // (c-p1).n1/|c-p1| = (10,5).(0,1)/sqrt(125)
+      5 / l1c,     // (c-p2).n2/|c-p2| = (10,-5).(0,-1)/sqrt(125)
+      1,           // (c-p3).n3/|c-p3| = (-20,0).(-1,0)/20
+  };
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(f[i], expected[i], 1e-15) << "feature " << i + 1;
 }
 
 TEST(GraspFeatures, NamedSets) {
@@ -85,8 +82,8 @@ TEST(GraspFeatures, Ext2AddsTheFingerAxisMargins) {
 
 TEST(GraspFeatures, CoincidentPointsAreRejected) {
   const Grasp3 g{{Vec2d{0, 0}, Vec2d{0, 0}, Vec2d{1, 0}}, {Vec2d{0, 1}, Vec2d{0, -1}, Vec2d{-1, 0}}};
-  const std::string msg = test::error_of<std::invalid_argument>([&] { (void)paper_features(g); });
-  EXPECT_NE(msg.find("coincide"), std::string::npos) << msg;
+  const std::string msg = test::error_of<InputError>([&] { (void)paper_features(g); });
+  EXPECT_NE(msg.find("points 1 and 2 coincide at (0, 0)"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <random>
 
+#include <fmt/core.h>
+
 #include "helpers.hpp"
 #include "jig/geometry/scene_io.hpp"
 #include "jig/core/error.hpp"
@@ -18,6 +20,7 @@
 #include "jig/grasp/labelling.hpp"
 #include "jig/grasp/ranker.hpp"
 #include "jig/grasp/svm.hpp"
+#include "ranker_fast.hpp"  // internal (grasp/src): the fast path's features
 
 namespace jig::grasp {
 namespace {
@@ -244,7 +247,8 @@ TEST(GraspSvm, FastDecisionEqualsLibsvmPredictOnRandomFeatureVectors) {
       for (std::size_t r = 0; r < data.size(); r += 13)
         EXPECT_NEAR(m.decision(data[r].grasp), m.libsvm_decision_of_features(grasp_features(data[r].grasp, set)),
                     1e-9 * (1 + std::abs(m.decision(data[r].grasp))));
-      EXPECT_THROW((void)m.decision_of_features(std::vector<double>(d + 1, 0.0)), std::invalid_argument);
+      const std::string msg = test::error_of<InputError>([&] { (void)m.decision_of_features(std::vector<double>(d + 1, 0.0)); });
+      EXPECT_NE(msg.find(fmt::format("{} features given, the model has {}", d + 1, d)), std::string::npos) << msg;
     }
 }
 
@@ -291,6 +295,37 @@ TEST(GraspSvm, Poly2SaveLoadRoundTripAndFormatErrors) {
   o.kernel = "cubic";
   EXPECT_NE(test::error_of<InputError>([&] { (void)SvmModel::train(data, o); }).find("unknown kernel \"cubic\""),
             std::string::npos);
+}
+
+// The fast path computes the features of grasp_features (one set of formulas,
+// feature_formulas.hpp), only with shared reciprocals: equal within a few ulps
+// on thousands of seeded random grasps, every feature of every set.
+TEST(GraspRanker, FastPathFeaturesEqualGraspFeaturesOnRandomGrasps) {
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const std::string set : {"paper9", "ext", "ext2"}) {
+    const std::size_t d = feature_count(set);
+    double worst = 0;
+    std::size_t worst_feature = 0;
+    for (int k = 0; k < 5000; ++k) {
+      Grasp3 g;
+      // Points in a 200 mm square (some runs: a 1 mm square, a near-degenerate scale), unit normals.
+      const double scale = k % 10 == 0 ? 1.0 : 200.0;
+      for (int c = 0; c < 3; ++c) g.p[c] = {scale * u(rng), scale * u(rng)}, g.n[c] = unit_at(2 * std::numbers::pi * u(rng));
+      const auto ref = grasp_features(g, set);
+      const auto fast = detail::fast_path_features(g, set);
+      ASSERT_EQ(ref.size(), d);
+      ASSERT_EQ(fast.size(), d);
+      for (std::size_t i = 0; i < d; ++i) {
+        const double e = std::abs(fast[i] - ref[i]) / (1 + std::abs(ref[i]));
+        if (e > worst) worst = e, worst_feature = i;
+      }
+    }
+    // Relative to 1 + |feature| (most are in [-1, 1]; the support's offset and
+    // position along the finger axis are in units of the finger distance): 1e-12 is some 10^4 ulps.
+    EXPECT_LT(worst, 1e-12) << set << ": worst feature " << worst_feature;
+  }
+  EXPECT_THROW((void)detail::fast_path_features(Grasp3{}, "fancy"), InputError);
 }
 
 TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {

@@ -53,7 +53,7 @@ ClosureCertificate closure_certificate(const std::array<PointContact, 3>& contac
 // `torque_scale` [mm] (the planner uses the assembled pair's area centroid and
 // the largest centroid-vertex distance, so epsilon is dimensionless and in
 // [0, 1]). 0 when not force closed. Double arithmetic.
-// Precondition: torque_scale > 0 (throws std::invalid_argument).
+// Precondition: torque_scale > 0 (else throws InputError with the value).
 double ferrari_canny(const std::array<PointContact, 3>& contacts, Vec2d torque_origin, double torque_scale);
 
 }  // namespace jig::grasp

@@ -20,7 +20,7 @@ struct Grasp3 {
 //   n1.n2, n1.n3, n2.n3,
 //   (p_i - p_j).n_i / |p_i - p_j|  for i = 1, 2, 3,
 //   (c - p_i).n_i / |c - p_i|      for i = 1, 2, 3.
-// Precondition: the three points distinct and c != p_i (throws std::invalid_argument).
+// Precondition: the three points distinct and c != p_i (else throws InputError naming the point).
 std::array<double, 9> paper_features(const Grasp3& g);
 
 // Named feature sets for the learned ranker: "paper9" (the 9 above, exactly)

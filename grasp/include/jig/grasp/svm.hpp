@@ -46,7 +46,7 @@ class SvmModel {
 
   int predict(const Grasp3& g) const;             // 1 good, -1 bad
   double decision(const Grasp3& g) const;         // signed decision value (> 0: good)
-  // P(good) from Platt scaling. Precondition: trained with probability (else throws std::logic_error).
+  // P(good) from Platt scaling. Precondition: trained with probability (else throws InputError).
   double probability(const Grasp3& g) const;
   // P(good) of many grasps at once (Eigen batches; equal to probability() up to
   // rounding, ~1e-12). Same precondition.
@@ -62,7 +62,7 @@ class SvmModel {
 
   // Decision of a raw (unscaled) feature vector of the model's set, oriented
   // like decision(): the fast path (the quadratic form for poly2, the sum over
-  // support vectors for rbf). Throws std::invalid_argument for a wrong length.
+  // support vectors for rbf). Throws InputError for a wrong length, naming both counts.
   double decision_of_features(std::span<const double> features) const;
   // The reference: libsvm's own svm_predict_values on this model's support
   // vectors, coefficients and rho (oriented like decision()). Same throw.
