@@ -12,6 +12,22 @@ namespace jig {
 namespace {
 constexpr double kPi = std::numbers::pi;
 
+// Why not CGAL::rational_rotation_approximation (CGAL/rational_rotation.h)?
+// It builds the same kind of point, ((q^2 - p^2), 2pq) / (p^2 + q^2), but
+//  - it walks the Stern-Brocot tree one mediant at a time, so an angle theta
+//    near a multiple of pi/2 costs ~1/theta exact-arithmetic steps: in a
+//    scratch comparison (2026-12-16, eps = 1/2e12, Exact_rational) theta = 1e-7
+//    had not finished after 5 minutes; here the continued fraction jumps a
+//    whole partial quotient at once (at most 64 steps, microseconds);
+//  - its bound is on the sine, |sin - s| <= eps, not on the angle (the
+//    header's contract, kRotationTolerance [rad]); the angle overload even
+//    tests it in doubles (to_double of the candidate), so the bound is not exact;
+//  - it stops at the first tree node within eps, which need not be the
+//    convergent chosen here: on the angles it did finish (0, +-0.5, pi/2, pi)
+//    it gave the same (c, s), but no guarantee covers all angles, and a
+//    different rotation would change the exact geometry and so the plans.
+// So the code below stays.
+//
 // Best rational approximation p/q of x (|x| <= 1) with |x - p/q| <= eps, by
 // continued-fraction convergents. Denominators stay below ~1/sqrt(eps).
 std::pair<std::int64_t, std::int64_t> rational_approx(double x, double eps) {
