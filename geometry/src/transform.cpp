@@ -23,9 +23,13 @@ constexpr double kPi = std::numbers::pi;
 //    header's contract, kRotationTolerance [rad]); the angle overload even
 //    tests it in doubles (to_double of the candidate), so the bound is not exact;
 //  - it stops at the first tree node within eps, which need not be the
-//    convergent chosen here: on the angles it did finish (0, +-0.5, pi/2, pi)
-//    it gave the same (c, s), but no guarantee covers all angles, and a
-//    different rotation would change the exact geometry and so the plans.
+//    convergent chosen here. Scratch comparison on 600 angles (8 fixed, 592
+//    uniform in [-10, 10] rad, seed 12345; eps = 1/2e12, which does keep
+//    |angle error| <= 6.9e-13 rad, c^2 + s^2 = 1): the same (c, s) for only
+//    320 of 600; e.g. theta = 2 gives (-3182541069846, 6953979104072) /
+//    7647639703930 there, (-1828069149725, 3994403964948) / 4392846440677
+//    here (theta = 0.001 differs too). A different rotation changes the exact
+//    geometry and so the plans.
 // So the code below stays.
 //
 // Best rational approximation p/q of x (|x| <= 1) with |x - p/q| <= eps, by
