@@ -14,6 +14,7 @@
 
 #include "jig/calib/calibration.hpp"
 #include "jig/core/error.hpp"
+#include "../common/test_support.hpp"
 
 using jig::Vec2d;
 using namespace jig::calib;
@@ -42,15 +43,6 @@ std::vector<PointPair> grid_pairs(const Camera& cam, int n, double x0, double x1
       out.push_back({cam.project(t), t});
     }
   return out;
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const jig::InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
 }
 
 }  // namespace
@@ -149,53 +141,53 @@ TEST(Bilinear, PointOutsideQuadIsRefused) {
   const std::vector<PointPair> pairs{{{100, 100}, {0, 0}}, {{500, 110}, {200, 0}}, {{490, 400}, {200, 150}}, {{110, 390}, {0, 150}}};
   const Calibration c = Calibration::fit(pairs, Model::bilinear);
   EXPECT_NO_THROW(c.to_table({300, 250}));
-  const std::string m = message_of([&] { c.to_table({600, 250}); });
+  const std::string m = jig::test::error_of<jig::InputError>([&] { c.to_table({600, 250}); });
   EXPECT_NE(m.find("outside the quad"), std::string::npos) << m;
   EXPECT_NE(m.find("600"), std::string::npos) << m;
 }
 
 TEST(Degenerate, ClearErrors) {
   const std::vector<PointPair> ok{{{100, 100}, {0, 0}}, {{500, 110}, {200, 0}}, {{490, 400}, {200, 150}}, {{110, 390}, {0, 150}}};
-  auto m = message_of([&] { Calibration::fit({ok[0], ok[1], ok[2]}); });
+  auto m = jig::test::error_of<jig::InputError>([&] { Calibration::fit({ok[0], ok[1], ok[2]}); });
   EXPECT_NE(m.find("3 point pairs, need at least 4"), std::string::npos) << m;
 
   auto collinear = ok;
   collinear[2].pixel = {300, 105};  // between pixels 0 and 1
   for (Model model : {Model::homography, Model::bilinear}) {
-    m = message_of([&] { Calibration::fit(collinear, model); });
+    m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(collinear, model); });
     EXPECT_NE(m.find("collinear in the image"), std::string::npos) << m;
     EXPECT_NE(m.find("0, 1, 2"), std::string::npos) << m;
   }
   auto collinear_table = ok;
   collinear_table[3].table = {100, 0};
-  m = message_of([&] { Calibration::fit(collinear_table); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(collinear_table); });
   EXPECT_NE(m.find("collinear in the table"), std::string::npos) << m;
 
   auto repeated = ok;
   repeated[3].pixel = repeated[1].pixel;
-  m = message_of([&] { Calibration::fit(repeated); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(repeated); });
   EXPECT_NE(m.find("pairs 1 and 3: repeated pixel"), std::string::npos) << m;
   repeated = ok;
   repeated[2].table = repeated[0].table;
-  m = message_of([&] { Calibration::fit(repeated); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(repeated); });
   EXPECT_NE(m.find("pairs 0 and 2: repeated table point"), std::string::npos) << m;
 
   auto crossed = ok;
   std::swap(crossed[1].table, crossed[2].table);  // the table quad folds over
-  m = message_of([&] { Calibration::fit(crossed, Model::bilinear); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(crossed, Model::bilinear); });
   EXPECT_NE(m.find("do not form a convex quad"), std::string::npos) << m;
 
-  m = message_of([&] { Calibration::fit({ok[0], ok[1], ok[2], ok[3], {{300, 300}, {100, 75}}}, Model::bilinear); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit({ok[0], ok[1], ok[2], ok[3], {{300, 300}, {100, 75}}}, Model::bilinear); });
   EXPECT_NE(m.find("need exactly 4"), std::string::npos) << m;
 
   std::vector<PointPair> line5;
   for (int i = 0; i < 5; ++i) line5.push_back({{100.0 + 50 * i, 100.0 + 20 * i}, {10.0 * i, 3.0 * i * i}});
-  m = message_of([&] { Calibration::fit(line5); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(line5); });
   EXPECT_NE(m.find("general position"), std::string::npos) << m;
 
   auto nan = ok;
   nan[1].pixel.x = std::nan("");
-  m = message_of([&] { Calibration::fit(nan); });
+  m = jig::test::error_of<jig::InputError>([&] { Calibration::fit(nan); });
   EXPECT_NE(m.find("pair 1: value not finite"), std::string::npos) << m;
 }
 
@@ -214,22 +206,22 @@ TEST(CalibFile, RoundTripAndBadFiles) {
   }
   {
     std::ofstream(dir / "v2.json") << R"({"format": "jig-calib/2", "model": "homography", "pairs": []})";
-    const auto m = message_of([&] { load(dir / "v2.json"); });
+    const auto m = jig::test::error_of<jig::InputError>([&] { load(dir / "v2.json"); });
     EXPECT_NE(m.find("v2.json"), std::string::npos) << m;
     EXPECT_NE(m.find("jig-calib/2"), std::string::npos) << m;
   }
   {
     std::ofstream(dir / "corrupt.json") << R"({"format": "jig-calib/1", "model": )";
-    const auto m = message_of([&] { load(dir / "corrupt.json"); });
+    const auto m = jig::test::error_of<jig::InputError>([&] { load(dir / "corrupt.json"); });
     EXPECT_NE(m.find("corrupt.json: not JSON"), std::string::npos) << m;
   }
   {
-    const auto m = message_of([&] { load(dir / "missing.json"); });
+    const auto m = jig::test::error_of<jig::InputError>([&] { load(dir / "missing.json"); });
     EXPECT_NE(m.find("missing.json: cannot read"), std::string::npos) << m;
   }
   {
     std::ofstream(dir / "points.json") << R"({"pairs": [[[1, 2], [3, 4]], [[5, 6]]]})";
-    const auto m = message_of([&] { read_point_pairs(dir / "points.json"); });
+    const auto m = jig::test::error_of<jig::InputError>([&] { read_point_pairs(dir / "points.json"); });
     EXPECT_NE(m.find("pairs[1]"), std::string::npos) << m;
   }
 }

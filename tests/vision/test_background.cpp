@@ -6,26 +6,20 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/background_segm.hpp>
+#include <numeric>
 #include <random>
 
 #include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/render.hpp"
+#include "../common/test_support.hpp"
 
 using namespace jig;
 using namespace jig::vision;
+using jig::test::error_of;
 
 namespace {
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 // Pixels from a known Gaussian (seeded), as an image.
 cv::Mat gaussian_pixels(int n, cv::Vec3d mean, cv::Matx33d L, std::uint32_t seed) {
@@ -110,25 +104,25 @@ TEST(Background, SaveLoadAndBadFiles) {
     text.replace(at, 17, "format_version: 2");
     std::ofstream(kTmp + "/bg_v2.yml") << text;
   }
-  auto msg = message_of([&] { BackgroundModel::load(kTmp + "/bg_v2.yml"); });
+  auto msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/bg_v2.yml"); });
   EXPECT_NE(msg.find("bg_v2.yml: background model format version 2, this jig reads version 1"), std::string::npos) << msg;
   std::ofstream(kTmp + "/bg_corrupt.yml") << "%YAML:1.0\njig_background_model: {format_version: 1, bins: [";
-  msg = message_of([&] { BackgroundModel::load(kTmp + "/bg_corrupt.yml"); });
+  msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/bg_corrupt.yml"); });
   EXPECT_NE(msg.find("bg_corrupt.yml: not a readable background model"), std::string::npos) << msg;
   std::ofstream(kTmp + "/bg_other.yml") << "%YAML:1.0\n---\nsomething: 3\n";
-  msg = message_of([&] { BackgroundModel::load(kTmp + "/bg_other.yml"); });
+  msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/bg_other.yml"); });
   EXPECT_NE(msg.find("not a jig background model"), std::string::npos) << msg;
-  msg = message_of([&] { BackgroundModel::load(kTmp + "/missing.yml"); });
+  msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/missing.yml"); });
   EXPECT_NE(msg.find("missing.yml: background model file not found"), std::string::npos) << msg;
 }
 
 TEST(Background, LearnErrors) {
   const cv::Mat img(80, 100, CV_8UC3, cv::Scalar(50, 150, 60));
-  auto msg = message_of([&] { BackgroundModel::learn({img}, {cv::Mat(40, 50, CV_8U, cv::Scalar(255))}); });
+  auto msg = error_of<InputError>([&] { BackgroundModel::learn({img}, {cv::Mat(40, 50, CV_8U, cv::Scalar(255))}); });
   EXPECT_NE(msg.find("size 50x40 differs from image 0 size 100x80"), std::string::npos) << msg;
-  msg = message_of([&] { BackgroundModel::learn({img}, {cv::Mat(80, 100, CV_8U, cv::Scalar(0))}); });
+  msg = error_of<InputError>([&] { BackgroundModel::learn({img}, {cv::Mat(80, 100, CV_8U, cv::Scalar(0))}); });
   EXPECT_NE(msg.find("only 0 background pixels"), std::string::npos) << msg;
-  msg = message_of([&] { BackgroundModel::learn({img}, {}, 2); });
+  msg = error_of<InputError>([&] { BackgroundModel::learn({img}, {}, 2); });
   EXPECT_NE(msg.find("bins 2 not in [4, 128]"), std::string::npos) << msg;
 }
 
@@ -152,7 +146,36 @@ TEST(Background, StillObjectDoesNotFadeUnlikeMog2) {
   std::printf("object pixels: ours %d; MOG2 first frame %d, after 60 frames %d\n", ours, first, last);
   EXPECT_GT(first, ours / 2);
   EXPECT_LT(last, first / 10);
-  EXPECT_NEAR(cv::countNonZero(m.foreground(img, 4)), ours, 0);
+  // Ours against the object's own area in the image: the rectangle's corners
+  // projected by the camera (shoelace area). All of it is foreground except at most
+  // half a pixel of the anti-aliased rim; beyond it come the blurred rim and the
+  // shadow (3 mm offset, 3 mm blur: about 2 px at this scale) on the sheet, so at
+  // most 3 px times the perimeter more (measured: 2221 against 1834 + 3 * 173).
+  std::vector<cv::Point2f> corners;
+  for (const Vec2d& t : rectangle({250, 160}, 80, 60, 0.2)) {
+    const Vec2d q = p.camera.project(t);
+    corners.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+  }
+  const double area = cv::contourArea(corners), perimeter = cv::arcLength(corners, true);
+  std::printf("object area %.0f px, perimeter %.0f px\n", area, perimeter);
+  EXPECT_GT(area, 1000);  // the object is large against its rim
+  EXPECT_GE(ours, area - 0.5 * perimeter);
+  EXPECT_LE(ours, area + 3.0 * perimeter);
+}
+
+// Exact count: a background of the model's mean colour with N pixels painted a
+// colour far from it (magenta against green, > 20 sigma): exactly N foreground.
+TEST(Background, ForegroundCountsPaintedPixelsExactly) {
+  const BackgroundModel m = BackgroundModel::learn({gaussian_pixels(50000, {80, 160, 70}, {8, 0, 0, 4, 12, 0, 2, 3, 6}, 5)}, {});
+  std::mt19937 rng(6);
+  for (int n : {0, 1, 137, 2500}) {
+    cv::Mat img(100, 100, CV_8UC3, cv::Scalar(80, 160, 70));
+    std::vector<int> cells(static_cast<std::size_t>(img.rows * img.cols));
+    std::iota(cells.begin(), cells.end(), 0);
+    std::shuffle(cells.begin(), cells.end(), rng);
+    for (int i = 0; i < n; ++i) img.at<cv::Vec3b>(cells[static_cast<std::size_t>(i)]) = cv::Vec3b(250, 10, 250);
+    for (double sigma : {2.0, 4.0, 8.0}) EXPECT_EQ(cv::countNonZero(m.foreground(img, sigma)), n) << "n " << n << " sigma " << sigma;
+  }
 }
 
 TEST(Detect, NormalsFromMaskGradientAndPolygonAgree) {
@@ -215,6 +238,6 @@ TEST(Detect, TouchingObjectsWarnNoForegroundWarns) {
 
   DetectParams bad;
   bad.region = cv::Mat(10, 10, CV_8U, cv::Scalar(255));
-  const auto msg = message_of([&] { detect(img, m, &cal, bad); });
+  const auto msg = error_of<InputError>([&] { detect(img, m, &cal, bad); });
   EXPECT_NE(msg.find("region mask is 10x10, the image is 1280x800"), std::string::npos) << msg;
 }

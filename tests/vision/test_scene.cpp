@@ -18,24 +18,17 @@
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/metrics.hpp"
 #include "jig/vision/scene_from_image.hpp"
+#include "../common/test_support.hpp"
 
 using namespace jig;
 using namespace jig::vision;
+using jig::test::error_of;
 namespace fs = std::filesystem;
 
 namespace {
 const fs::path kDemo = fs::path(JIG_DATASETS) / "demo";
 // One folder per test process: ctest runs the cases of this file in parallel.
 const fs::path kTmp = fs::path(JIG_TEST_TMP) / ("scene_tests-" + std::to_string(::getpid()));
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 }  // namespace
 
 TEST(Demo, ImageToSceneMatchesTruth) {
@@ -104,19 +97,19 @@ TEST(Demo, GoalErrorsNameTheField) {
   GoalSpec g = read_goal(kDemo / "goal.json");
   GoalSpec miss = g;
   miss.a = {5, 5};
-  auto m = message_of([&] { build_scene(det, cal, miss, "goal.json"); });
+  auto m = error_of<InputError>([&] { build_scene(det, cal, miss, "goal.json"); });
   EXPECT_NE(m.find("goal.json: a: point (5, 5) px is not inside any object found"), std::string::npos) << m;
   GoalSpec same = g;
   same.b = same.a;
-  m = message_of([&] { build_scene(det, cal, same, "goal.json"); });
+  m = error_of<InputError>([&] { build_scene(det, cal, same, "goal.json"); });
   EXPECT_NE(m.find("a and b pick the same object"), std::string::npos) << m;
   GoalSpec bad_pairs = g;
   bad_pairs.point_pairs[1][1] = bad_pairs.point_pairs[1][1] + Vec2d{60, 0};
-  m = message_of([&] { build_scene(det, cal, bad_pairs, "goal.json"); });
+  m = error_of<InputError>([&] { build_scene(det, cal, bad_pairs, "goal.json"); });
   EXPECT_NE(m.find("goal.json: point_pairs"), std::string::npos) << m;
-  m = message_of([&] { parse_goal(R"({"a": [1, 2], "b": [3, 4], "point_pairs": [[[1, 2], [3, 4]]]})", "g.json"); });
+  m = error_of<InputError>([&] { parse_goal(R"({"a": [1, 2], "b": [3, 4], "point_pairs": [[[1, 2], [3, 4]]]})", "g.json"); });
   EXPECT_NE(m.find("g.json: point_pairs"), std::string::npos) << m;
-  m = message_of([&] { parse_goal(R"({"a": [1, 2], "b": [3, 4], "units": "in", "point_pairs": []})", "g.json"); });
+  m = error_of<InputError>([&] { parse_goal(R"({"a": [1, 2], "b": [3, 4], "units": "in", "point_pairs": []})", "g.json"); });
   EXPECT_NE(m.find("units"), std::string::npos) << m;
 }
 

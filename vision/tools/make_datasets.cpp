@@ -112,20 +112,9 @@ void make_real(const fs::path& dir) {
       continue;
     }
     const cv::Mat img = read_image(c.image);
-    const std::string key = c.learn.empty() ? c.image.string() : c.learn.front().string();
-    if (!cache.count(key)) {
-      std::vector<cv::Mat> bgs;
-      for (const auto& p : c.learn) bgs.push_back(read_image(p));
-      if (bgs.empty()) bgs.push_back(img);
-      cache.emplace(key, BackgroundModel::learn(bgs, {cases::poly_mask(img.size(), c.background)}));
-    }
-    DetectParams dp;
-    dp.threshold_sigma = c.threshold_sigma;
-    dp.min_area_px = c.min_area_px;
-    dp.open_radius = c.open_radius;
-    dp.close_radius = c.close_radius;
-    dp.fill_holes = c.fill_holes;
-    if (!c.region.empty()) dp.region = cases::poly_mask(img.size(), c.region, 4);
+    const std::string key = cases::model_key(c);
+    if (!cache.count(key)) cache.emplace(key, cases::learn_model(c, img));
+    const DetectParams dp = cases::detect_params(c, img.size());
     const Detection det = detect(img, cache.at(key), nullptr, dp);
     const double scale = img.cols > 600 ? 0.5 : 1.0;
     write_image(dir / (c.name + ".png"), draw_overlay(img, det, nullptr, scale));

@@ -1,7 +1,7 @@
 #pragma once
 // The real images of issue 7, read in place (never copied into datasets/):
 // where the background is (for learning), where to look, and what a person
-// sees in the overlay (count, rough area per object). Shared by the tests
+// sees in the image (count, rough area per object). Shared by the tests
 // and by the tool that writes the committed overlays.
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,6 +9,10 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "jig/vision/background.hpp"
+#include "jig/vision/detect.hpp"
+#include "jig/vision/image_io.hpp"
 
 namespace jig::vision::cases {
 
@@ -25,9 +29,14 @@ struct RealCase {
   int open_radius = 1;
   int close_radius = 1;
   bool fill_holes = false;
-  // Verified by looking at the overlay:
+  // Verified by looking at the image:
   int count = 0;                 // objects found
-  double min_area = 0, max_area = 0;  // each object's area in this range [px^2]
+  double min_area = 0, max_area = 0;  // each object's area in this range [px^2] (0, 0: not checked)
+  // Cornell: human-labelled good grasp rectangles (cpos.txt); the test measures the
+  // object's area independently inside them (tests/vision/test_real.cpp) and expects
+  // the detected area in [min_fraction, max_fraction] of that.
+  std::filesystem::path grasps;
+  double min_fraction = 0, max_fraction = 0;
   std::optional<bool> merged_warning = false;  // a merge warning is expected (nullopt: not checked)
 };
 
@@ -47,21 +56,24 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
   const Poly board{{0, 205}, {75, 112}, {430, 127}, {440, 100}, {528, 99}, {583, 479}, {0, 479}};
   std::vector<std::filesystem::path> cornell;
   for (int i = 100; i < 120; ++i) cornell.push_back(shared / "cornell" / ("pcd0" + std::to_string(i) + "r.png"));
-  // Object areas [px] read off the overlays datasets/vision/real/cornell_*.png (one
-  // object each; white shoe soles on the white board are not seen); +-35% allowed.
-  const double cornell_area[20] = {3732, 3894, 3050, 4084, 3267, 2893, 2046, 1230, 1982, 2393,
-                                   3956, 5831, 6573, 6171, 3772, 6025, 5094, 5993, 991,  1079};
   for (int i = 0; i < 20; ++i) {
     RealCase c;
     c.name = "cornell_pcd0" + std::to_string(100 + i);
     c.image = cornell[static_cast<std::size_t>(i)];
+    c.grasps = shared / "cornell" / ("pcd0" + std::to_string(100 + i) + "cpos.txt");
     c.learn.assign(cornell.begin(), cornell.begin() + 5);
     c.background = {board};
     c.region = {board};
     c.threshold_sigma = 5.0;
     c.min_area_px = 250;
-    c.count = 1;
-    c.min_area = 0.65 * cornell_area[i], c.max_area = 1.35 * cornell_area[i];
+    c.count = 1;  // one object on the board in each photo (looked at)
+    // Against the independent area (Otsu inside the grasp rectangles): the detector's
+    // area is 0.91 to 1.22 of it (its rim takes the blurred edge, Otsu splits it
+    // half-way); the bounds leave ~7% either side. The shoes (pcd0114 to 0117, looked
+    // at: white soles and laces on the white board, which the colour model does not
+    // separate) are found at 0.59 to 0.85 of it.
+    c.min_fraction = i >= 14 && i <= 17 ? 0.5 : 0.85;
+    c.max_fraction = 1.3;
     // pcd0105 is a clip with two thin legs joined at one end: geometrically two bars
     // touching, so the merge heuristic may fire (depending on the learnt model); not checked.
     if (i == 5) c.merged_warning = std::nullopt;
@@ -112,6 +124,32 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
     out.push_back(c);
   }
   return out;
+}
+
+// The cache key of a case's background model: cases learning from the same images share one.
+inline std::string model_key(const RealCase& c) {
+  return c.learn.empty() ? c.image.string() : c.learn.front().string() + "+" + std::to_string(c.learn.size());
+}
+
+// The case's background model: learnt from its background images (none: from img itself)
+// inside its background region.
+inline BackgroundModel learn_model(const RealCase& c, const cv::Mat& img) {
+  std::vector<cv::Mat> bgs;
+  for (const auto& p : c.learn) bgs.push_back(read_image(p));
+  if (bgs.empty()) bgs.push_back(img);
+  return BackgroundModel::learn(bgs, {poly_mask(img.size(), c.background)});
+}
+
+// The detector's parameters for the case on an image of the given size.
+inline DetectParams detect_params(const RealCase& c, cv::Size image_size) {
+  DetectParams dp;
+  dp.threshold_sigma = c.threshold_sigma;
+  dp.min_area_px = c.min_area_px;
+  dp.open_radius = c.open_radius;
+  dp.close_radius = c.close_radius;
+  dp.fill_holes = c.fill_holes;
+  if (!c.region.empty()) dp.region = poly_mask(image_size, c.region, 4);
+  return dp;
 }
 
 }  // namespace jig::vision::cases
