@@ -27,3 +27,6 @@ endif()
 if("grasp" IN_LIST JIG_MODULES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The CI gate on skipped tests (scripts/check-skips, run by .ci/run) on made-up reports.
+add_test(NAME CheckSkips.SelfTest COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-skips --self-test)
