@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <thread>
 
@@ -85,13 +86,33 @@ TEST(Interactive, HighGuiUnderXvfb) {
     GTEST_SKIP() << "Xvfb or xdotool not installed (apt-get install xvfb xdotool)";
   const fs::path tmp = fs::path(JIG_TEST_TMP) / "interactive";
   fs::create_directories(tmp);
-  const std::string disp = fmt::format(":{}", 90 + ::getpid() % 9);
+  // Xvfb picks a free display and writes its number to the pipe once it accepts
+  // clients (-displayfd): no guessed number (other test runs on the machine) and no sleep.
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
   const pid_t xvfb = ::fork();
   if (xvfb == 0) {
-    ::execlp("Xvfb", "Xvfb", disp.c_str(), "-screen", "0", "1600x1000x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
+    ::close(fds[0]);
+    const std::string fd = std::to_string(fds[1]);
+    ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1600x1000x24", "-nolisten", "tcp",
+             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ::close(fds[1]);
+  // Stops Xvfb however the test ends (an ASSERT returns early).
+  struct Stop {
+    pid_t pid;
+    ~Stop() {
+      ::kill(pid, SIGTERM);
+      ::waitpid(pid, nullptr, 0);
+    }
+  } stop_xvfb{xvfb};
+  std::string number;
+  char ch = 0;
+  while (::read(fds[0], &ch, 1) == 1 && ch != '\n') number += ch;
+  ::close(fds[0]);
+  if (number.empty()) FAIL() << "Xvfb did not start (no display number on -displayfd)";
+  const std::string disp = ":" + number;
   const std::string env = fmt::format("DISPLAY={}", disp);
   const std::string common = fmt::format("--background {} --calib {}", (tmp / "bg.yml").string(), (tmp / "calib.json").string());
   ASSERT_EQ(std::system(fmt::format("{} bg learn {} -o {} 2>/dev/null", JIG_EXE, (kDemo / "background1.jpg").string(),
@@ -120,8 +141,6 @@ TEST(Interactive, HighGuiUnderXvfb) {
     ::kill(app, SIGTERM);
     ::waitpid(app, &status, 0);
   }
-  ::kill(xvfb, SIGTERM);
-  ::waitpid(xvfb, nullptr, 0);
   EXPECT_EQ(xd, 0);
   const std::string err = fs::exists(tmp / "stderr.txt") ? read_file(tmp / "stderr.txt") : "";
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err;
