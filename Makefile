@@ -1,6 +1,7 @@
 # Thin wrapper over the CMake presets (CMakePresets.json).
 #   make demo   install missing packages, build Release, run `jig demo`
 #   make test   install missing packages, build Release, run every test
+#               (JUnit report in build/release/ctest-junit.xml, read by scripts/check-skips)
 #   make asan   the tests under AddressSanitizer + UBSan (build/asan)
 #   make bench  the Google Benchmark binaries (build/release/bench)
 JOBS ?= $(shell nproc)
@@ -17,7 +18,7 @@ demo: build
 	./build/release/app/jig demo --out out/demo
 
 test: build
-	ctest --preset release -j $(JOBS)
+	ctest --preset release -j $(JOBS) --output-junit $(CURDIR)/build/release/ctest-junit.xml
 
 asan: deps
 	cmake --preset asan
