@@ -21,6 +21,7 @@
 #include "jig/core/scene.hpp"
 #include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/enumerate.hpp"
+#include "run_benchmarks.hpp"
 
 namespace {
 using jig::grasp::GraspProblem;
@@ -137,18 +138,9 @@ BENCHMARK(BM_Indexed)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark:
 BENCHMARK(BM_Brute)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
-  std::string out;
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--jig_out=", 0) == 0) out = a.substr(10);
-    else args.push_back(argv[i]);
-  }
-  int n_args = static_cast<int>(args.size());
-  benchmark::Initialize(&n_args, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n_args, args.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  const std::optional<std::string> jig_out = jig::bench::run_benchmarks(argc, argv);
+  if (!jig_out) return 1;
+  const std::string& out = *jig_out;
 
   fmt::print("\npen/cap (datasets/grasp/pen_cap.json), both roles, one run\n");
   fmt::print("| n/object | samples cap+pen | finger pairs | candidates | indexed ms | brute ms | brute/indexed | "

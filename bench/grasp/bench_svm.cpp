@@ -24,6 +24,7 @@
 #include "jig/grasp/labelling.hpp"
 #include "jig/grasp/ranker.hpp"
 #include "jig/grasp/svm.hpp"
+#include "run_benchmarks.hpp"
 
 namespace {
 using namespace jig::grasp;
@@ -191,18 +192,9 @@ BENCHMARK_CAPTURE(BM_RankVsEnumerate, screwdriver_sheath, std::string("screwdriv
     ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
-  std::string out;
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--jig_out=", 0) == 0) out = a.substr(10);
-    else args.push_back(argv[i]);
-  }
-  int n_args = static_cast<int>(args.size());
-  benchmark::Initialize(&n_args, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n_args, args.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  const std::optional<std::string> jig_out = jig::bench::run_benchmarks(argc, argv);
+  if (!jig_out) return 1;
+  const std::string& out = *jig_out;
   nlohmann::json j(g_results);
   fmt::print("\n{}\n", j.dump(1));
   if (!out.empty()) jig::write_file_atomic(out, j.dump(1) + "\n");
