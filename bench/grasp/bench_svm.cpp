@@ -154,7 +154,7 @@ void BM_RankVsEnumerate(benchmark::State& state, const std::string& scene_file) 
         if (name == "rank_quality" && rep >= 5) continue;  // slow and exact: 5 repetitions
         t0 = cpu_ms();
         for (int role = 0; role < 2; ++role)
-          for (double v : r->score(g, role, c[role])) sink += v;
+          for (double v : r->score(g, static_cast<Role>(role), c[role])) sink += v;
         keep(name, cpu_ms() - t0);
       }
     }

@@ -651,7 +651,7 @@ Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
     p.stats.candidates += static_cast<long long>(cands.size());
     if (cands.empty()) continue;
     p.reach(Stage::no_placement);
-    const std::vector<double> scores = ranker->score(gp, static_cast<int>(role), cands);  // Ranker takes the role as 0 / 1
+    const std::vector<double> scores = ranker->score(gp, role, cands);
     p.stats.ranked += static_cast<long long>(scores.size());
     std::vector<std::size_t> order(cands.size());
     std::iota(order.begin(), order.end(), 0);

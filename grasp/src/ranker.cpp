@@ -24,10 +24,10 @@ namespace fm = formulas;
 
 class QualityRanker final : public Ranker {
  public:
-  std::vector<double> score(const GraspProblem& p, int role, std::span<const Triple> t) const override {
+  std::vector<double> score(const GraspProblem& p, Role role, std::span<const Triple> t) const override {
     std::vector<double> s;
     s.reserve(t.size());
-    for (const Triple& x : t) s.push_back(p.epsilon(static_cast<Role>(role), x));
+    for (const Triple& x : t) s.push_back(p.epsilon(role, x));
     return s;
   }
   std::string name() const override { return "quality"; }
@@ -260,13 +260,13 @@ class SvmRanker final : public Ranker {
     if (model_.has_probability()) platt_ = model_.platt();
   }
 
-  std::vector<double> score(const GraspProblem& p, int role, std::span<const Triple> t) const override {
+  std::vector<double> score(const GraspProblem& p, Role role, std::span<const Triple> t) const override {
     if (paper9_) return score_fast(*paper9_, p, role, t);
     if (ext_) return score_fast(*ext_, p, role, t);
     if (ext2_) return score_fast(*ext2_, p, role, t);
     std::vector<Grasp3> g;
     g.reserve(t.size());
-    for (const Triple& x : t) g.push_back(p.grasp(static_cast<Role>(role), x));
+    for (const Triple& x : t) g.push_back(p.grasp(role, x));
     return model_.probabilities(g);
   }
   std::string name() const override { return "svm:" + path_; }
@@ -276,11 +276,11 @@ class SvmRanker final : public Ranker {
   // has it, else SSE2. (An AVX2+FMA "arch=haswell" clone measured slower here.)
   template <class L>
   __attribute__((target_clones("avx512f", "avx2", "default"))) std::vector<double> score_fast(const FastQuadratic<L>& form,
-                                                                                  const GraspProblem& p, int role,
+                                                                                  const GraspProblem& p, Role role,
                                                                                   std::span<const Triple> t) const {
     constexpr std::size_t kChunk = FastQuadratic<L>::kChunk;
-    const auto& H = p.samples(GraspProblem::held_object(static_cast<Role>(role)));
-    const auto& S = p.samples(GraspProblem::supported_object(static_cast<Role>(role)));
+    const auto& H = p.samples(GraspProblem::held_object(role));
+    const auto& S = p.samples(GraspProblem::supported_object(role));
     std::vector<double> out(t.size());
     // The support samples as arrays (contiguous loads in the gather below).
     const std::size_t ns = S.size();
@@ -316,7 +316,7 @@ class SvmRanker final : public Ranker {
       // Coincident points (the features' precondition) give a non-finite value:
       // the generic path then throws as SvmModel::probability does.
       if (!finite)
-        for (std::size_t q = 0; q < n; ++q) out[i + q] = model_.probability(p.grasp(static_cast<Role>(role), t[i + q]));
+        for (std::size_t q = 0; q < n; ++q) out[i + q] = model_.probability(p.grasp(role, t[i + q]));
       i = end;
     }
     return out;
@@ -334,7 +334,7 @@ class SvmRanker final : public Ranker {
 class RandomRanker final : public Ranker {
  public:
   explicit RandomRanker(std::uint64_t seed) : seed_(seed) {}
-  std::vector<double> score(const GraspProblem&, int role, std::span<const Triple> t) const override {
+  std::vector<double> score(const GraspProblem&, Role role, std::span<const Triple> t) const override {
     std::vector<double> s;
     s.reserve(t.size());
     for (const Triple& x : t) {

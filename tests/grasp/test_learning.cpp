@@ -345,7 +345,7 @@ TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
           std::vector<Triple> shuffled = c;
           std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(5));
           for (const auto* order : {&c, &shuffled}) {
-            const auto p = ranker->score(g, role, *order);
+            const auto p = ranker->score(g, static_cast<Role>(role), *order);
             ASSERT_EQ(p.size(), order->size());
             double worst = 0;
             for (std::size_t i = 0; i < p.size(); ++i)
@@ -363,17 +363,17 @@ TEST(GraspRanker, QualityRandomAndSvm) {
   const GraspProblem g = GraspProblem::from_scene(s, GraspOptions{{2.0, true, 0.0}});
   const auto c = g.candidates(Role::fingers_on_b);
   ASSERT_FALSE(c.empty());
-  const auto q = make_ranker("quality")->score(g, 1, c);
+  const auto q = make_ranker("quality")->score(g, Role::fingers_on_b, c);
   for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(q[i], g.epsilon(Role::fingers_on_b, c[i]));
-  const auto r1 = make_ranker("random", 5)->score(g, 1, c), r2 = make_ranker("random", 5)->score(g, 1, c);
-  const auto r3 = make_ranker("random", 6)->score(g, 1, c);
+  const auto r1 = make_ranker("random", 5)->score(g, Role::fingers_on_b, c), r2 = make_ranker("random", 5)->score(g, Role::fingers_on_b, c);
+  const auto r3 = make_ranker("random", 6)->score(g, Role::fingers_on_b, c);
   EXPECT_EQ(r1, r2);
   EXPECT_NE(r1, r3);
   for (double v : r1) EXPECT_TRUE(v >= 0 && v < 1);
   SvmModel::fit(toy_set(100, 11), "paper9", 10, 0.5, true).save(tmp("rank.model"));
   const auto svm = make_ranker("svm:" + tmp("rank.model").string());
   EXPECT_EQ(svm->name(), "svm:" + tmp("rank.model").string());
-  const auto p = svm->score(g, 1, c);
+  const auto p = svm->score(g, Role::fingers_on_b, c);
   const SvmModel m = SvmModel::load(tmp("rank.model"));
   for (std::size_t i = 0; i < c.size(); i += 7) EXPECT_NEAR(p[i], m.probability(g.grasp(Role::fingers_on_b, c[i])), 1e-12);
   EXPECT_NE(test::error_of<InputError>([] { (void)make_ranker("best"); }).find("unknown ranker \"best\""), std::string::npos);

@@ -15,7 +15,7 @@ class Ranker {
   virtual ~Ranker() = default;
   // Higher is better. Deterministic for a given ranker and triple. Safe to
   // call from several threads at once (no state changes).
-  virtual std::vector<double> score(const GraspProblem& problem, int role, std::span<const Triple> triples) const = 0;
+  virtual std::vector<double> score(const GraspProblem& problem, Role role, std::span<const Triple> triples) const = 0;
   virtual std::string name() const = 0;
 };
 
