@@ -1,6 +1,8 @@
 // The instance generator and the benchmark runner behind `jig bench`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -269,6 +271,26 @@ TEST(BenchCommand, ExitCodesJsonAndRegressionCount) {
 
 // The committed regression set is what the generator makes from the committed
 // manifest's options (it was not edited by hand).
+// Same JSON structure and strings; numbers equal within `rel` relative.
+[[maybe_unused]] bool json_near(const nlohmann::json& a, const nlohmann::json& b, double rel) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::abs(x - y) <= rel * std::max({1.0, std::abs(x), std::abs(y)});
+  }
+  if (a.type() != b.type() || a.size() != b.size()) return false;
+  if (a.is_array()) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (!json_near(a[k], b[k], rel)) return false;
+    return true;
+  }
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it)
+      if (!b.contains(it.key()) || !json_near(it.value(), b[it.key()], rel)) return false;
+    return true;
+  }
+  return a == b;
+}
+
 TEST(BenchRegression, CommittedSetMatchesGenerator) {
   const fs::path dir = regression_set();
   ASSERT_TRUE(fs::exists(dir / "manifest.json")) << dir;
@@ -285,8 +307,19 @@ TEST(BenchRegression, CommittedSetMatchesGenerator) {
   ASSERT_EQ(m["sources"], nlohmann::json::array({"own"}));
   const auto set = generate(own(), g);
   ASSERT_EQ(static_cast<int>(set.size()), g.count);
-  for (const Instance& inst : set)
+  for (const Instance& inst : set) {
+#if JIG_ASSERTIONS
+    // With CGAL's assertions on, its checks compute some lazy numbers exactly
+    // before they are rounded to doubles, so a generated coordinate may round
+    // to the neighbouring double (seen: one ulp). Equal within 1e-12 relative
+    // there; byte-equal in Release, where the set was generated.
+    const auto committed = nlohmann::json::parse(scene_to_json(read_scene(dir / (inst.name + ".json"))));
+    const auto generated = nlohmann::json::parse(scene_to_json(inst.scene));
+    EXPECT_TRUE(json_near(committed, generated, 1e-12)) << inst.name;
+#else
     EXPECT_EQ(scene_to_json(read_scene(dir / (inst.name + ".json"))), scene_to_json(inst.scene)) << inst.name;
+#endif
+  }
   const Dataset d = open_dataset(dir);
   EXPECT_EQ(static_cast<int>(d.scenes.size()), g.count);
   EXPECT_GE(d.expected_solved, 1);
