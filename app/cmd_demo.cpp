@@ -24,7 +24,9 @@
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
 #include "jig/core/scene.hpp"
+#include "jig/arm/kinematics.hpp"
 #include "jig/grasp/planner.hpp"
+#include "jig/pair/pair.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/image_io.hpp"
@@ -70,23 +72,23 @@ std::string iou_summary(const jig::Scene& scene, const std::vector<jig::Body>& t
   return s;
 }
 
-int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s);
+int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s, bool auto_pair);
 
 // A failed demo leaves no folder it created (cli.md: no output after a failed write).
-int run_demo(const fs::path& data, const fs::path& dir, double time_limit_s) {
+int run_demo(const fs::path& data, const fs::path& dir, double time_limit_s, bool auto_pair) {
   const bool existed = fs::exists(dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw jig::InputError(fmt::format("{}: cannot create folder ({})", dir.string(), ec.message()));
   try {
-    return run_demo_in(data, dir, time_limit_s);
+    return run_demo_in(data, dir, time_limit_s, auto_pair);
   } catch (...) {
     if (!existed) fs::remove_all(dir, ec);
     throw;
   }
 }
 
-int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s) {
+int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s, bool auto_pair) {
   using namespace jig::vision;
   std::vector<std::string> warnings;
   auto flush_warnings = [&warnings]() {
@@ -134,19 +136,48 @@ int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s) 
     throw jig::InputError(fmt::format("{}: {}", image_path.string(), e.what()));
   }
   for (const auto& w : det.warnings) fmt::print(stderr, "warning: {}: {}\n", image_path.string(), w);
-  const fs::path goal_path = data / "goal.json";
-  const GoalSpec goal = read_goal(goal_path, &warnings);
-  flush_warnings();
-  const jig::Scene scene = build_scene(det, cal, goal, goal_path.string());
   const fs::path scene_path = dir / "scene.json", overlay_path = dir / "overlay.png";
-  jig::write_scene(scene_path, scene);
-  write_image(overlay_path, draw_overlay(image, det, &cal, 1.0));
-  std::size_t vertices = 0;
-  for (const auto& b : scene.fixed) vertices += b.polygon.size();
-  for (const auto& b : scene.objects) vertices += b.polygon.size();
-  fmt::print(stderr, "scene       {}: {} objects found, {} vertices in all; support, a, b picked by {} ({:.0f} ms) -> {}, {}\n",
-             image_path.string(), det.objects.size(), vertices, goal_path.filename().string(), ms_since(t0),
-             scene_path.string(), overlay_path.string());
+  const jig::arm::ArmConfig arm = jig::arm::read_arm_config(jig::arm::default_arm_config_path(), &warnings);
+  flush_warnings();
+  jig::Scene scene;
+  std::vector<jig::pair::Proposal> proposals;  // --auto-pair: the goals to try, best first
+  if (!auto_pair) {
+    const fs::path goal_path = data / "goal.json";
+    const GoalSpec goal = read_goal(goal_path, &warnings);
+    flush_warnings();
+    scene = build_scene(det, cal, goal, goal_path.string());
+    jig::write_scene(scene_path, scene);
+    write_image(overlay_path, draw_overlay(image, det, &cal, 1.0));
+    std::size_t vertices = 0;
+    for (const auto& b : scene.fixed) vertices += b.polygon.size();
+    for (const auto& b : scene.objects) vertices += b.polygon.size();
+    fmt::print(stderr, "scene       {}: {} objects found, {} vertices in all; support, a, b picked by {} ({:.0f} ms) -> {}, {}\n",
+               image_path.string(), det.objects.size(), vertices, goal_path.filename().string(), ms_since(t0),
+               scene_path.string(), overlay_path.string());
+  } else {
+    // No goal.json: every component an object, the largest the support, the pair proposed
+    // from the outlines (jig pair); the arm's reach annulus as the workspace.
+    for (std::size_t i = 0; i < det.objects.size(); ++i)
+      if (!det.objects[i].polygon_mm.empty())
+        scene.objects.push_back({fmt::format("obj{}", scene.objects.size() + 1), det.objects[i].polygon_mm});
+    const jig::arm::ReachAnnulus reach = jig::arm::reach_annulus(arm);
+    scene.workspace = jig::Workspace{{arm.X_WB.tx, arm.X_WB.ty}, reach.min_radius, reach.max_radius};
+    scene = jig::pair::choose_support(scene);
+    jig::pair::PairOptions po;
+    po.top = 3;
+    po.contact_tolerance = 0.5;  // outlines from an image
+    const jig::pair::PairResult pr = jig::pair::propose(scene.objects, po);
+    if (pr.proposals.empty()) throw jig::InputError(fmt::format("{}: --auto-pair: no pair proposed among the objects", image_path.string()));
+    proposals = pr.proposals;
+    scene = jig::pair::with_goal(scene, proposals.front());
+    jig::write_scene(scene_path, scene);
+    write_image(overlay_path, draw_overlay(image, det, &cal, 1.0));
+    fmt::print(stderr, "scene       {}: {} objects found; support {} (the largest) ({:.0f} ms) -> {}, {}\n", image_path.string(),
+               det.objects.size(), *scene.support, ms_since(t0), scene_path.string(), overlay_path.string());
+    for (std::size_t i = 0; i < proposals.size(); ++i)
+      fmt::print(stderr, "pair        {}. a={} b={} ({}, score {:.3f}): {}\n", i + 1, proposals[i].a, proposals[i].b,
+                 jig::pair::to_string(proposals[i].kind), proposals[i].score, proposals[i].note);
+  }
   const fs::path truth_path = data / "truth.json";
   if (fs::exists(truth_path)) {
     double worst = 0;
@@ -155,12 +186,17 @@ int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s) 
   }
 
   // 4. Plan within the default arm's reach.
-  const jig::arm::ArmConfig arm = jig::arm::read_arm_config(jig::arm::default_arm_config_path(), &warnings);
-  flush_warnings();
   jig::grasp::PlannerOptions po;
   po.time_limit_s = time_limit_s;
   po.arm = jig::app::arm_rule(arm);
-  const jig::Plan plan = jig::grasp::plan_assembly(scene, po);
+  jig::Plan plan = jig::grasp::plan_assembly(scene, po);
+  // --auto-pair: the next proposal when the best cannot be planned.
+  for (std::size_t k = 1; !plan.solved && k < proposals.size(); ++k) {
+    fmt::print(stderr, "plan        proposal {} infeasible ({}); trying proposal {}\n", k, plan.reason.value_or("?"), k + 1);
+    scene = jig::pair::with_goal(scene, proposals[k]);
+    jig::write_scene(scene_path, scene);
+    plan = jig::grasp::plan_assembly(scene, po);
+  }
   const fs::path plan_path = dir / "plan.json", svg = dir / "plan.svg", png = dir / "plan.png";
   jig::app::write_plan_outputs(scene, plan, plan_path.string(), svg.string(), png.string());
   if (!plan.solved) {
@@ -214,11 +250,14 @@ const bool registered = jig::app::add_command(
       auto out = std::make_shared<std::string>("out/demo");
       auto data = std::make_shared<std::string>((fs::path(JIG_DATASETS) / "demo").string());
       auto time_limit = std::make_shared<double>(jig::grasp::PlannerOptions{}.time_limit_s);
+      auto auto_pair = std::make_shared<bool>(false);
       sub.add_option("--out", *out, "Folder for the demo's files")->capture_default_str();
       sub.add_option("--data", *data,
                      "Folder with image.jpg, background1.jpg, background2.jpg, points.json, goal.json (truth.json optional)")
           ->capture_default_str();
       sub.add_option("--time-limit", *time_limit, "Planning time limit [s]")->capture_default_str()->check(jig::app::finite_above(0, 1e7));
-      return [out, data, time_limit]() { return run_demo(*data, *out, *time_limit); };
+      sub.add_flag("--auto-pair", *auto_pair,
+                   "Without goal.json: the largest object is the support and `jig pair` proposes the pair and its goal");
+      return [out, data, time_limit, auto_pair]() { return run_demo(*data, *out, *time_limit, *auto_pair); };
     });
 }  // namespace

@@ -34,8 +34,8 @@ const bool registered = jig::app::add_command(
                    R"(Print {"proposals": [{"a", "b", "relative": [x, y, theta], "overlap", "score", ...}]} on stdout)");
       sub.add_option("-o,--out", a->out, "Write the scene with the best proposal as its goal");
       sub.add_option("--support", a->support,
-                     "With -o: the support (a fixed body, or an object outside the pair made fixed); default: the "
-                     "scene's, else the largest object outside the pair");
+                     "The support (a fixed body, or an object made fixed); default: the scene's, or with no "
+                     "fixed body the largest object; pairs are sought among the other objects");
       sub.add_option("--tolerance", a->tolerance, "Contact tolerance [mm] (noisy outlines from images: larger)")
           ->capture_default_str()
           ->check(jig::app::finite_in(1e-4, 10));
@@ -44,18 +44,23 @@ const bool registered = jig::app::add_command(
       sub.add_option("--png", a->png, "The same picture as PNG");
       return [a]() {
         std::vector<std::string> warnings;
-        const jig::Scene scene = jig::pair::read_scene_for_pairing(a->scene, &warnings);
+        const jig::Scene read = jig::pair::read_scene_for_pairing(a->scene, &warnings);
         for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+        // The support first (with no fixed body: the largest object), then pairs among the objects.
+        const jig::Scene scene = [&] {
+          try {
+            return jig::pair::choose_support(read, a->support.empty() ? std::nullopt : std::optional<std::string>(a->support));
+          } catch (const jig::InputError& e) {
+            throw jig::InputError(fmt::format("{}: {}", a->scene, e.what()));
+          }
+        }();
         jig::pair::PairOptions opt;
         opt.top = a->top;
         opt.contact_tolerance = a->tolerance;
         opt.insertion_guesses = !a->no_guess;
         const jig::pair::PairResult r = jig::pair::propose(scene.objects, opt);
-        // The output scene first: a bad --support is bad input before anything is printed.
         std::optional<jig::Scene> out;
-        if (!a->out.empty() && !r.proposals.empty())
-          out = jig::pair::with_goal(scene, r.proposals.front(),
-                                     a->support.empty() ? std::nullopt : std::optional<std::string>(a->support));
+        if (!a->out.empty() && !r.proposals.empty()) out = jig::pair::with_goal(scene, r.proposals.front());
         if (a->json) {
           nlohmann::json list = nlohmann::json::array();
           for (const auto& p : r.proposals)

@@ -35,6 +35,8 @@ constexpr std::size_t kRefinedPerPair = 4;
 constexpr std::size_t kFullScoredPerPair = 16;
 // ... and further ones laying pieces of equal length on each other.
 constexpr std::size_t kWholeScoredPerPair = 48;
+// Weight of a mate's contact when its worst joint turns by 20 degrees or more.
+constexpr double kJointFloor = 0.1;
 // Distinct mates kept per object pair.
 constexpr std::size_t kMatesPerPair = 2;
 
@@ -285,8 +287,11 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
         if (const Score sr = detail::score_pose(A, B, Xr, full);
             sr.weighted > s.weighted + 1e-9 && sr.penetration <= s.penetration + 1e-9)
           X = Xr, s = sr;
-        if (s.weighted < o.min_contact) continue;
-        cands.push_back({X, s, 1.0 + s.weighted * s.joints});
+        // A mate needs enough contact once weighted by coverage and by its worst joint (a
+        // break through a corner of the whole outline leaves a joint that turns: kept, at a tenth).
+        const double mated = s.weighted * (kJointFloor + (1 - kJointFloor) * s.joints);
+        if (mated < o.min_contact) continue;
+        cands.push_back({X, s, 1.0 + mated});
       }
       std::stable_sort(cands.begin(), cands.end(), [](const Scored& x, const Scored& y) { return x.score > y.score; });
       std::vector<Proposal> kept;
@@ -350,41 +355,46 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
   return result;
 }
 
-Scene with_goal(const Scene& scene, const Proposal& p, const std::optional<std::string>& support_id) {
+Scene choose_support(const Scene& scene, const std::optional<std::string>& support_id) {
+  Scene out = scene;
+  auto is_fixed = [&](const std::string& id) {
+    return std::any_of(out.fixed.begin(), out.fixed.end(), [&](const Body& b) { return b.id == id; });
+  };
+  std::optional<std::size_t> pick;
+  if (support_id) {
+    if (is_fixed(*support_id)) {
+      out.support = *support_id;
+      return out;
+    }
+    for (std::size_t i = 0; i < out.objects.size(); ++i)
+      if (out.objects[i].id == *support_id) pick = i;
+    if (!pick) throw InputError(fmt::format("--support {}: no such body in the scene", *support_id));
+  } else {
+    if (out.support || !out.fixed.empty()) return out;
+    if (out.objects.size() < 3)
+      throw InputError(fmt::format("no support: the scene has no fixed body and {} object{} (a support and a pair need three)",
+                                   out.objects.size(), out.objects.size() == 1 ? "" : "s"));
+    double best_area = -1;
+    for (std::size_t i = 0; i < out.objects.size(); ++i) {
+      const Body& b = out.objects[i];
+      double a2 = 0;
+      for (std::size_t k = 0; k < b.polygon.size(); ++k) a2 += b.polygon[k].cross(b.polygon[(k + 1) % b.polygon.size()]);
+      if (std::abs(a2) > best_area) best_area = std::abs(a2), pick = i;
+    }
+  }
+  out.fixed.push_back(out.objects[*pick]);
+  out.support = out.objects[*pick].id;
+  out.objects.erase(out.objects.begin() + static_cast<std::ptrdiff_t>(*pick));
+  return out;
+}
+
+Scene with_goal(const Scene& scene, const Proposal& p) {
   Scene out = scene;
   out.goal = Goal{};
   out.goal.a = p.a;
   out.goal.b = p.b;
   out.goal.relative = p.relative;
   out.goal.overlap = p.overlap;
-  if (support_id) {
-    if (const Body* f = scene.find(*support_id); f != nullptr &&
-        std::any_of(scene.fixed.begin(), scene.fixed.end(), [&](const Body& b) { return b.id == *support_id; })) {
-      out.support = *support_id;
-      return out;
-    }
-  } else if (out.support || !out.fixed.empty()) {
-    return out;
-  }
-  // No fixed body: one object outside the pair becomes the support.
-  std::optional<std::size_t> pick;
-  double best_area = -1;
-  for (std::size_t i = 0; i < out.objects.size(); ++i) {
-    const Body& b = out.objects[i];
-    if (b.id == p.a || b.id == p.b) continue;
-    if (support_id && b.id != *support_id) continue;
-    double a2 = 0;
-    for (std::size_t k = 0; k < b.polygon.size(); ++k) a2 += b.polygon[k].cross(b.polygon[(k + 1) % b.polygon.size()]);
-    if (std::abs(a2) > best_area) best_area = std::abs(a2), pick = i;
-  }
-  if (!pick) {
-    if (support_id)
-      throw InputError(fmt::format("--support {}: not a fixed body nor an object outside the pair ({}, {})", *support_id, p.a, p.b));
-    throw InputError(fmt::format("no support: the scene has no fixed body and no object outside the pair ({}, {})", p.a, p.b));
-  }
-  out.fixed.push_back(out.objects[*pick]);
-  out.support = out.objects[*pick].id;
-  out.objects.erase(out.objects.begin() + static_cast<std::ptrdiff_t>(*pick));
   return out;
 }
 

@@ -14,10 +14,10 @@
 //   exactly: the exact area of a ∩ T_rel(b) within `max_overlap_area`, then b
 //   backed off along the contact normal until the interiors are disjoint.
 //   Score = 1 + the mated contact length [mm], each straight piece's contact
-//   weighted by the share of the piece it covers on both objects, times the
-//   smoothness of the worst end of the contact (1 when the two outlines leaving
-//   it continue each other straight, as the halves of a broken edge do; 0 from
-//   20 degrees off).
+//   weighted by the share of the piece it covers on both objects, times a joint
+//   factor from the smoothness of the worst end of the contact (1 when the two
+//   outlines leaving it continue each other straight, as the halves of a broken
+//   edge do; down to 0.1 from 20 degrees off).
 // - `insertion_guess` (overlap true, a pen into a cap): a top view shows no
 //   mating contour, so this is a guess from widths: both objects elongated,
 //   the narrower end of b fits a's end (width ratio within
@@ -45,7 +45,7 @@ struct PairOptions {
   double min_piece_length = 2.0;       // [mm] shorter straight pieces propose no pose
   double min_partial_length = 5.0;     // [mm] pieces of unequal length propose poses (ends aligned) from this length
   double length_tolerance = 0.02;      // relative, plus contact_tolerance: "equal length" pieces
-  double min_contact = 2.0;            // [mm] a mate needs at least this weighted contact
+  double min_contact = 2.0;            // [mm] a mate needs at least this contact, weighted by coverage and joints
   double max_overlap_area = 0.05;      // [mm^2] per mm of contact: exact area of a ∩ T_rel(b) allowed
   double min_elongation = 1.5;         // insertion guess: length / width of both objects
   double min_width_ratio = 0.45;       // insertion guess: b's end width / a's end width
@@ -84,12 +84,17 @@ struct PairResult {
 // (non-positive spacing or tolerances, top == 0), naming the value.
 PairResult propose(const std::vector<Body>& objects, const PairOptions& options = {});
 
-// The scene with `p` as its goal (relative given; the point pairs dropped).
-// Support: kept when the scene names one or has fixed bodies; with no fixed
-// body at all, `support_id` if given, else the largest-area object outside
-// the pair, is made fixed and named the support. Throws InputError when no
-// support can be chosen, or `support_id` is not an object outside the pair.
-Scene with_goal(const Scene& scene, const Proposal& p, const std::optional<std::string>& support_id = std::nullopt);
+// The scene with a support to pair around: unchanged when it names a support or
+// has fixed bodies (and no `support_id`); else `support_id`, or with none the
+// largest-area object (the jig is the biggest thing on the table), is made
+// fixed and named the support, so that pairs are sought among the other
+// objects. Throws InputError when `support_id` is no body of the scene, or
+// when the scene has neither fixed bodies nor three objects.
+Scene choose_support(const Scene& scene, const std::optional<std::string>& support_id = std::nullopt);
+
+// The scene with `p` as its goal (relative given; point pairs dropped; the
+// support and everything else kept). Precondition: p.a, p.b are objects of it.
+Scene with_goal(const Scene& scene, const Proposal& p);
 
 // Reads a scene that may lack a goal (jig-scene/1 otherwise: every other field
 // checked as read_scene does). `-` reads stdin. Throws InputError.
