@@ -37,6 +37,8 @@ constexpr std::size_t kFullScoredPerPair = 16;
 constexpr std::size_t kWholeScoredPerPair = 48;
 // Weight of a mate's contact when its worst joint turns by 20 degrees or more.
 constexpr double kJointFloor = 0.1;
+// Share of a mate's score that the compactness of the union (area / convex hull area) weighs.
+constexpr double kCompactWeight = 0.1;
 // Distinct mates kept per object pair.
 constexpr std::size_t kMatesPerPair = 2;
 
@@ -74,6 +76,26 @@ std::vector<Vec2d> placed(const Pose2d& X, const std::vector<Vec2d>& ring) {
   out.reserve(ring.size());
   for (Vec2d p : ring) out.push_back(X.apply(p));
   return out;
+}
+
+// Area [mm^2] of the convex hull of both rings (Andrew's monotone chain; doubles, for a score).
+double hull_area(const std::vector<Vec2d>& r1, const std::vector<Vec2d>& r2) {
+  std::vector<Vec2d> p(r1);
+  p.insert(p.end(), r2.begin(), r2.end());
+  std::sort(p.begin(), p.end(), [](Vec2d a, Vec2d b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::vector<Vec2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && (h[k - 1] - h[k - 2]).cross(p[i] - h[k - 2]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && (h[k - 1] - h[k - 2]).cross(p[i - 1] - h[k - 2]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  double a2 = 0;
+  for (std::size_t i = 0; i + 1 < k; ++i) a2 += h[i].cross(h[i + 1]);
+  return std::abs(a2) / 2;
 }
 
 // Mean outward normal of a where b's samples touch it (the way to back b off).
@@ -291,7 +313,10 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
         // break through a corner of the whole outline leaves a joint that turns: kept, at a tenth).
         const double mated = s.weighted * (kJointFloor + (1 - kJointFloor) * s.joints);
         if (mated < o.min_contact) continue;
-        cands.push_back({X, s, 1.0 + mated});
+        // Ties (a Z cut laid either way) go to the more compact union: a break put back
+        // restores the outline, a wrong pose sticks out.
+        const double compact = (A.area + B.area) / std::max(hull_area(A.ring, placed(X, B.ring)), 1e-12);
+        cands.push_back({X, s, 1.0 + mated * (1 - kCompactWeight + kCompactWeight * std::min(1.0, compact))});
       }
       std::stable_sort(cands.begin(), cands.end(), [](const Scored& x, const Scored& y) { return x.score > y.score; });
       std::vector<Proposal> kept;
