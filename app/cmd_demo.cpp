@@ -12,6 +12,7 @@
 
 #include "arg_checks.hpp"
 #include "arm_rule.hpp"
+#include "auto_pair.hpp"
 #include "command.hpp"
 #include "jig/arm/config.hpp"
 #include "jig/arm/exec_log.hpp"
@@ -157,26 +158,17 @@ int run_demo_in(const fs::path& data, const fs::path& dir, double time_limit_s, 
   } else {
     // No goal.json: every component an object, the largest the support, the pair proposed
     // from the outlines (jig pair); the arm's reach annulus as the workspace.
-    for (std::size_t i = 0; i < det.objects.size(); ++i)
-      if (!det.objects[i].polygon_mm.empty())
-        scene.objects.push_back({fmt::format("obj{}", scene.objects.size() + 1), det.objects[i].polygon_mm});
     const jig::arm::ReachAnnulus reach = jig::arm::reach_annulus(arm);
-    scene.workspace = jig::Workspace{{arm.X_WB.tx, arm.X_WB.ty}, reach.min_radius, reach.max_radius};
-    scene = jig::pair::choose_support(scene);
-    jig::pair::PairOptions po;
-    po.top = 3;
-    po.contact_tolerance = 0.5;  // outlines from an image
-    const jig::pair::PairResult pr = jig::pair::propose(scene.objects, po);
-    if (pr.proposals.empty()) throw jig::InputError(fmt::format("{}: --auto-pair: no pair proposed among the objects", image_path.string()));
-    proposals = pr.proposals;
-    scene = jig::pair::with_goal(scene, proposals.front());
+    jig::app::AutoPair ap =
+        jig::app::auto_pair_scene(det, jig::Workspace{{arm.X_WB.tx, arm.X_WB.ty}, reach.min_radius, reach.max_radius},
+                                  image_path.string());
+    scene = std::move(ap.scene);
+    proposals = std::move(ap.proposals);
     jig::write_scene(scene_path, scene);
     write_image(overlay_path, draw_overlay(image, det, &cal, 1.0));
     fmt::print(stderr, "scene       {}: {} objects found; support {} (the largest) ({:.0f} ms) -> {}, {}\n", image_path.string(),
                det.objects.size(), *scene.support, ms_since(t0), scene_path.string(), overlay_path.string());
-    for (std::size_t i = 0; i < proposals.size(); ++i)
-      fmt::print(stderr, "pair        {}. a={} b={} ({}, score {:.3f}): {}\n", i + 1, proposals[i].a, proposals[i].b,
-                 jig::pair::to_string(proposals[i].kind), proposals[i].score, proposals[i].note);
+    jig::app::print_proposals(proposals, "pair        ");
   }
   const fs::path truth_path = data / "truth.json";
   if (fs::exists(truth_path)) {

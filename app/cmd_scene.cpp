@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "arg_checks.hpp"
+#include "auto_pair.hpp"
 #include "command.hpp"
 #include "jig/calib/calibration.hpp"
 #include "jig/core/error.hpp"
@@ -22,7 +23,7 @@ struct SceneOptions {
   std::string image, background, calib, goal, goal_out, out, overlay, region, normals = "gradient";
   double threshold = 4.0, min_area = 150, max_area = 0, simplify = 0.1, overlay_scale = 1.0;
   int open = 1, close = 1;
-  bool json = false, whole_pixel = false, fill_holes = false, interactive = false;
+  bool json = false, whole_pixel = false, fill_holes = false, interactive = false, auto_pair = false;
 };
 
 const bool registered = jig::app::add_command(
@@ -37,6 +38,8 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--interactive", o->interactive,
                    "Click the support, a, b and two point pairs in a window (OpenCV HighGUI) instead of --goal");
       sub.add_option("--goal-out", o->goal_out, "With --interactive: also write the clicks as GOAL.json");
+      sub.add_flag("--auto-pair", o->auto_pair,
+                   "Instead of --goal: the largest object is the support and `jig pair` proposes the pair and its goal");
       sub.add_option("--overlay", o->overlay, "PNG: mask, component ids and polygons on the image");
       sub.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay picture")->check(jig::app::finite_in(0.1, 4.0));
       sub.add_option("--mask", o->region, "Where to look (8-bit image, non-zero = look), same size as the image");
@@ -59,9 +62,11 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--json", o->json, "Print the objects found as one JSON object on stdout");
       return [o]() {
         using namespace jig::vision;
-        if (o->interactive && !o->goal.empty()) throw jig::InputError("give --goal or --interactive, not both");
-        if (!o->out.empty() && o->goal.empty() && !o->interactive)
-          throw jig::InputError("-o needs --goal GOAL.json or --interactive (which objects are the support, a and b)");
+        if (static_cast<int>(o->interactive) + static_cast<int>(!o->goal.empty()) + static_cast<int>(o->auto_pair) > 1)
+          throw jig::InputError("give one of --goal, --interactive and --auto-pair");
+        if (o->auto_pair && o->out.empty()) throw jig::InputError("--auto-pair needs -o SCENE");
+        if (!o->out.empty() && o->goal.empty() && !o->interactive && !o->auto_pair)
+          throw jig::InputError("-o needs --goal GOAL.json, --interactive or --auto-pair (which objects are the support, a and b)");
         if (o->interactive && o->out.empty()) throw jig::InputError("--interactive needs -o SCENE");
         if (!o->goal.empty() && o->out.empty()) throw jig::InputError("--goal needs -o SCENE (where to write the scene)");
         // Every output is checked before the image is processed.
@@ -93,7 +98,7 @@ const bool registered = jig::app::add_command(
         }
         for (const auto& w : det.warnings) fmt::print(stderr, "warning: {}: {}\n", o->image, w);
         fmt::print(stderr, "{}: {} objects\n", o->image, det.objects.size());
-        const bool listing = o->goal.empty() && !o->interactive;  // with a goal, the scene says what was found
+        const bool listing = o->goal.empty() && !o->interactive && !o->auto_pair;  // with a goal, the scene says what was found
         nlohmann::json list = nlohmann::json::array();
         for (const auto& ob : det.objects) {
           if (listing)
@@ -111,6 +116,14 @@ const bool registered = jig::app::add_command(
         }
         if (!o->overlay.empty()) write_image(o->overlay, draw_overlay(img, det, &calib, o->overlay_scale));
         if (o->json) fmt::print("{}\n", nlohmann::json{{"objects", list}, {"warnings", det.warnings}}.dump());
+        if (o->auto_pair) {
+          const jig::app::AutoPair ap = jig::app::auto_pair_scene(det, std::nullopt, o->image);
+          jig::app::print_proposals(ap.proposals, "  ");
+          jig::write_scene(o->out, ap.scene);
+          fmt::print(stderr, "scene: support {} (the largest), a={} b={} -> {}\n", ap.scene.support.value_or("?"),
+                     ap.scene.goal.a, ap.scene.goal.b, o->out);
+          return 0;
+        }
         if (o->goal.empty() && !o->interactive) return 0;
         std::string goal_source = o->goal;
         if (o->interactive) {
