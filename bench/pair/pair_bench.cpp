@@ -7,10 +7,11 @@
 // the proposals (top-1 / top-3 correct pair, T_rel within 0.5 mm and 1 degree),
 // the time, and planning from the proposed goal against the true goal.
 //
-//   jig_pair_bench [--per-cell N] [--seed S] [--out DIR] [--no-plan] [--time-limit S]
+//   jig_pair_bench [--per-cell N] [--seed S] [--out DIR] [--no-plan] [--time-limit S] [--scenes DIR]
 //
 // writes DIR/pairing.json (every instance and the summary), DIR/pairing.txt (the
-// tables) and DIR/failures/*.svg (failure cases drawn). Progress on stderr.
+// tables) and DIR/failures/*.{svg,png,json} (failure cases drawn, and their scenes with the
+// true goal). Progress on stderr.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -222,6 +223,7 @@ int main(int argc, char** argv) {
   fs::path out = "bench/pair/results";
   bool plan = true;
   double time_limit = 20;
+  fs::path scenes;  // --scenes DIR: every case's scene (true goal) written there
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -233,14 +235,16 @@ int main(int argc, char** argv) {
     else if (a == "--out") out = next();
     else if (a == "--no-plan") plan = false;
     else if (a == "--time-limit") time_limit = std::stod(next());
+    else if (a == "--scenes") scenes = next();
     else {
-      fmt::print(stderr, "usage: jig_pair_bench [--per-cell N] [--seed S] [--out DIR] [--no-plan] [--time-limit S]\n");
+      fmt::print(stderr, "usage: jig_pair_bench [--per-cell N] [--seed S] [--out DIR] [--no-plan] [--time-limit S] [--scenes DIR]\n");
       return 2;
     }
   }
   try {
     const fs::path shared = shared_datasets_dir(JIG_SHARED_DATASETS);
     fs::create_directories(out / "failures");
+    if (!scenes.empty()) fs::create_directories(scenes);
     json records = json::array();
     std::map<std::string, std::array<int, 6>> cells;  // key -> n, top1 pair, top1 pose, top3 pose, plan true, plan proposed
     int drawn = 0, total = 0;
@@ -254,6 +258,7 @@ int main(int argc, char** argv) {
           if (!c) continue;
           c->name = fmt::format("{}-{}-{:03d}", source, to_string(cut), k);
           ++k, ++total;
+          if (!scenes.empty()) write_scene(scenes / (c->name + ".json"), c->scene);
           Scene no_goal = c->scene;
           pair::PairOptions po;
           po.top = 3;
@@ -297,6 +302,7 @@ int main(int argc, char** argv) {
             const draw::Canvas fig = pair::pair_figure(c->scene.objects, r.proposals, title, 3);
             draw::write_svg(out / "failures" / (c->name + ".svg"), fig);
             draw::write_png(out / "failures" / (c->name + ".png"), fig);
+            write_scene(out / "failures" / (c->name + ".json"), c->scene);  // with the true goal: `jig pair` it again
             ++drawn;
           }
           records.push_back(std::move(rec));

@@ -123,12 +123,14 @@ Shape make_shape(const std::vector<Vec2d>& ring, double spacing, double merge_to
   g.nx = static_cast<int>(std::ceil((xmax + reach + g.cell - g.x0) / g.cell)) + 1;
   g.ny = static_cast<int>(std::ceil((ymax + reach + g.cell - g.y0) / g.cell)) + 1;
   g.cells.assign(static_cast<std::size_t>(g.nx) * g.ny, {});
+  g.rows.assign(static_cast<std::size_t>(g.ny), {});
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2d p = ring[i], q = ring[(i + 1) % n];
     const int ix0 = static_cast<int>(std::floor((std::min(p.x, q.x) - reach - g.x0) / g.cell));
     const int ix1 = static_cast<int>(std::floor((std::max(p.x, q.x) + reach - g.x0) / g.cell));
     const int iy0 = static_cast<int>(std::floor((std::min(p.y, q.y) - reach - g.y0) / g.cell));
     const int iy1 = static_cast<int>(std::floor((std::max(p.y, q.y) + reach - g.y0) / g.cell));
+    for (int iy = std::max(0, iy0); iy <= std::min(g.ny - 1, iy1); ++iy) g.rows[static_cast<std::size_t>(iy)].push_back(i);
     for (int iy = std::max(0, iy0); iy <= std::min(g.ny - 1, iy1); ++iy)
       for (int ix = std::max(0, ix0); ix <= std::min(g.nx - 1, ix1); ++ix) {
         // Only cells the edge actually comes within `reach` of (long diagonal edges).
@@ -139,38 +141,70 @@ Shape make_shape(const std::vector<Vec2d>& ring, double spacing, double merge_to
   return s;
 }
 
+namespace {
+// Squared distance from x to edge e [mm^2].
+double edge_distance2(const Shape& s, std::size_t e, Vec2d x) {
+  const Vec2d p = s.ring[e], d = s.ring[(e + 1) % s.ring.size()] - p, w = x - p;
+  const double l2 = d.dot(d);
+  const double t = l2 > 0 ? std::clamp(w.dot(d) / l2, 0.0, 1.0) : 0.0;
+  const Vec2d r = w - d * t;
+  return r.dot(r);
+}
+template <class Edges>
+std::optional<Near> nearest_of(const Shape& s, Vec2d x, double reach, const Edges& edges) {
+  // Squared distances in the loop, one square root for the answer; the first of equals wins.
+  double best2 = reach * reach;
+  std::optional<std::size_t> best;
+  for (std::size_t e : edges)
+    if (const double d2 = edge_distance2(s, e, x); d2 < best2 || (d2 == best2 && !best)) best2 = d2, best = e;
+  if (!best) return std::nullopt;
+  return Near{std::sqrt(best2), *best};
+}
+struct AllEdges {
+  std::size_t n;
+  struct It {
+    std::size_t i;
+    std::size_t operator*() const { return i; }
+    It& operator++() { return ++i, *this; }
+    bool operator!=(const It& o) const { return i != o.i; }
+  };
+  It begin() const { return {0}; }
+  It end() const { return {n}; }
+};
+}  // namespace
+
 std::optional<Near> near_boundary(const Shape& s, Vec2d x) {
   const std::vector<std::size_t>* cell = s.grid.at(x);
   if (cell == nullptr) return std::nullopt;
-  std::optional<Near> best;
-  const std::size_t n = s.ring.size();
-  for (std::size_t e : *cell) {
-    const double d = point_segment_distance(x, s.ring[e], s.ring[(e + 1) % n]);
-    if (d <= s.grid.reach && (!best || d < best->distance)) best = Near{d, e};
-  }
-  return best;
+  return nearest_of(s, x, s.grid.reach, *cell);
 }
 
 std::optional<Near> near_boundary_brute(const Shape& s, Vec2d x, double reach) {
-  std::optional<Near> best;
-  const std::size_t n = s.ring.size();
-  for (std::size_t e = 0; e < n; ++e) {
-    const double d = point_segment_distance(x, s.ring[e], s.ring[(e + 1) % n]);
-    if (d <= reach && (!best || d < best->distance)) best = Near{d, e};
-  }
-  return best;
+  return nearest_of(s, x, reach, AllEdges{s.ring.size()});
 }
 
-bool inside(const Shape& s, Vec2d x) {
+namespace {
+template <class Edges>
+bool crossing_parity(const Shape& s, Vec2d x, const Edges& edges) {
   // Crossing number with the half-open rule; callers ask only for points off the boundary.
   bool in = false;
   const std::size_t n = s.ring.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2d p = s.ring[i], q = s.ring[j];
+  for (std::size_t i : edges) {
+    const Vec2d p = s.ring[i], q = s.ring[(i + 1) % n];
     if ((p.y > x.y) != (q.y > x.y) && x.x < (q.x - p.x) * (x.y - p.y) / (q.y - p.y) + p.x) in = !in;
   }
   return in;
 }
+}  // namespace
+
+bool inside(const Shape& s, Vec2d x) {
+  // Every edge crossing the horizontal line through x has a y-range meeting x's row.
+  const int iy = static_cast<int>(std::floor((x.y - s.grid.y0) / s.grid.cell));
+  if (iy < 0 || iy >= s.grid.ny) return false;
+  return crossing_parity(s, x, s.grid.rows[static_cast<std::size_t>(iy)]);
+}
+
+bool inside_brute(const Shape& s, Vec2d x) { return crossing_parity(s, x, AllEdges{s.ring.size()}); }
 
 namespace {
 
@@ -178,6 +212,7 @@ namespace {
 constexpr double kJointAngle = std::numbers::pi / 9;
 
 using NearFn = std::optional<Near> (*)(const Shape&, Vec2d, double);
+using InsideFn = bool (*)(const Shape&, Vec2d);
 std::optional<Near> near_fast(const Shape& s, Vec2d x, double) { return near_boundary(s, x); }
 
 // Smoothness in [0, 1] of the outline of the union at the worst end of b's contact runs.
@@ -243,9 +278,10 @@ double joint_smoothness(const Shape& a, const Shape& b, const Pose2d& X_ab, cons
   return ends > 0 ? worst : 1.0;
 }
 
-Score score_with(const Shape& a, const Shape& b, const Pose2d& X_ab, const ScoreParams& prm, NearFn near) {
+Score score_with(const Shape& a, const Shape& b, const Pose2d& X_ab, const ScoreParams& prm, NearFn near, InsideFn in) {
   Score r;
   const double c = std::cos(X_ab.theta), s = std::sin(X_ab.theta);
+  auto to_a = [&](Vec2d p) { return Vec2d{c * p.x - s * p.y + X_ab.tx, s * p.x + c * p.y + X_ab.ty}; };
   std::vector<double> cov_a, cov_b;
   std::vector<char> b_contact;
   if (prm.details) cov_a.assign(a.pieces.size(), 0.0), cov_b.assign(b.pieces.size(), 0.0), b_contact.assign(b.samples.size(), 0);
@@ -253,7 +289,7 @@ Score score_with(const Shape& a, const Shape& b, const Pose2d& X_ab, const Score
   for (std::size_t k = 0; k < mb; ++k) {
     const std::size_t i = prm.details ? k : b.probe[k];
     const Sample& smp = b.samples[i];
-    const Vec2d x = X_ab.apply(smp.p), nrm = rotate(c, s, smp.n);
+    const Vec2d x = to_a(smp.p), nrm = rotate(c, s, smp.n);
     const auto nb = near(a, x, a.grid.reach);
     if (nb && nb->distance <= prm.tolerance) {
       if (nrm.dot(a.normal[nb->edge]) < -prm.cos_opposed) {
@@ -264,18 +300,18 @@ Score score_with(const Shape& a, const Shape& b, const Pose2d& X_ab, const Score
           b_contact[i] = 1;
         }
       }
-    } else if (inside(a, x)) {
+    } else if (in(a, x)) {
       r.penetration += smp.weight;
       if (r.penetration > prm.max_penetration) return r;
     }
   }
-  const Pose2d X_ba = X_ab.inverse();
+  // a's samples in b's frame: R^T (p - t).
   for (std::size_t k = 0; k < a.samples.size(); ++k) {
     const Sample& smp = a.samples[a.probe[k]];
-    const Vec2d x = X_ba.apply(smp.p);
+    const Vec2d d = smp.p - Vec2d{X_ab.tx, X_ab.ty}, x{c * d.x + s * d.y, -s * d.x + c * d.y};
     const auto nb = near(b, x, b.grid.reach);
     if (nb && nb->distance <= prm.tolerance) continue;
-    if (inside(b, x)) {
+    if (in(b, x)) {
       r.penetration += smp.weight;
       if (r.penetration > prm.max_penetration) return r;
     }
@@ -298,11 +334,11 @@ Score score_with(const Shape& a, const Shape& b, const Pose2d& X_ab, const Score
 }  // namespace
 
 Score score_pose(const Shape& a, const Shape& b, const Pose2d& X_ab, const ScoreParams& params) {
-  return score_with(a, b, X_ab, params, &near_fast);
+  return score_with(a, b, X_ab, params, &near_fast, &inside);
 }
 
 Score score_pose_brute(const Shape& a, const Shape& b, const Pose2d& X_ab, const ScoreParams& params) {
-  return score_with(a, b, X_ab, params, &near_boundary_brute);
+  return score_with(a, b, X_ab, params, &near_boundary_brute, &inside_brute);
 }
 
 Pose2d refine_pose(const Shape& a, const Shape& b, const Pose2d& X_ab0, const ScoreParams& prm, int iterations) {

@@ -36,6 +36,7 @@ struct EdgeGrid {
   double x0 = 0, y0 = 0, cell = 1, reach = 0;
   int nx = 0, ny = 0;
   std::vector<std::vector<std::size_t>> cells;
+  std::vector<std::vector<std::size_t>> rows;  // edges whose y-range meets each row of cells (inside tests)
   const std::vector<std::size_t>* at(Vec2d x) const;  // nullptr outside the grid
 };
 
@@ -61,7 +62,8 @@ struct Near {
 };
 std::optional<Near> near_boundary(const Shape& s, Vec2d x);
 std::optional<Near> near_boundary_brute(const Shape& s, Vec2d x, double reach);  // test reference, O(n)
-bool inside(const Shape& s, Vec2d x);  // strictly inside (crossing test over all edges)
+bool inside(const Shape& s, Vec2d x);  // strictly inside (crossing test over the edges of x's row)
+bool inside_brute(const Shape& s, Vec2d x);  // the same over every edge (test reference)
 
 // How b's samples, placed by X_ab (b's frame -> a's frame), meet a, and a's meet b.
 struct Score {
