@@ -34,7 +34,9 @@ TEST(PairMatch, GridAnswersAsAScanOfEveryEdge) {
       const Sample& smp = s.samples[rng() % s.samples.size()];
       const Vec2d x = (k % 2) ? smp.p + Vec2d{u01(rng) - 0.5, u01(rng) - 0.5} * 1.6
                               : Vec2d{(u01(rng) - 0.5) * 160, (u01(rng) - 0.5) * 160};
-      if (!near_boundary_brute(s, x, 0.5)) ASSERT_EQ(inside(s, x), inside_brute(s, x)) << "shape " << shape;
+      if (!near_boundary_brute(s, x, 0.5)) {
+        ASSERT_EQ(inside(s, x), inside_brute(s, x)) << "shape " << shape;
+      }
       const auto fast = near_boundary(s, x);
       const auto brute = near_boundary_brute(s, x, 0.5);
       ASSERT_EQ(fast.has_value(), brute.has_value()) << "shape " << shape << " point " << x.x << "," << x.y;
