@@ -22,6 +22,7 @@ struct PairArgs {
   bool json = false, no_guess = false;
   std::size_t top = 5;
   double tolerance = jig::pair::PairOptions{}.contact_tolerance;
+  double time_limit = jig::pair::PairOptions{}.time_limit_s;
 };
 
 const bool registered = jig::app::add_command(
@@ -39,6 +40,9 @@ const bool registered = jig::app::add_command(
       sub.add_option("--tolerance", a->tolerance, "Contact tolerance [mm] (noisy outlines from images: larger)")
           ->capture_default_str()
           ->check(jig::app::finite_in(1e-4, 10));
+      sub.add_option("--time-limit", a->time_limit, "Matching time limit [s] (then proposals from what was searched)")
+          ->capture_default_str()
+          ->check(jig::app::finite_above(0, 1e7));
       sub.add_flag("--no-guess", a->no_guess, "Propose mates only (no insertion guesses from widths)");
       sub.add_option("--svg", a->svg, "Picture of the objects and the best proposals (SVG)");
       sub.add_option("--png", a->png, "The same picture as PNG");
@@ -58,6 +62,7 @@ const bool registered = jig::app::add_command(
         opt.top = a->top;
         opt.contact_tolerance = a->tolerance;
         opt.insertion_guesses = !a->no_guess;
+        opt.time_limit_s = a->time_limit;
         const jig::pair::PairResult r = jig::pair::propose(scene.objects, opt);
         std::optional<jig::Scene> out;
         if (!a->out.empty() && !r.proposals.empty()) out = jig::pair::with_goal(scene, r.proposals.front());
@@ -79,12 +84,15 @@ const bool registered = jig::app::add_command(
                                    {"vertices", r.stats.vertices},
                                    {"hypotheses", r.stats.hypotheses},
                                    {"verified", r.stats.verified},
+                                   {"timed_out", r.stats.timed_out},
                                    {"time_ms", r.stats.time_ms}}}};
           fmt::print("{}\n", j.dump());
         }
         fmt::print(stderr, "{}: {} objects, {} vertices: {} proposal{} ({} candidate poses, {} checked exactly, {:.0f} ms)\n",
                    a->scene, r.stats.objects, r.stats.vertices, r.proposals.size(), r.proposals.size() == 1 ? "" : "s",
                    r.stats.hypotheses, r.stats.verified, r.stats.time_ms);
+        if (r.stats.timed_out)
+          fmt::print(stderr, "warning: time limit of {} s reached: proposals from the object pairs searched so far\n", a->time_limit);
         for (std::size_t i = 0; i < r.proposals.size(); ++i) {
           const auto& p = r.proposals[i];
           fmt::print(stderr, "  {}. a={} b={} relative [{:.3f}, {:.3f}, {:.5f}] overlap {} score {:.3f}\n     {}\n", i + 1,

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "jig/core/deadline.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
@@ -225,6 +226,7 @@ void check_options(const PairOptions& o) {
   positive(o.min_contact, "min_contact");
   positive(o.min_partial_length, "min_partial_length");
   positive(o.insert_depth_fraction, "insert_depth_fraction");
+  positive(o.time_limit_s, "time_limit_s");
   if (o.top == 0) throw InputError("pairing option top must be >= 1, got 0");
   if (!(o.min_width_ratio < o.max_width_ratio))
     throw InputError(fmt::format("pairing width ratios: need min < max, got {} and {}", o.min_width_ratio, o.max_width_ratio));
@@ -237,6 +239,7 @@ const char* to_string(ProposalKind kind) { return kind == ProposalKind::mate ? "
 PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
   check_options(o);
   const auto t0 = std::chrono::steady_clock::now();
+  const Deadline deadline = Deadline::after(o.time_limit_s, t0);
   PairResult result;
   PairStats& st = result.stats;
   st.objects = objects.size();
@@ -251,19 +254,27 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
   coarse.tolerance = o.contact_tolerance;
   coarse.cos_opposed = std::cos(o.normal_tolerance);
 
+  // The pieces that propose poses: long enough, the longest kMaxPiecesPerObject of each object.
+  std::vector<std::vector<const Piece*>> proposing(shapes.size());
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    for (const Piece& p : shapes[i].pieces)
+      if (p.length >= o.min_piece_length) proposing[i].push_back(&p);
+    std::stable_sort(proposing[i].begin(), proposing[i].end(), [](const Piece* x, const Piece* y) { return x->length > y->length; });
+    if (proposing[i].size() > kMaxPiecesPerObject) proposing[i].resize(kMaxPiecesPerObject);
+  }
   std::vector<Proposal> mates;
-  for (std::size_t i = 0; i < objects.size(); ++i)
-    for (std::size_t j = i + 1; j < objects.size(); ++j) {
+  for (std::size_t i = 0; i < objects.size() && !st.timed_out; ++i)
+    for (std::size_t j = i + 1; j < objects.size() && !st.timed_out; ++j) {
       // a: the larger (it goes against the support first; the planner tries both roles).
       const bool i_is_a = shapes[i].area >= shapes[j].area;
       const std::size_t ia = i_is_a ? i : j, ib = i_is_a ? j : i;
       const Shape &A = shapes[ia], &B = shapes[ib];
       std::vector<Pose2d> poses;
       std::vector<char> whole;  // the pose lays two pieces of equal length on each other
-      for (const Piece& pa : A.pieces) {
-        if (pa.length < o.min_piece_length) continue;
-        for (const Piece& pb : B.pieces) {
-          if (pb.length < o.min_piece_length) continue;
+      for (const Piece* ppa : proposing[ia]) {
+        const Piece& pa = *ppa;
+        for (const Piece* ppb : proposing[ib]) {
+          const Piece& pb = *ppb;
           const bool equal =
               std::abs(pa.length - pb.length) <= o.length_tolerance * std::max(pa.length, pb.length) + o.contact_tolerance;
           if (equal || std::min(pa.length, pb.length) >= o.min_partial_length) piece_poses(pa, pb, equal, &poses);
@@ -289,6 +300,10 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
       };
       std::vector<Coarse> coarse_kept;
       for (std::size_t h = 0; h < poses.size(); ++h) {
+        if (h % 256 == 0 && deadline.expired()) {
+          st.timed_out = true;
+          break;
+        }
         const Pose2d& X0 = poses[h];
         ScoreParams p = coarse;
         p.max_penetration = std::max(1.0, 0.05 * std::min(A.perimeter, B.perimeter));
@@ -364,9 +379,9 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
   if (o.insertion_guesses) {
     std::vector<Axis> axes;
     for (const Shape& s : shapes) axes.push_back(principal_axis(s));
-    for (std::size_t i = 0; i < objects.size(); ++i)
+    for (std::size_t i = 0; i < objects.size() && !st.timed_out; ++i)
       for (std::size_t j = 0; j < objects.size(); ++j)
-        if (i != j)
+        if (i != j && !(j % 64 == 0 && deadline.expired() && (st.timed_out = true)))
           if (auto g = insertion_guess(objects[i], shapes[i], axes[i], objects[j], shapes[j], axes[j], o))
             all.push_back(std::move(*g));
   }

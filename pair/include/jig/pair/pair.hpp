@@ -52,7 +52,11 @@ struct PairOptions {
   double max_width_ratio = 0.95;
   double insert_depth_fraction = 0.4;  // insertion guess: depth of b in a, share of a's length
   bool insertion_guesses = true;       // propose them at all
+  double time_limit_s = 60;            // [s] matching stops here (stats.timed_out), proposals from what was searched
 };
+
+// At most this many straight pieces per object (the longest) propose poses.
+inline constexpr std::size_t kMaxPiecesPerObject = 400;
 
 struct Proposal {
   std::string a;          // id of object a (the one T_rel is relative to)
@@ -71,6 +75,7 @@ struct PairStats {
   std::size_t pieces = 0;       // straight boundary pieces long enough to propose poses
   std::size_t hypotheses = 0;   // candidate poses scored on samples
   std::size_t verified = 0;     // candidate poses checked exactly
+  bool timed_out = false;       // the time limit stopped the matching before every object pair was searched
   double time_ms = 0.0;
 };
 
@@ -81,7 +86,7 @@ struct PairResult {
 
 // Proposals for the objects (each a simple CCW polygon [mm], ids distinct).
 // Fewer than two objects give no proposals. Throws InputError for bad options
-// (non-positive spacing or tolerances, top == 0), naming the value.
+// (non-positive spacing, tolerances or time limit, top == 0), naming the value.
 PairResult propose(const std::vector<Body>& objects, const PairOptions& options = {});
 
 // The scene with a support to pair around: unchanged when it names a support or
