@@ -380,10 +380,12 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
     std::vector<Axis> axes;
     for (const Shape& s : shapes) axes.push_back(principal_axis(s));
     for (std::size_t i = 0; i < objects.size() && !st.timed_out; ++i)
-      for (std::size_t j = 0; j < objects.size(); ++j)
-        if (i != j && !(j % 64 == 0 && deadline.expired() && (st.timed_out = true)))
+      for (std::size_t j = 0; j < objects.size() && !st.timed_out; ++j) {
+        if (j % 64 == 0 && deadline.expired()) st.timed_out = true;
+        if (i != j && !st.timed_out)
           if (auto g = insertion_guess(objects[i], shapes[i], axes[i], objects[j], shapes[j], axes[j], o))
             all.push_back(std::move(*g));
+      }
   }
   std::stable_sort(all.begin(), all.end(), [](const Proposal& x, const Proposal& y) {
     if (x.score != y.score) return x.score > y.score;
