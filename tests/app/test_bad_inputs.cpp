@@ -478,6 +478,8 @@ std::vector<Case> scene_cases() {
   std::vector<Case> v;
   const auto grasps = [](const std::string& f) { return std::vector<std::string>{"grasps", f}; };
   file_cases(v, "scene", "scene.json", grasps);
+  // `jig pair` reads scenes with or without a goal through the same reader.
+  file_cases(v, "pair", "scene.json", [](const std::string& f) { return std::vector<std::string>{"pair", f, "-o", "out.json"}; });
   const auto c = [&](std::string name, std::function<void(json&)> f, std::string raw, std::vector<std::string> must) {
     v.push_back({"scene_" + name, {"grasps", "scene.json"}, jedit("scene.json", f, raw), {2}, must});
   };
