@@ -18,6 +18,8 @@ namespace jig::app {
 
 // Contact tolerance for outlines traced in an image [mm] (their noise is a few tenths).
 inline constexpr double kImagePairTolerance = 0.5;
+// Joints of traced outlines judged 1.5..4.5 mm past them (blur rounds the corners there) [mm].
+inline constexpr double kImageJointReach = 1.5;
 
 struct AutoPair {
   Scene scene;                          // with the best proposal as its goal
@@ -40,6 +42,8 @@ inline AutoPair auto_pair_scene(const vision::Detection& det, const std::optiona
   pair::PairOptions po;
   po.top = 3;
   po.contact_tolerance = kImagePairTolerance;
+  po.merge_tolerance = kImagePairTolerance / 2;  // straighten the traced outlines' noise
+  po.joint_reach = kImageJointReach;
   AutoPair out;
   out.proposals = pair::propose(s.objects, po).proposals;
   if (out.proposals.empty()) throw InputError(fmt::format("{}: --auto-pair: no pair proposed among the objects", source));

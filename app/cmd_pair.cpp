@@ -23,6 +23,8 @@ struct PairArgs {
   std::size_t top = 5;
   double tolerance = jig::pair::PairOptions{}.contact_tolerance;
   double time_limit = jig::pair::PairOptions{}.time_limit_s;
+  double joint_reach = jig::pair::PairOptions{}.joint_reach;
+  double merge = jig::pair::PairOptions{}.merge_tolerance;
 };
 
 const bool registered = jig::app::add_command(
@@ -40,6 +42,14 @@ const bool registered = jig::app::add_command(
       sub.add_option("--tolerance", a->tolerance, "Contact tolerance [mm] (noisy outlines from images: larger)")
           ->capture_default_str()
           ->check(jig::app::finite_in(1e-4, 10));
+      sub.add_option("--merge", a->merge, "Edges within this of a chord count as one straight piece [mm]")
+          ->capture_default_str()
+          ->check(jig::app::finite_in(1e-4, 10));
+      sub.add_option("--joint-reach", a->joint_reach,
+                     "Judge the joints of a mate by the outline this far past them [mm] (0: the edges at them; "
+                     "outlines traced in an image: 1.5)")
+          ->capture_default_str()
+          ->check(jig::app::finite_in(0, 100));
       sub.add_option("--time-limit", a->time_limit, "Matching time limit [s] (then proposals from what was searched)")
           ->capture_default_str()
           ->check(jig::app::finite_above(0, 1e7));
@@ -61,8 +71,10 @@ const bool registered = jig::app::add_command(
         jig::pair::PairOptions opt;
         opt.top = a->top;
         opt.contact_tolerance = a->tolerance;
+        opt.merge_tolerance = a->merge;
         opt.insertion_guesses = !a->no_guess;
         opt.time_limit_s = a->time_limit;
+        opt.joint_reach = a->joint_reach;
         const jig::pair::PairResult r = jig::pair::propose(scene.objects, opt);
         std::optional<jig::Scene> out;
         if (!a->out.empty() && !r.proposals.empty()) out = jig::pair::with_goal(scene, r.proposals.front());

@@ -216,8 +216,25 @@ using InsideFn = bool (*)(const Shape&, Vec2d);
 std::optional<Near> near_fast(const Shape& s, Vec2d x, double) { return near_boundary(s, x); }
 
 // Smoothness in [0, 1] of the outline of the union at the worst end of b's contact runs.
+// The chord of s's outline from `reach` to 3 `reach` [mm] along the samples from sample i,
+// walking forward (dir +1) or backward (dir -1).
+Vec2d far_chord(const Shape& s, std::size_t i, int dir, double reach) {
+  const std::size_t m = s.samples.size();
+  double walked = 0;
+  std::optional<Vec2d> p1;
+  std::size_t k = i;
+  for (std::size_t step = 0; step < m; ++step) {
+    const std::size_t next = wrap(static_cast<long>(k) + dir, m);
+    walked += (s.samples[next].p - s.samples[k].p).norm();
+    k = next;
+    if (!p1 && walked >= reach) p1 = s.samples[k].p;
+    if (walked >= 3 * reach) return s.samples[k].p - *p1;
+  }
+  return {0, 0};
+}
+
 double joint_smoothness(const Shape& a, const Shape& b, const Pose2d& X_ab, const std::vector<char>& b_contact,
-                        double spacing) {
+                        double spacing, double joint_reach) {
   const std::size_t m = b.samples.size();
   if (m == 0) return 0;
   // Close gaps of up to ~1.5 mm (noise breaks a contact into pieces).
@@ -242,31 +259,44 @@ double joint_smoothness(const Shape& a, const Shape& b, const Pose2d& X_ab, cons
     for (int dir : {+1, -1}) {
       // dir +1: a run ends at i (next is off); dir -1: a run starts at i (prev is off).
       if (!here || (dir > 0 ? next : prev)) continue;
-      // The outlines' directions leaving the joint: b's first edge past its run, and
-      // a's edge past the coinciding vertex (a runs backwards along b's run). For a
-      // clean break both are halves of one edge of the whole outline: opposite.
-      const std::size_t nb_ring = b.ring.size(), na_ring = a.ring.size();
-      const std::size_t e_in = b.samples[i].edge, e_out = b.samples[wrap(static_cast<long>(i) + dir, m)].edge;
-      Vec2d d_b, joint;
-      if (e_out != e_in) {
-        const std::size_t v = dir > 0 ? e_out : e_in;  // the vertex between them
-        joint = b.ring[v];
-        d_b = dir > 0 ? b.ring[(e_out + 1) % nb_ring] - b.ring[e_out] : b.ring[e_out] - b.ring[(e_out + 1) % nb_ring];
-      } else {  // b's contact ends inside an edge: b goes on straight
-        joint = b.samples[i].p;
-        d_b = (b.ring[(e_in + 1) % nb_ring] - b.ring[e_in]) * static_cast<double>(dir);
-      }
-      d_b = rotate(c, s, d_b);
-      const Vec2d x = X_ab.apply(joint);
-      const auto near = near_boundary(a, x);
-      if (!near) continue;
-      const std::size_t e = near->edge, e1 = (e + 1) % na_ring;
-      const std::size_t v = (a.ring[e] - x).norm() <= (a.ring[e1] - x).norm() ? e : e1;
-      Vec2d d_a;
-      if ((a.ring[v] - x).norm() <= 2 * a.grid.reach) {
-        d_a = dir > 0 ? a.ring[(v + na_ring - 1) % na_ring] - a.ring[v] : a.ring[(v + 1) % na_ring] - a.ring[v];
-      } else {  // a's contact ends inside an edge: a goes on straight
-        d_a = (a.ring[e1] - a.ring[e]) * static_cast<double>(-dir);
+      Vec2d d_a, d_b;
+      if (joint_reach > 0) {
+        // Traced outlines: the chords a little past the joint, on both.
+        d_b = rotate(c, s, far_chord(b, i, dir, joint_reach));
+        const Vec2d x = X_ab.apply(b.samples[i].p);
+        const auto near = near_boundary(a, x);
+        if (!near) continue;
+        std::size_t j = 0;
+        double best = 1e300;
+        for (std::size_t k = 0; k < a.samples.size(); ++k)
+          if (const double d = (a.samples[k].p - x).norm(); d < best) best = d, j = k;
+        d_a = far_chord(a, j, -dir, joint_reach);
+      } else {
+        // The outlines' directions leaving the joint: b's first edge past its run, and
+        // a's edge past the coinciding vertex (a runs backwards along b's run). For a
+        // clean break both are halves of one edge of the whole outline: opposite.
+        const std::size_t nb_ring = b.ring.size(), na_ring = a.ring.size();
+        const std::size_t e_in = b.samples[i].edge, e_out = b.samples[wrap(static_cast<long>(i) + dir, m)].edge;
+        Vec2d joint;
+        if (e_out != e_in) {
+          const std::size_t v = dir > 0 ? e_out : e_in;  // the vertex between them
+          joint = b.ring[v];
+          d_b = dir > 0 ? b.ring[(e_out + 1) % nb_ring] - b.ring[e_out] : b.ring[e_out] - b.ring[(e_out + 1) % nb_ring];
+        } else {  // b's contact ends inside an edge: b goes on straight
+          joint = b.samples[i].p;
+          d_b = (b.ring[(e_in + 1) % nb_ring] - b.ring[e_in]) * static_cast<double>(dir);
+        }
+        d_b = rotate(c, s, d_b);
+        const Vec2d x = X_ab.apply(joint);
+        const auto near = near_boundary(a, x);
+        if (!near) continue;
+        const std::size_t e = near->edge, e1 = (e + 1) % na_ring;
+        const std::size_t v = (a.ring[e] - x).norm() <= (a.ring[e1] - x).norm() ? e : e1;
+        if ((a.ring[v] - x).norm() <= 2 * a.grid.reach) {
+          d_a = dir > 0 ? a.ring[(v + na_ring - 1) % na_ring] - a.ring[v] : a.ring[(v + 1) % na_ring] - a.ring[v];
+        } else {  // a's contact ends inside an edge: a goes on straight
+          d_a = (a.ring[e1] - a.ring[e]) * static_cast<double>(-dir);
+        }
       }
       const double na = d_a.norm(), nb = d_b.norm();
       if (na <= 0 || nb <= 0) continue;
@@ -326,7 +356,7 @@ Score score_with(const Shape& a, const Shape& b, const Pose2d& X_ab, const Score
     };
     r.weighted = std::min(weighted(cov_a, a.pieces), weighted(cov_b, b.pieces));
     const double spacing = mb > 0 ? b.perimeter / static_cast<double>(mb) : 1.0;
-    r.joints = joint_smoothness(a, b, X_ab, b_contact, spacing);
+    r.joints = joint_smoothness(a, b, X_ab, b_contact, spacing, prm.joint_reach);
   }
   return r;
 }

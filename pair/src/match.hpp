@@ -78,6 +78,8 @@ struct ScoreParams {
   double cos_opposed = 0.94;     // normals opposed when dot < -cos_opposed
   double max_penetration = 1e9;  // [mm] stop scoring beyond this
   bool details = false;          // compute `weighted` and `joints` (full pass)
+  double joint_reach = 0;        // [mm] 0: a joint's directions from the edges at it; > 0: from the
+                                 // outline between this and 3x this past it (traced outlines round corners)
 };
 Score score_pose(const Shape& a, const Shape& b, const Pose2d& X_ab, const ScoreParams& params);
 // The same contact and penetration with brute-force queries (test reference).

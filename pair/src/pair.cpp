@@ -26,8 +26,9 @@ using detail::ScoreParams;
 using detail::Shape;
 
 constexpr double kPi = std::numbers::pi;
-// Overlap area below this counts as none [mm^2] (a hundredth of the spec's area tolerance).
-constexpr double kNoOverlapArea = 1e-8;
+// Overlap area below this counts as none [mm^2] (half the spec's area tolerance, 1e-6 mm^2:
+// what rounding the cut parts' vertices to doubles leaves).
+constexpr double kNoOverlapArea = 5e-7;
 // Two candidate poses closer than these are one [mm], [rad].
 constexpr double kSamePoseDistance = 0.3, kSamePoseAngle = 0.01;
 // Candidate poses refined and checked exactly per object pair, best coarse contact first.
@@ -43,6 +44,9 @@ constexpr double kCompactWeight = 0.1;
 // Distinct mates kept per object pair.
 constexpr std::size_t kMatesPerPair = 2;
 
+// Pieces of unequal length within this ratio also propose the midpoint-aligned pose.
+constexpr double kNearlyEqual = 0.8;
+
 double angle_of(Vec2d v) { return std::atan2(v.y, v.x); }
 
 Vec2d rotated(double theta, Vec2d v) { return Pose2d{0, 0, theta}.apply(v); }
@@ -54,7 +58,7 @@ double wrap_angle(double a) {
 }
 
 // Poses placing b so that b's piece u -> v lies on a's piece p -> q reversed.
-void piece_poses(const Piece& pa, const Piece& pb, bool equal, std::vector<Pose2d>* out) {
+void piece_poses(const Piece& pa, const Piece& pb, bool equal, bool traced, std::vector<Pose2d>* out) {
   const double theta = wrap_angle(angle_of(pa.p - pa.q) - angle_of(pb.q - pb.p));
   auto through = [&](Vec2d from_b, Vec2d to_a) {
     const Vec2d r = rotated(theta, from_b);
@@ -65,6 +69,10 @@ void piece_poses(const Piece& pa, const Piece& pb, bool equal, std::vector<Pose2
   } else {
     through(pb.p, pa.q);  // b's piece start on a's piece end
     through(pb.q, pa.p);
+    // Traced outlines (joints judged past the rounded corners): nearly equal pieces, whose ends
+    // the tracing rounded off a little each, propose their midpoints' pose too.
+    if (traced && std::min(pa.length, pb.length) >= kNearlyEqual * std::max(pa.length, pb.length))
+      through((pb.p + pb.q) * 0.5, (pa.p + pa.q) * 0.5);
   }
 }
 
@@ -227,6 +235,8 @@ void check_options(const PairOptions& o) {
   positive(o.min_partial_length, "min_partial_length");
   positive(o.insert_depth_fraction, "insert_depth_fraction");
   positive(o.time_limit_s, "time_limit_s");
+  if (!(o.joint_reach >= 0) || !std::isfinite(o.joint_reach))
+    throw InputError(fmt::format("pairing option joint_reach must be >= 0, got {}", o.joint_reach));
   if (o.top == 0) throw InputError("pairing option top must be >= 1, got 0");
   if (!(o.min_width_ratio < o.max_width_ratio))
     throw InputError(fmt::format("pairing width ratios: need min < max, got {} and {}", o.min_width_ratio, o.max_width_ratio));
@@ -253,12 +263,25 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
   ScoreParams coarse;
   coarse.tolerance = o.contact_tolerance;
   coarse.cos_opposed = std::cos(o.normal_tolerance);
+  coarse.joint_reach = o.joint_reach;
 
   // The pieces that propose poses: long enough, the longest kMaxPiecesPerObject of each object.
+  // The single edges of merged pieces propose too: a cut that ends a hair from a vertex of the
+  // outline is merged with the hair-long edge, and only the edge itself lies exactly on its mate.
   std::vector<std::vector<const Piece*>> proposing(shapes.size());
+  std::vector<std::vector<Piece>> edge_pieces(shapes.size());
   for (std::size_t i = 0; i < shapes.size(); ++i) {
-    for (const Piece& p : shapes[i].pieces)
+    const Shape& sh = shapes[i];
+    const std::size_t n = sh.ring.size();
+    for (std::size_t e = 0; e < n; ++e) {
+      const Piece& whole = sh.pieces[sh.piece_of_edge[e]];
+      const Vec2d p = sh.ring[e], q = sh.ring[(e + 1) % n];
+      if (whole.first == whole.last || (whole.first == e && whole.last == (e + 1) % n)) continue;  // the piece is this edge
+      if ((q - p).norm() >= o.min_piece_length) edge_pieces[i].push_back({e, (e + 1) % n, p, q, (q - p).norm()});
+    }
+    for (const Piece& p : sh.pieces)
       if (p.length >= o.min_piece_length) proposing[i].push_back(&p);
+    for (const Piece& p : edge_pieces[i]) proposing[i].push_back(&p);
     std::stable_sort(proposing[i].begin(), proposing[i].end(), [](const Piece* x, const Piece* y) { return x->length > y->length; });
     if (proposing[i].size() > kMaxPiecesPerObject) proposing[i].resize(kMaxPiecesPerObject);
   }
@@ -277,7 +300,7 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
           const Piece& pb = *ppb;
           const bool equal =
               std::abs(pa.length - pb.length) <= o.length_tolerance * std::max(pa.length, pb.length) + o.contact_tolerance;
-          if (equal || std::min(pa.length, pb.length) >= o.min_partial_length) piece_poses(pa, pb, equal, &poses);
+          if (equal || std::min(pa.length, pb.length) >= o.min_partial_length) piece_poses(pa, pb, equal, o.joint_reach > 0, &poses);
           whole.resize(poses.size(), equal ? 1 : 0);
         }
       }
@@ -291,6 +314,7 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
         double score;
       };
       std::vector<Scored> cands;
+      std::vector<Pose2d> seen;  // poses scored in full
       ScoreParams full = coarse;
       full.details = true;
       struct Coarse {
@@ -316,7 +340,11 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
       std::size_t scored = 0;
       for (const Coarse& ck : coarse_kept) {
         if (scored >= kFullScoredPerPair + (ck.whole ? kWholeScoredPerPair : 0)) continue;
-        if (std::any_of(cands.begin(), cands.end(), [&](const Scored& y) { return same_pose(ck.X, y.X, B.centroid); })) continue;
+        // Near-duplicate poses from unequal pieces are scored once; every pose laying equal
+        // pieces on each other is scored (one of several nearby ones is exact for a clean break).
+        if (!ck.whole && std::any_of(seen.begin(), seen.end(), [&](const Pose2d& y) { return same_pose(ck.X, y, B.centroid); }))
+          continue;
+        seen.push_back(ck.X);
         ++scored;
         Pose2d X = ck.X;
         Score s = detail::score_pose(A, B, X, full);
@@ -350,11 +378,27 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
         try {
           area = detail::exact_overlap_area(A.ring, placed(X, B.ring));
           if (area > o.max_overlap_area * s.contact) continue;
+          // Back off: the push doubles until the interiors are disjoint, then bisection
+          // brings the gap down to within a sixty-fourth of the last step.
           const Vec2d n = contact_normal(A, B, X, o.contact_tolerance);
-          for (int k = 0; k < 8 && area > kNoOverlapArea && n.norm() > 0; ++k) {
-            const double push = 1.5 * area / std::max(s.contact, 1e-9) + 1e-9;
-            X.tx += n.x * push, X.ty += n.y * push;
-            area = detail::exact_overlap_area(A.ring, placed(X, B.ring));
+          if (area > kNoOverlapArea && n.norm() > 0) {
+            auto moved = [&](double d) { return Pose2d{X.tx + n.x * d, X.ty + n.y * d, X.theta}; };
+            double lo = 0, hi = 1.5 * area / std::max(s.contact, 1e-9) + 1e-9;
+            double hi_area = detail::exact_overlap_area(A.ring, placed(moved(hi), B.ring));
+            // At most two contact tolerances: beyond, b is not backing off a noisy contact but
+            // sliding out of a fit (a peg's sides), and the pose is refused.
+            for (int k = 0; k < 24 && hi_area > kNoOverlapArea && hi < 2 * o.contact_tolerance; ++k) {
+              lo = hi, hi = std::min(2 * hi, 2 * o.contact_tolerance);
+              hi_area = detail::exact_overlap_area(A.ring, placed(moved(hi), B.ring));
+            }
+            for (int k = 0; k < 6 && hi_area <= kNoOverlapArea; ++k) {
+              const double mid = (lo + hi) / 2;
+              const double mid_area = detail::exact_overlap_area(A.ring, placed(moved(mid), B.ring));
+              if (mid_area <= kNoOverlapArea) hi = mid, hi_area = mid_area;
+              else lo = mid;
+            }
+            X = moved(hi);
+            area = hi_area;
           }
         } catch (const InvalidPolygon&) {
           continue;  // b's vertices rounded into a non-simple ring: not a usable pose

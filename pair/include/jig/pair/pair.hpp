@@ -41,10 +41,13 @@ struct PairOptions {
   double sample_spacing = 0.5;         // [mm] boundary samples for scoring
   double contact_tolerance = 0.25;     // [mm] a sample within this of the other boundary touches it
   double normal_tolerance = 0.35;      // [rad] opposed normals within this angle count as contact
-  double merge_tolerance = 0.1;        // [mm] edges merged into one straight piece when within this of its chord
+  double merge_tolerance = 0.02;       // [mm] edges merged into one straight piece when within this of its chord
   double min_piece_length = 2.0;       // [mm] shorter straight pieces propose no pose
   double min_partial_length = 5.0;     // [mm] pieces of unequal length propose poses (ends aligned) from this length
   double length_tolerance = 0.02;      // relative, plus contact_tolerance: "equal length" pieces
+  double joint_reach = 0.0;            // [mm] 0: joints judged by the edges at them (exact outlines); > 0
+                                       // (outlines traced in an image, whose corners are rounded): by the outline
+                                       // 1x..3x this past them, and nearly equal pieces (80%) laid midpoint to midpoint
   double min_contact = 2.0;            // [mm] a mate needs at least this contact, weighted by coverage and joints
   double max_overlap_area = 0.05;      // [mm^2] per mm of contact: exact area of a ∩ T_rel(b) allowed
   double min_elongation = 1.5;         // insertion guess: length / width of both objects
