@@ -485,28 +485,30 @@ Scene with_goal(const Scene& scene, const Proposal& p) {
 }
 
 Scene read_scene_for_pairing(const std::string& path, std::vector<std::string>* warnings) {
+  // Read once (`-` is stdin), then parsed as text under the file's name.
   const std::string text = read_file(path, kMaxInputFileBytes);
+  const std::string source = display_name(path);
   // A scene without a goal gets a placeholder naming its first two objects, so that
   // every other field goes through the one scene reader; the goal is then cleared.
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception&) {
-    return read_scene(path, warnings);  // the reader gives the message with its position
+    return parse_scene(text, source, warnings);  // the reader gives the message with its position
   }
   if (doc.is_object() && !doc.contains("goal") && doc.contains("objects") && doc["objects"].is_array()) {
     const auto& objs = doc["objects"];
     if (objs.size() < 2)
-      throw InputError(fmt::format("{}: objects: {} object{}; pairing needs at least two", path, objs.size(),
+      throw InputError(fmt::format("{}: objects: {} object{}; pairing needs at least two", source, objs.size(),
                                    objs.size() == 1 ? "" : "s"));
     if (objs[0].is_object() && objs[1].is_object() && objs[0].contains("id") && objs[1].contains("id")) {
       doc["goal"] = {{"a", objs[0]["id"]}, {"b", objs[1]["id"]}, {"relative", {0.0, 0.0, 0.0}}, {"overlap", true}};
-      Scene s = parse_scene(doc.dump(), path, warnings);
+      Scene s = parse_scene(doc.dump(), source, warnings);
       s.goal = Goal{};
       return s;
     }
   }
-  return parse_scene(text, path, warnings);
+  return parse_scene(text, source, warnings);
 }
 
 }  // namespace jig::pair
