@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
     fs::create_directories(out / "failures");
     if (!scenes.empty()) fs::create_directories(scenes);
     json records = json::array();
-    std::map<std::string, std::array<int, 6>> cells;  // key -> n, top1 pair, top1 pose, top3 pose, plan true, plan proposed
+    std::map<std::string, std::array<int, 7>> cells;  // key -> n, top1 pair, top1 pose, top3 pose, plan true, plan proposed (correct), plan proposed (any)
     int drawn = 0, total = 0;
     const auto run_start = std::chrono::steady_clock::now();
     for (const std::string& source : {std::string("esicup"), std::string("mpeg7")}) {
@@ -295,7 +295,7 @@ int main(int argc, char** argv) {
           for (const std::string& key : {source + " " + c->cut, std::string("all")}) {
             auto& cell = cells[key];
             cell[0] += 1, cell[1] += top1_pair, cell[2] += top1_pose, cell[3] += top3_pose, cell[4] += plan_true,
-                cell[5] += plan_prop_correct;
+                cell[5] += plan_prop_correct, cell[6] += plan_prop;
           }
           if (!top1_pose && drawn < 24) {
             const std::string title = fmt::format("{}: truth a={} b={}", c->name, c->true_a, c->true_b);
@@ -316,15 +316,17 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "\n");
     // Summary tables.
     std::string txt = fmt::format("jig_pair_bench --per-cell {} --seed {}{}\n\n", per_cell, seed, plan ? "" : " --no-plan");
-    txt += fmt::format("{:<18} {:>5} {:>10} {:>11} {:>11} {:>12} {:>16}\n", "set", "n", "top-1 pair", "top-1 pose",
-                       "top-3 pose", "plan (true)", "plan (proposed)");
+    txt += fmt::format("{:<18} {:>5} {:>10} {:>11} {:>11}", "set", "n", "top-1 pair", "top-1 pose", "top-3 pose");
+    txt += plan ? fmt::format(" {:>12} {:>20} {:>16}\n", "plan (true)", "plan (prop., right)", "plan (prop., any)") : "\n";
     json summary = json::object();
     for (const auto& [key, c] : cells) {
       auto pct = [&](int v) { return 100.0 * v / std::max(1, c[0]); };
-      txt += fmt::format("{:<18} {:>5} {:>9.1f}% {:>10.1f}% {:>10.1f}% {:>11.1f}% {:>15.1f}%\n", key, c[0], pct(c[1]),
-                         pct(c[2]), pct(c[3]), pct(c[4]), pct(c[5]));
-      summary[key] = {{"n", c[0]}, {"top1_pair", pct(c[1])}, {"top1_pose", pct(c[2])}, {"top3_pose", pct(c[3])},
-                      {"plan_true_goal", pct(c[4])}, {"plan_proposed_goal_correct", pct(c[5])}};
+      txt += fmt::format("{:<18} {:>5} {:>9.1f}% {:>10.1f}% {:>10.1f}%", key, c[0], pct(c[1]), pct(c[2]), pct(c[3]));
+      txt += plan ? fmt::format(" {:>11.1f}% {:>19.1f}% {:>15.1f}%\n", pct(c[4]), pct(c[5]), pct(c[6])) : "\n";
+      summary[key] = {{"n", c[0]}, {"top1_pair", pct(c[1])}, {"top1_pose", pct(c[2])}, {"top3_pose", pct(c[3])}};
+      if (plan)
+        summary[key]["plan_true_goal"] = pct(c[4]), summary[key]["plan_proposed_goal_correct"] = pct(c[5]),
+        summary[key]["plan_proposed_goal_any"] = pct(c[6]);
     }
     // Time against objects and vertices.
     std::map<int, std::vector<double>> by_objects, by_vertices;
