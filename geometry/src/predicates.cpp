@@ -167,55 +167,90 @@ Side locate(const Polygon& p, const Point& x) {
 
 bool on_boundary(const Polygon& p, const Point& x) { return locate(p, x) == Side::on_boundary; }
 
-FT squared_distance_to_boundary(const Polygon& p, const Point& x) {
-  // Interval filter (CGAL's Interval_nt, the arithmetic behind its filtered
-  // predicates): each edge's exact squared distance is enclosed in an interval
-  // computed from the lazy coordinates' own interval approximations with
-  // outward rounding, so the enclosure holds at any magnitude of the
-  // coordinates. An edge whose lower bound exceeds the smallest upper bound
-  // over all edges cannot be the nearest; the others are evaluated exactly.
-  // (A double computation with a fixed error margin was unsound here: its
-  // rounding error grows with the edge's coordinates, the margin did not.)
-  using I = CGAL::Interval_nt<false>;
+namespace {
+
+// Interval enclosures of the squared distance from x to each edge of p (lower
+// bounds per edge) and the smallest upper bound over all edges.
+struct DistanceBounds {
   std::vector<std::pair<double, std::size_t>> lower;  // (lower bound, edge)
-  lower.reserve(p.size());
-  double best_upper = std::numeric_limits<double>::infinity();
-  {
-    CGAL::Protect_FPU_rounding<true> rounding;  // Interval_nt<false> needs rounding towards +inf
-    const auto& xa = x.approx();
-    const I xx = xa.x(), xy = xa.y();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const auto& aa = p.vertex(i).approx();
-      const auto& ba = p.vertex(i + 1).approx();
-      const I ux = ba.x() - aa.x(), uy = ba.y() - aa.y();  // the edge a -> b
-      const I wx = xx - aa.x(), wy = xy - aa.y();          // a -> x
-      const I vx = xx - ba.x(), vy = xy - ba.y();          // b -> x
-      const I da = CGAL::square(wx) + CGAL::square(wy), db = CGAL::square(vx) + CGAL::square(vy);
-      const I len2 = CGAL::square(ux) + CGAL::square(uy);
-      const I t = ux * wx + uy * wy;  // projection of x on the edge's line, times len2
-      const I line = CGAL::square(ux * wy - uy * wx) / len2;  // squared distance to the line
-      // Always valid: at least the distance to the line, at most that to either end.
-      double lo = std::max(0.0, line.inf()), hi = std::min(da.sup(), db.sup());
-      if (t.sup() <= 0) {  // nearest point: a, certainly
-        lo = std::max(lo, da.inf()), hi = da.sup();
-      } else if ((t - len2).inf() >= 0) {  // nearest point: b
-        lo = std::max(lo, db.inf()), hi = db.sup();
-      } else if (t.inf() >= 0 && (t - len2).sup() <= 0) {  // the projection, inside the edge
-        hi = std::min(hi, line.sup());
-      }
-      // else undecided: the general bounds above.
-      lower.emplace_back(lo, i);
-      best_upper = std::min(best_upper, hi);
-    }
+  double best_lower = std::numeric_limits<double>::infinity();  // min over edges of the lower bounds
+  double best_upper = std::numeric_limits<double>::infinity();  // min over edges of the upper bounds
+};
+
+// Bounds lo <= (squared distance from x to segment [a, b]) <= hi from
+// interval coordinates. Precondition: FPU rounding towards +inf
+// (Protect_FPU_rounding), as Interval_nt<false> needs.
+void edge_distance_bounds(const CGAL::Interval_nt<false>& ax, const CGAL::Interval_nt<false>& ay,
+                          const CGAL::Interval_nt<false>& bx, const CGAL::Interval_nt<false>& by,
+                          const CGAL::Interval_nt<false>& xx, const CGAL::Interval_nt<false>& xy, double& lo,
+                          double& hi) {
+  using I = CGAL::Interval_nt<false>;
+  const I ux = bx - ax, uy = by - ay;  // the edge a -> b
+  const I wx = xx - ax, wy = xy - ay;  // a -> x
+  const I vx = xx - bx, vy = xy - by;  // b -> x
+  const I da = CGAL::square(wx) + CGAL::square(wy), db = CGAL::square(vx) + CGAL::square(vy);
+  const I len2 = CGAL::square(ux) + CGAL::square(uy);
+  const I t = ux * wx + uy * wy;  // projection of x on the edge's line, times len2
+  const I line = CGAL::square(ux * wy - uy * wx) / len2;  // squared distance to the line
+  // Always valid: at least the distance to the line, at most that to either end.
+  lo = std::max(0.0, line.inf()), hi = std::min(da.sup(), db.sup());
+  if (t.sup() <= 0) {  // nearest point: a, certainly
+    lo = std::max(lo, da.inf()), hi = da.sup();
+  } else if ((t - len2).inf() >= 0) {  // nearest point: b
+    lo = std::max(lo, db.inf()), hi = db.sup();
+  } else if (t.inf() >= 0 && (t - len2).sup() <= 0) {  // the projection, inside the edge
+    hi = std::min(hi, line.sup());
   }
+  // else undecided: the general bounds above.
+}
+
+// Interval filter (CGAL's Interval_nt, the arithmetic behind its filtered
+// predicates): each edge's exact squared distance is enclosed in an interval
+// computed from the lazy coordinates' own interval approximations with
+// outward rounding, so the enclosure holds at any magnitude of the
+// coordinates. The exact squared distance to the boundary lies in
+// [best_lower, best_upper]. (A double computation with a fixed error margin
+// was unsound here: its rounding error grows with the edge's coordinates,
+// the margin did not.)
+void distance_bounds(const Polygon& p, const Point& x, DistanceBounds& out) {
+  using I = CGAL::Interval_nt<false>;
+  out.lower.clear();
+  out.best_lower = out.best_upper = std::numeric_limits<double>::infinity();
+  out.lower.reserve(p.size());
+  CGAL::Protect_FPU_rounding<true> rounding;  // Interval_nt<false> needs rounding towards +inf
+  const auto& xa = x.approx();
+  const I xx = xa.x(), xy = xa.y();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& aa = p.vertex(i).approx();
+    const auto& ba = p.vertex(i + 1).approx();
+    double lo, hi;
+    edge_distance_bounds(aa.x(), aa.y(), ba.x(), ba.y(), xx, xy, lo, hi);
+    out.lower.emplace_back(lo, i);
+    out.best_lower = std::min(out.best_lower, lo);
+    out.best_upper = std::min(out.best_upper, hi);
+  }
+}
+
+// The exact minimum over the edges the bounds cannot exclude.
+FT exact_from_bounds(const Polygon& p, const Point& x, const DistanceBounds& b) {
   FT best_exact = -1;
-  for (const auto& [lo, i] : lower) {
-    if (lo > best_upper) continue;  // provably farther than some edge
+  for (const auto& [lo, i] : b.lower) {
+    if (lo > b.best_upper) continue;  // provably farther than some edge
     const FT e = CGAL::squared_distance(x, p.edge(i));
     if (best_exact < 0 || e < best_exact) best_exact = e;
   }
   JIG_ASSERT(best_exact >= 0, "squared_distance_to_boundary: the interval filter pruned every edge");
   return best_exact;
+}
+
+}  // namespace
+
+FT squared_distance_to_boundary(const Polygon& p, const Point& x) {
+  // An edge whose lower bound exceeds the smallest upper bound over all edges
+  // cannot be the nearest; the others are evaluated exactly.
+  DistanceBounds b;
+  distance_bounds(p, x, b);
+  return exact_from_bounds(p, x, b);
 }
 
 FT boundary_squared_distance(const Polygon& p, const Polygon& q) {
@@ -285,7 +320,144 @@ Vec2d outward_normal(const Polygon& p, Vec2d x) {
 
 bool disk_overlaps(const Polygon& p, const Point& c, const FT& r) {
   if (locate(p, c) == Side::inside) return true;
-  return squared_distance_to_boundary(p, c) < r * r;
+  // Filtered: the exact squared distance lies in [best_lower, best_upper]
+  // and r^2 in its interval; only when these intersect is the exact
+  // comparison made (same answer as squared_distance_to_boundary < r^2).
+  thread_local DistanceBounds b;  // reused: no allocation per call
+  distance_bounds(p, c, b);
+  const CGAL::Interval_nt<true> ri(r.approx().inf(), r.approx().sup());  // rounds safely by itself
+  const CGAL::Interval_nt<true> r2 = CGAL::square(ri);
+  if (b.best_upper < r2.inf()) return true;
+  if (b.best_lower >= r2.sup()) return false;
+  return exact_from_bounds(p, c, b) < r * r;
+}
+
+// ---- DiskIndex ----------------------------------------------------------
+
+DiskIndex::DiskIndex(const Polygon& p, double cell) : p_(&p) {
+  JIG_ASSERT(cell > 0 && std::isfinite(cell), "DiskIndex: cell must be > 0");
+  const std::size_t n = p.size();
+  vxlo_.resize(n), vxhi_.resize(n), vylo_.resize(n), vyhi_.resize(n);
+  double xlo = std::numeric_limits<double>::infinity(), ylo = xlo, xhi = -xlo, yhi = -xlo;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& a = p.vertex(i).approx();
+    vxlo_[i] = a.x().inf(), vxhi_[i] = a.x().sup(), vylo_[i] = a.y().inf(), vyhi_[i] = a.y().sup();
+    xlo = std::min(xlo, vxlo_[i]), xhi = std::max(xhi, vxhi_[i]);
+    ylo = std::min(ylo, vylo_[i]), yhi = std::max(yhi, vyhi_[i]);
+  }
+  // At most ~4 cells per edge: a coarser grid for a sparse outline.
+  const double area = std::max(xhi - xlo, cell) * std::max(yhi - ylo, cell);
+  h_ = std::max(cell, std::sqrt(area / (4.0 * static_cast<double>(n))));
+  x0_ = xlo, y0_ = ylo;
+  nx_ = std::max(1L, static_cast<long>(std::floor((xhi - xlo) / h_)) + 1);
+  ny_ = std::max(1L, static_cast<long>(std::floor((yhi - ylo) / h_)) + 1);
+  std::vector<std::uint32_t> count(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+  auto for_cells = [&](std::size_t e, auto&& f) {
+    const std::size_t j = (e + 1) % n;
+    const long ix0 = cell_x(std::min(vxlo_[e], vxlo_[j])), ix1 = cell_x(std::max(vxhi_[e], vxhi_[j]));
+    const long iy0 = cell_y(std::min(vylo_[e], vylo_[j])), iy1 = cell_y(std::max(vyhi_[e], vyhi_[j]));
+    for (long iy = iy0; iy <= iy1; ++iy)
+      for (long ix = ix0; ix <= ix1; ++ix) f(static_cast<std::size_t>(iy * nx_ + ix));
+  };
+  for (std::size_t e = 0; e < n; ++e) for_cells(e, [&](std::size_t k) { ++count[k + 1]; });
+  for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+  start_ = count;
+  edges_.resize(start_.back());
+  for (std::size_t e = 0; e < n; ++e)
+    for_cells(e, [&](std::size_t k) { edges_[count[k]++] = static_cast<std::uint32_t>(e); });
+  stamp_.assign(n, 0);
+}
+
+long DiskIndex::cell_x(double x) const {
+  return std::clamp(static_cast<long>(std::floor((x - x0_) / h_)), 0L, nx_ - 1);
+}
+long DiskIndex::cell_y(double y) const {
+  return std::clamp(static_cast<long>(std::floor((y - y0_) / h_)), 0L, ny_ - 1);
+}
+
+bool DiskIndex::overlaps(const Point& c, const FT& r) {
+  using I = CGAL::Interval_nt<false>;
+  const Polygon& p = *p_;
+  const std::size_t n = p.size();
+  const CGAL::Interval_nt<true> ri(r.approx().inf(), r.approx().sup());
+  const CGAL::Interval_nt<true> r2 = CGAL::square(ri);
+  if (!(r2.inf() > 0)) return disk_overlaps(p, c, r);  // r = 0 (or nearly): the plain test
+  if (++tick_ == 0) {  // wrapped: clear the stamps
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    tick_ = 1;
+  }
+  const auto& ca = c.approx();
+  // Edges whose boxes meet the square of half-side R around c (one more cell
+  // each way for the rounding of the cell arithmetic): every other edge is
+  // farther than r from c.
+  const double R = ri.sup();
+  const long ix0 = std::max(0L, cell_x(ca.x().inf() - R) - 1), ix1 = std::min(nx_ - 1, cell_x(ca.x().sup() + R) + 1);
+  const long iy0 = std::max(0L, cell_y(ca.y().inf() - R) - 1), iy1 = std::min(ny_ - 1, cell_y(ca.y().sup() + R) + 1);
+  near_.clear();
+  for (long iy = iy0; iy <= iy1; ++iy)
+    for (long ix = ix0; ix <= ix1; ++ix) {
+      const auto k = static_cast<std::size_t>(iy * nx_ + ix);
+      for (std::uint32_t q = start_[k]; q < start_[k + 1]; ++q) {
+        const std::uint32_t e = edges_[q];
+        if (stamp_[e] == tick_) continue;
+        stamp_[e] = tick_;
+        near_.push_back(e);
+      }
+    }
+  if (!near_.empty()) {
+    thread_local DistanceBounds b;
+    b.lower.clear();
+    b.best_lower = b.best_upper = std::numeric_limits<double>::infinity();
+    {
+      CGAL::Protect_FPU_rounding<true> rounding;
+      const I xx = ca.x(), xy = ca.y();
+      for (const std::uint32_t e : near_) {
+        const std::size_t j = (e + 1) % n;
+        const I ax(vxlo_[e], vxhi_[e]), ay(vylo_[e], vyhi_[e]), bx(vxlo_[j], vxhi_[j]), by(vylo_[j], vyhi_[j]);
+        double lo, hi;
+        edge_distance_bounds(ax, ay, bx, by, xx, xy, lo, hi);
+        b.lower.emplace_back(lo, e);
+        b.best_lower = std::min(b.best_lower, lo);
+        b.best_upper = std::min(b.best_upper, hi);
+      }
+    }
+    if (b.best_upper < r2.inf()) return true;  // some edge nearer than r
+    if (b.best_lower < r2.sup() && exact_from_bounds(p, c, b) < r * r) return true;
+  }
+  // No edge nearer than r (so c is off the boundary): overlap iff c is
+  // inside. Crossings of the ray from c towards +x, counted over the edges
+  // of c's cell row from c's column on (half-open rule on y, exact tests).
+  const long iy = cell_y(ca.y().inf());
+  const long iy_hi = cell_y(ca.y().sup());
+  const long ixc = std::max(0L, cell_x(ca.x().inf()) - 1);
+  if (++tick_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    tick_ = 1;
+  }
+  bool inside = false;
+  for (long row = std::max(0L, iy - 1); row <= std::min(ny_ - 1, iy_hi + 1); ++row)
+    for (long ix = ixc; ix < nx_; ++ix) {
+      const auto k = static_cast<std::size_t>(row * nx_ + ix);
+      for (std::uint32_t q = start_[k]; q < start_[k + 1]; ++q) {
+        const std::uint32_t e = edges_[q];
+        if (stamp_[e] == tick_) continue;
+        stamp_[e] = tick_;
+        const Point& a = p.vertex(e);
+        const Point& bb = p.vertex(e + 1);
+        const bool a_above = CGAL::compare_y(a, c) == CGAL::LARGER, b_above = CGAL::compare_y(bb, c) == CGAL::LARGER;
+        if (a_above == b_above) continue;
+        const auto o = CGAL::orientation(a, bb, c);
+        if (b_above ? o == CGAL::LEFT_TURN : o == CGAL::RIGHT_TURN) inside = !inside;
+      }
+    }
+  return inside;
+}
+
+bool disk_overlaps_brute(const Polygon& p, const Point& c, const FT& r) {
+  if (locate(p, c) == Side::inside) return true;
+  FT best = CGAL::squared_distance(c, p.edge(0));
+  for (std::size_t i = 1; i < p.size(); ++i) best = std::min(best, CGAL::squared_distance(c, p.edge(i)));
+  return best < r * r;
 }
 
 bool swept_disk_overlaps(const Polygon& p, const Point& c0, const Point& c1, const FT& r) {

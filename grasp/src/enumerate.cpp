@@ -315,7 +315,8 @@ void centroid_and_scale(Impl& m) {
 // Step 4: the boundary samples of object o with their contacts, the
 // finger-free test (condition 1, disk of radius r_eff) and hull reachability
 // (condition 4: the sample lies on a hull edge).
-void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& ph, const FT& r_eff) {
+void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& ph, const FT& r_eff,
+                   std::array<DiskIndex, 2>& disks) {
   const Gripper& g = m.scene.gripper;
   const std::vector<Point>& hull = ph.hull;
   SamplingOptions so = options.sampling;
@@ -345,7 +346,7 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
         detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, m.scene.support_friction));
     m.centres[o][i] = c.point - c.normal_in * g.finger_radius;
     const Point centre = to_exact(m.centres[o][i]);
-    m.free[o][i] = !disk_overlaps(m.polys[0], centre, r_eff) && !disk_overlaps(m.polys[1], centre, r_eff);
+    m.free[o][i] = !disks[0].overlaps(centre, r_eff) && !disks[1].overlaps(centre, r_eff);
     const Point& q = S.exact_points[i];
     for (std::size_t k = 0; k < hull.size(); ++k) {
       const Point& h0 = hull[k];
@@ -455,8 +456,12 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   m.deadline.check();
   m.finger_r = g.finger_radius;
   centroid_and_scale(m);
+  // The finger-free test (disk against both outlines) through a grid of the
+  // edges, cell = the finger's diameter (same answers as disk_overlaps).
+  const double cell = std::max(2 * g.finger_radius, kMinSampleSpacing);
+  std::array<DiskIndex, 2> disks{DiskIndex(m.polys[0], cell), DiskIndex(m.polys[1], cell)};
   for (int o = 0; o < 2; ++o) {
-    sample_object(m, o, options, ph, r_eff);
+    sample_object(m, o, options, ph, r_eff, disks);
     m.deadline.check();
     if (options.hull_vertex_supports) add_hull_vertex_supports(m, o, ph);
     m.deadline.check();

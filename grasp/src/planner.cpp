@@ -472,13 +472,15 @@ struct Planner {
     std::vector<Move> moves;
     std::vector<BodyState> after;
   };
-  std::map<std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int>, SupportPhase> phase_cache;
+  // (role, support sample, support body, edge, position along it).
+  using PhaseKey = std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int>;
+  std::map<PhaseKey, SupportPhase> phase_cache;
 
   // One placement X of the assembled pair (S touching support at sX): the
   // support move of S (with a clear move first if needed), then the insert.
   std::optional<std::vector<Move>> at_placement(Role role, const Triple& t, const Grasp3& g, const Transform& X,
                                                 const Vector& slide, int support, const Point& sX,
-                                                std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int> key) {
+                                                const PhaseKey& key) {
     // With an arm: the held object's fingers at the goal (X of the grasp's
     // finger points, whatever the support phase does) must pass the arm's
     // cheap tests, as insert() requires: test it before the support phase.
@@ -640,6 +642,9 @@ struct Planner {
     return Placement{X, tt * f.d, sX};
   }
 
+  // place_at's result per PhaseKey (nullopt: no viable placement there).
+  std::map<PhaseKey, std::optional<Placement>> place_cache;
+
   // Cheap early test: the held object's fingers at pick must be reachable.
   bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
     const int held_go = GraspProblem::held_object(role);
@@ -678,11 +683,15 @@ struct Planner {
         const EdgeFrame f = edge_frame(sup, e, g);
         for (int pos = 0; pos < f.positions; ++pos) {
           if (expired()) return std::nullopt;
-          const std::optional<Placement> pl = place_at(sup, e, f, pos, g, pair);
+          // The slide depends only on the pair, the fixed bodies (which never
+          // move) and the support sample: computed once per key, as the phase.
+          const PhaseKey key{role, t.s, bi, e, pos};
+          auto [slot, fresh] = place_cache.try_emplace(key);
+          if (fresh) slot->second = place_at(sup, e, f, pos, g, pair);
+          const std::optional<Placement>& pl = slot->second;
           if (!pl) continue;
           reach(Stage::blocked);
-          auto moves = at_placement(role, t, g, pl->X, pl->slide, static_cast<int>(bi), pl->sX,
-                                    {role, t.s, bi, e, pos});
+          auto moves = at_placement(role, t, g, pl->X, pl->slide, static_cast<int>(bi), pl->sX, key);
           if (moves) {
             moves->back().score = score;
             return moves;
@@ -704,7 +713,7 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   const GraspProblem gp = GraspProblem::from_scene(scene, go);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};
     s.now = s.base;

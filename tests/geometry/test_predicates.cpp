@@ -132,6 +132,62 @@ TEST(Disk, OverlapAndTouch) {
   EXPECT_TRUE(swept_disk_overlaps(sq, Point(-5, 1), Point(5, 1), FT(0.1)));  // passes through
 }
 
+// The interval-filtered disk test and the grid index (two cell sizes)
+// against the exact distance to every edge,
+// on seeded random outlines (some snapped to a grid, so that distances tie)
+// with radii at, just below and just above the exact distance.
+TEST(Disk, FilteredMatchesBruteOnRandomCases) {
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int decided_by_exact = 0, overlaps = 0, cases = 0;
+  for (int poly_i = 0; poly_i < 60; ++poly_i) {
+    StarPolygonOptions o;
+    o.radius = 20;
+    o.grid = poly_i % 2 == 0 ? 1.0 : 0.0;
+    o.smooth = poly_i % 3 == 0;
+    const Polygon p = Polygon::from_points(random_star_polygon(rng, 5 + static_cast<int>(rng() % 60), o));
+    DiskIndex index(p, 0.5 + 4 * (u(rng) + 1)), coarse(p, 100);
+    for (int k = 0; k < 50; ++k) {
+      Point c;
+      FT r;
+      switch (k % 5) {
+        case 0:  // anywhere near the outline, any radius
+          c = Point(30 * u(rng), 30 * u(rng));
+          r = FT(10 * (u(rng) + 1));
+          break;
+        case 1: {  // off a vertex by a 3-4-5 offset: r is the exact distance to it
+          const Point& v = p.vertex(rng() % p.size());
+          const double s = 0.5 + (u(rng) + 1);
+          c = v + Vector(3 * s, 4 * s);
+          r = FT(5 * s);
+          break;
+        }
+        default: {  // r = the exact distance, or a hair either side of it
+          c = Point(std::round(30 * u(rng)), std::round(30 * u(rng)));
+          const double d = std::sqrt(CGAL::to_double(squared_distance_to_boundary(p, c)));
+          const FT hair = FT(k % 5 == 2 ? 0.0 : (k % 5 == 3 ? 1e-13 : -1e-13));
+          r = FT(d) + hair;
+          break;
+        }
+      }
+      const bool fast = disk_overlaps(p, c, r), brute = disk_overlaps_brute(p, c, r);
+      ASSERT_EQ(index.overlaps(c, r), brute) << "DiskIndex, polygon " << poly_i << " case " << k;
+      ASSERT_EQ(coarse.overlaps(c, r), brute) << "DiskIndex (coarse), polygon " << poly_i << " case " << k;
+      ASSERT_EQ(fast, brute) << "polygon " << poly_i << " case " << k << " centre (" << CGAL::to_double(c.x()) << ", "
+                             << CGAL::to_double(c.y()) << ") r " << CGAL::to_double(r);
+      ++cases;
+      overlaps += fast;
+      const FT d2 = squared_distance_to_boundary(p, c);
+      decided_by_exact += locate(p, c) != Side::inside && (d2 == r * r);
+    }
+  }
+  EXPECT_EQ(cases, 3000);
+  // Both outcomes and the tie (distance exactly r: touching, no overlap) occur.
+  EXPECT_GT(overlaps, 300);
+  EXPECT_LT(overlaps, 2700);
+  EXPECT_GT(decided_by_exact, 30);
+}
+
 TEST(Swept, PolygonSweep) {
   const Polygon sq = rect(0, 0, 1, 1);
   EXPECT_FALSE(swept_polygon_overlaps(sq, Vector(2, 0), rect(3, 0, 4, 1)));  // stops touching

@@ -2,7 +2,9 @@
 // Exact predicates between polygons (and finger disks). Include from .cpp only.
 // "Overlap" always means the open interiors intersect; touching boundaries
 // do not overlap.
+#include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "jig/core/tolerances.hpp"
 #include "jig/geometry/polygon.hpp"
@@ -52,7 +54,36 @@ Vector edge_outward_normal(const Polygon& p, std::size_t i);
 
 // A disk of radius r [mm] at c overlaps the polygon's interior (distance from c
 // to the polygon < r, or c inside).
+// Interval-filtered: exact arithmetic only when the distance is too near r
+// for the intervals to decide.
 bool disk_overlaps(const Polygon& p, const Point& c, const FT& r);
+// Same answer with the exact distance to every edge (test reference).
+bool disk_overlaps_brute(const Polygon& p, const Point& c, const FT& r);
+// disk_overlaps for many disks against one polygon: the edges in a uniform
+// grid of cell `cell` [mm] (in doubles, from the exact coordinates' interval
+// enclosures), each query visiting only the edges within reach of the disk
+// (interval bounds, exact only near the threshold) and, when no edge is that
+// near, the edges crossing a ray from the centre (exact orientation tests).
+// Same answers as disk_overlaps. Holds scratch space: one per thread.
+// Precondition: cell > 0 and finite (JIG_ASSERT); p outlives the index.
+class DiskIndex {
+ public:
+  DiskIndex(const Polygon& p, double cell);
+  bool overlaps(const Point& c, const FT& r);
+
+ private:
+  const Polygon* p_;
+  double x0_ = 0, y0_ = 0, h_ = 1;
+  long nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> start_, edges_;  // CSR: cell -> edge indices
+  std::vector<double> vxlo_, vxhi_, vylo_, vyhi_;  // vertex interval enclosures
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint32_t> near_;
+  std::uint32_t tick_ = 0;
+  long cell_x(double x) const;
+  long cell_y(double y) const;
+};
+
 // A disk of radius r moving from c0 to c1 (its swept capsule) overlaps the interior.
 bool swept_disk_overlaps(const Polygon& p, const Point& c0, const Point& c1, const FT& r);
 // The polygon translated along v (from 0 to v) sweeps over q's interior.
