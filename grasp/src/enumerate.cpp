@@ -337,6 +337,12 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
   m.hull_edge[o].assign(n, -1);
   m.by_hull_edge[o].assign(hull.size(), {});
   m.centres[o].resize(n);
+  std::vector<Vec2d> hd(hull.size());
+  double coord_max = 0;
+  for (std::size_t k = 0; k < hull.size(); ++k) {
+    hd[k] = to_double(hull[k]);
+    coord_max = std::max({coord_max, std::abs(hd[k].x), std::abs(hd[k].y)});
+  }
   std::size_t polls = 0;
   for (std::size_t i = 0; i < n; ++i) {
     m.deadline.check_every(polls, 64);
@@ -346,9 +352,24 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
         detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, m.scene.support_friction));
     m.centres[o][i] = c.point - c.normal_in * g.finger_radius;
     const Point centre = to_exact(m.centres[o][i]);
-    m.free[o][i] = !disks[0].overlaps(centre, r_eff) && !disks[1].overlaps(centre, r_eff);
+    if (options.unindexed_free_test) {
+      // The test as it was before the grid: locate, then the distance to the boundary.
+      auto overlaps = [&](const Polygon& p) {
+        return locate(p, centre) == Side::inside || squared_distance_to_boundary(p, centre) < r_eff * r_eff;
+      };
+      m.free[o][i] = !overlaps(m.polys[0]) && !overlaps(m.polys[1]);
+    } else {
+      m.free[o][i] = !disks[0].overlaps(centre, r_eff) && !disks[1].overlaps(centre, r_eff);
+    }
     const Point& q = S.exact_points[i];
+    const Vec2d qd = c.point;
     for (std::size_t k = 0; k < hull.size(); ++k) {
+      // Double filter: a point clearly off the hull edge's line cannot be on it
+      // (the bound exceeds the rounding of the cross product by orders of
+      // magnitude); the exact tests decide the rest.
+      const Vec2d u = hd[(k + 1) % hull.size()] - hd[k], w = qd - hd[k];
+      const double mag = std::abs(u.x) + std::abs(u.y) + std::abs(w.x) + std::abs(w.y) + coord_max;
+      if (std::abs(u.cross(w)) > 1e-9 * mag * mag) continue;
       const Point& h0 = hull[k];
       const Point& h1 = hull[(k + 1) % hull.size()];
       if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {

@@ -105,6 +105,10 @@ struct Planner {
   Stage deepest = Stage::none;
   bool timed_out = false;
 
+  // A placement of the assembled pair: (role, support sample, support body,
+  // edge, position along it). What depends only on it is cached by it.
+  using PhaseKey = std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int>;
+
   void reach(Stage s) { deepest = std::max(deepest, s); }
   bool expired() {
     if (std::chrono::duration<double>(Clock::now() - start).count() > opt.time_limit_s) timed_out = true;
@@ -391,12 +395,64 @@ struct Planner {
     return dirs;
   }
 
+  // What insert() computes at one placement that does not depend on the
+  // grasp's fingers: H's goal polygon, the insertion directions and, per
+  // direction (when first reached), the slide and the body tests of its
+  // pre-placement. The bodies' state at a placement is the cached support
+  // phase's, so this is a function of the PhaseKey (computed lazily in the
+  // same order as before: the same answers, each exact slide once).
+  struct InsertDir {
+    bool usable = false;   // no overlap at start, and H does not hit S before the goal
+    Vector v{0, 0};        // the slide
+    bool grazes = false;   // overlap = false, and H reaches S only by rounding of the goal
+    int bodies_ok = -1;    // pre free of other bodies, the slide too, graze area within tolerance (-1: not yet)
+    Polygon pre;
+  };
+  struct InsertGeometry {
+    bool built = false;
+    Polygon goal;
+    FT far = 0;
+    std::vector<Vec2d> dirs;
+    std::vector<std::optional<InsertDir>> per_dir;
+  };
+  std::map<PhaseKey, InsertGeometry> insert_cache;
+
+  InsertDir insert_dir(int h, int s, const InsertGeometry& ig, Vec2d dd) const {
+    InsertDir out;
+    const Vector d(dd.x, dd.y);
+    const std::vector<Polygon> partner{bodies[s].now};
+    const ContactResult rc = translate_until_contact(ig.goal.translated(-ig.far * d), partner, d);
+    if (rc.status == ContactStatus::overlap_at_start) return out;
+    FT depth = 0;  // how far H is inside S's reach along -d at the goal
+    if (rc.status == ContactStatus::contact && rc.t < ig.far) {
+      if (scene.goal.overlap) {
+        depth = ig.far - rc.t;
+      } else {
+        if (ig.far - rc.t > FT(kGrazeDepth)) return out;  // would hit S before the goal
+        out.grazes = true;
+      }
+    }
+    (void)h;
+    const FT len = depth + FT(scene.clearance);
+    out.v = len * d;
+    out.usable = true;
+    return out;
+  }
+
   // The insert move of held object h to X_H with fingers at pick `fingers`.
   std::optional<Move> insert(int h, int s, const Transform& X_H, const std::array<Vec2d, 2>& fingers,
-                             const PlanContact& contact) {
+                             const PlanContact& contact, InsertGeometry& ig) {
     const BodyState& hb = bodies[h];
     const double r = scene.gripper.finger_radius;
-    const Polygon goal = X_H.apply(hb.base);
+    if (!ig.built) {
+      ig.goal = X_H.apply(hb.base);
+      const CGAL::Bbox_2 hb_box = ig.goal.bbox(), sb = bodies[s].now.bbox();
+      ig.far = FT(std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
+                  std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + sp.insert_start_margin);
+      ig.dirs = insertion_directions(ig.goal, bodies[s].now);
+      ig.per_dir.assign(ig.dirs.size(), std::nullopt);
+      ig.built = true;
+    }
     const Transform carry = X_H.compose(hb.X.inverse());  // pick frame -> goal frame
     const Vec2d mid_pick = (fingers[0] + fingers[1]) * 0.5;
     const Vec2d mid_goal = to_double(carry.apply(to_exact(mid_pick)));
@@ -417,28 +473,12 @@ struct Planner {
       reach(Stage::unreachable);
       return std::nullopt;
     }
-    const CGAL::Bbox_2 hb_box = goal.bbox(), sb = bodies[s].now.bbox();
-    const double far = std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
-                       std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance +
-                       sp.insert_start_margin;
-    const std::vector<Polygon> partner{bodies[s].now};
-    for (const Vec2d& dd : insertion_directions(goal, bodies[s].now)) {
+    for (std::size_t k = 0; k < ig.dirs.size(); ++k) {
       if (expired()) return std::nullopt;
-      const Vector d(dd.x, dd.y);
-      const ContactResult rc = translate_until_contact(goal.translated(-FT(far) * d), partner, d);
-      if (rc.status == ContactStatus::overlap_at_start) continue;
-      FT depth = 0;         // how far H is inside S's reach along -d at the goal
-      bool grazes = false;  // overlap = false, and H reaches S only by rounding of the goal
-      if (rc.status == ContactStatus::contact && rc.t < FT(far)) {
-        if (scene.goal.overlap) {
-          depth = FT(far) - rc.t;
-        } else {
-          if (FT(far) - rc.t > FT(kGrazeDepth)) continue;  // would hit S before the goal
-          grazes = true;
-        }
-      }
-      const FT len = depth + FT(scene.clearance);
-      const Vector v = len * d;
+      if (!ig.per_dir[k]) ig.per_dir[k] = insert_dir(h, s, ig, ig.dirs[k]);
+      InsertDir& dir = *ig.per_dir[k];
+      if (!dir.usable) continue;
+      const Vector& v = dir.v;
       // With an arm: the fingers reach pre, and keep their yaw at pre too (the
       // slide's other end, the goal, was checked above).
       if (opt.arm && !arm_cheap_ok(h, MoveRole::insert, "pre", f_goal[0] - to_double(v), f_goal[1] - to_double(v)))
@@ -447,11 +487,16 @@ struct Planner {
         reach(Stage::unreachable);
         continue;
       }
-      const Polygon pre = goal.translated(-v);
-      if (polygon_blocker(pre, CGAL::NULL_VECTOR, h) >= 0) continue;
-      if (polygon_blocker(pre, v, h, scene.goal.overlap || grazes ? s : -1) >= 0) continue;
-      // A grazing slide sweeps over S by at most kGrazeDepth: within the spec's area tolerance?
-      if (grazes && CGAL::to_double(swept_intersection_area(pre, v, bodies[s].now)) > kSpecAreaTolerance / 10) continue;
+      if (dir.bodies_ok < 0) {
+        dir.pre = ig.goal.translated(-v);
+        bool ok = polygon_blocker(dir.pre, CGAL::NULL_VECTOR, h) < 0 &&
+                  polygon_blocker(dir.pre, v, h, scene.goal.overlap || dir.grazes ? s : -1) < 0;
+        // A grazing slide sweeps over S by at most kGrazeDepth: within the spec's area tolerance?
+        if (ok && dir.grazes && CGAL::to_double(swept_intersection_area(dir.pre, v, bodies[s].now)) > kSpecAreaTolerance / 10)
+          ok = false;
+        dir.bodies_ok = ok ? 1 : 0;
+      }
+      if (dir.bodies_ok == 0) continue;
       bool fingers_ok = true;
       for (int f = 0; f < 2 && fingers_ok; ++f) {
         const Vec2d c0 = c_goal[f] - to_double(v);
@@ -472,8 +517,6 @@ struct Planner {
     std::vector<Move> moves;
     std::vector<BodyState> after;
   };
-  // (role, support sample, support body, edge, position along it).
-  using PhaseKey = std::tuple<Role, std::uint32_t, std::size_t, std::size_t, int>;
   std::map<PhaseKey, SupportPhase> phase_cache;
 
   // One placement X of the assembled pair (S touching support at sX): the
@@ -509,7 +552,8 @@ struct Planner {
     const Transform pick = bodies[h].X.compose(X_H.inverse());  // goal frame -> pick frame
     const std::array<Vec2d, 2> fingers_pick{to_double(pick.apply(X.apply(to_exact(g.p[0])))),
                                             to_double(pick.apply(X.apply(to_exact(g.p[1]))))};
-    auto ins = insert(h, index(gp.object_id(GraspProblem::supported_object(role))), X_H, fingers_pick, contact);
+    auto ins = insert(h, index(gp.object_id(GraspProblem::supported_object(role))), X_H, fingers_pick, contact,
+                      insert_cache[key]);
     (void)t;
     if (!ins) {
       reach(Stage::blocked);
@@ -630,10 +674,11 @@ struct Planner {
     const Vector lift(f.n_e.x * scene.clearance, f.n_e.y * scene.clearance);
     const Transform X0 = Transform::translation((q + lift) - f.Rs).compose(f.R);
     const Polygon s0 = X0.apply(pair.s_asm), h0 = X0.apply(pair.h_asm);
+    // Not viable unless S's own slide ends in contact: H's slide only then.
     const ContactResult rs = translate_until_contact(s0, pair.obstacles, f.d);
-    const ContactResult rh = translate_until_contact(h0, pair.obstacles, f.d);
-    if (rs.status == ContactStatus::overlap_at_start || rh.status == ContactStatus::overlap_at_start) return std::nullopt;
     if (rs.status != ContactStatus::contact) return std::nullopt;
+    const ContactResult rh = translate_until_contact(h0, pair.obstacles, f.d);
+    if (rh.status == ContactStatus::overlap_at_start) return std::nullopt;
     FT tt = rs.t;
     if (rh.status == ContactStatus::contact && rh.t < tt) tt = rh.t;
     const Transform X = Transform::translation(tt * f.d).compose(X0);
@@ -713,7 +758,7 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   const GraspProblem gp = GraspProblem::from_scene(scene, go);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};
     s.now = s.base;

@@ -135,7 +135,7 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(0, 1);
   const int n_cases = test::cases(2000);
-  std::size_t total = 0, nonempty = 0, rejected = 0;
+  std::size_t total = 0, nonempty = 0, rejected = 0, free_total = 0, free_compared = 0;
   for (int k = 0; k < n_cases; ++k) {
     StarPolygonOptions oa, ob;
     oa.radius = 10 + 30 * u(rng);
@@ -157,7 +157,27 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
     random_gripper(s, rng);
     const int n_target = 10 + static_cast<int>(u(rng) * 30);
     try {
-      const GraspProblem g = GraspProblem::from_scene(s, sampling_for(s, n_target, u(rng) < 0.7));
+      GraspOptions go = sampling_for(s, n_target, u(rng) < 0.7);
+      const GraspProblem g = GraspProblem::from_scene(s, go);
+      if (k % 8 == 0) {  // the edge grid's finger-free tests against every-edge ones
+        go.unindexed_free_test = true;
+        const GraspProblem ref = GraspProblem::from_scene(s, go);
+        for (int o = 0; o < 2; ++o) {
+          ASSERT_EQ(g.samples(o).size(), ref.samples(o).size());
+          for (std::size_t i = 0; i < g.samples(o).size(); ++i) {
+            // The lazy kernel's doubles of a sample can differ in the last bit
+            // between the two runs (exact evaluations refine approximations):
+            // the same disk only when the sample's doubles are the same.
+            const ContactSample &x = g.samples(o)[i], &y = ref.samples(o)[i];
+            ++free_total;
+            if (x.point.x != y.point.x || x.point.y != y.point.y || x.normal_in.x != y.normal_in.x ||
+                x.normal_in.y != y.normal_in.y)
+              continue;
+            ++free_compared;
+            ASSERT_EQ(g.finger_free(o, i), ref.finger_free(o, i)) << "case " << k << " object " << o << " sample " << i;
+          }
+        }
+      }
       const std::size_t n = expect_same_sets(g, "random case " + std::to_string(k));
       if (::testing::Test::HasFailure()) FAIL() << "first failing case " << k;
       total += n;
@@ -172,6 +192,8 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
   }
   EXPECT_GT(nonempty, static_cast<std::size_t>(n_cases) / 4) << "too few cases with candidates to mean anything";
   EXPECT_GT(rejected, 0u);
+  EXPECT_GT(free_compared, free_total / 2) << free_compared << " of " << free_total;
+  std::printf("[ info ] %zu of %zu finger-free tests compared with the unindexed ones\n", free_compared, free_total);
   std::printf("[ info ] %d random cases, %zu with candidates, %zu candidates, %zu not assemblable\n", n_cases, nonempty,
               total, rejected);
 }
