@@ -442,6 +442,12 @@ bool DiskIndex::overlaps(const Point& c, const FT& r) {
         const std::uint32_t e = edges_[q];
         if (stamp_[e] == tick_) continue;
         stamp_[e] = tick_;
+        const std::size_t j = (e + 1) % n;
+        // The vertices' intervals decide most edges without exact arithmetic:
+        // both ends on one side of c's line, or the edge wholly left of c.
+        const double cyl = ca.y().inf(), cyh = ca.y().sup();
+        if ((vylo_[e] > cyh && vylo_[j] > cyh) || (vyhi_[e] <= cyl && vyhi_[j] <= cyl)) continue;
+        if (vxhi_[e] < ca.x().inf() && vxhi_[j] < ca.x().inf()) continue;
         const Point& a = p.vertex(e);
         const Point& bb = p.vertex(e + 1);
         const bool a_above = CGAL::compare_y(a, c) == CGAL::LARGER, b_above = CGAL::compare_y(bb, c) == CGAL::LARGER;

@@ -369,7 +369,7 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
       // magnitude); the exact tests decide the rest.
       const Vec2d u = hd[(k + 1) % hull.size()] - hd[k], w = qd - hd[k];
       const double mag = std::abs(u.x) + std::abs(u.y) + std::abs(w.x) + std::abs(w.y) + coord_max;
-      if (std::abs(u.cross(w)) > 1e-9 * mag * mag) continue;
+      if (!options.unindexed_free_test && std::abs(u.cross(w)) > 1e-9 * mag * mag) continue;
       const Point& h0 = hull[k];
       const Point& h1 = hull[(k + 1) % hull.size()];
       if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {

@@ -45,8 +45,9 @@ struct GraspOptions {
   SamplingOptions sampling;     // contact candidates on both objects
   int samples_per_object = 0;   // > 0: each object's spacing = its perimeter / this (overrides sampling.spacing)
   bool hull_vertex_supports = true;  // also support samples at the pair's hull vertices (see above)
-  // The finger-free test of every sample against every edge (the unindexed
-  // reference of the edge grid; same samples, for tests and benchmarks).
+  // The sample tests as they were before the edge grid and the double
+  // filters: the finger-free test against every edge, the hull-edge test
+  // exact against every hull edge (the reference, for tests and benchmarks).
   bool unindexed_free_test = false;
   // from_scene and candidates() poll it and throw DeadlineExceeded once it
   // has passed (the planner's time limit holds inside them). Default: never.
