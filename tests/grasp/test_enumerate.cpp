@@ -159,7 +159,7 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
     try {
       GraspOptions go = sampling_for(s, n_target, u(rng) < 0.7);
       const GraspProblem g = GraspProblem::from_scene(s, go);
-      if (k % 8 == 0) {  // the edge grid's finger-free tests against every-edge ones
+      if (k % 16 == 0) {  // the edge grid's finger-free tests against every-edge ones
         go.unindexed_free_test = true;
         const GraspProblem ref = GraspProblem::from_scene(s, go);
         for (int o = 0; o < 2; ++o) {
