@@ -7,6 +7,11 @@ target_include_directories(test_vision PRIVATE ${PROJECT_SOURCE_DIR}/vision/tool
 # does not stop these tests from building).
 if(TARGET jig)
   target_compile_definitions(test_vision PRIVATE JIG_EXE="$<TARGET_FILE:jig>")
+  # `--background -`: the model from stdin gives the same objects as from its file; empty stdin is bad input.
+  set(_d ${JIG_DATASETS}/demo)
+  add_test(NAME vision_cli_background_stdin COMMAND sh -c
+    "$<TARGET_FILE:jig> bg learn ${_d}/background1.jpg ${_d}/background2.jpg -o bgs.yml 2>/dev/null && $<TARGET_FILE:jig> calib fit ${_d}/points.json -o cs.json >/dev/null 2>&1 && $<TARGET_FILE:jig> scene ${_d}/image.jpg --background bgs.yml --calib cs.json --json 2>/dev/null > f.json && $<TARGET_FILE:jig> scene ${_d}/image.jpg --background - --calib cs.json --json < bgs.yml 2>/dev/null > s.json && cmp f.json s.json && grep -q area_mm2 s.json && ! $<TARGET_FILE:jig> scene ${_d}/image.jpg --background - --calib cs.json < /dev/null 2>e.txt && grep -q 'stdin: empty input' e.txt")
+  set_tests_properties(vision_cli_background_stdin PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 300)
 endif()
 
 # libFuzzer target of the GOAL.json reader (-DJIG_FUZZ=ON, scripts/fuzz): goal.cpp

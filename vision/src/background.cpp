@@ -190,9 +190,15 @@ void BackgroundModel::save(const std::filesystem::path& path) const {
 }
 
 BackgroundModel BackgroundModel::load(const std::filesystem::path& path) {
-  const std::string src = path.string();
+  // `-`: the model's YAML text from stdin (read once, parsed from memory).
+  const bool from_stdin = is_stdio(path);
+  const std::string src = from_stdin ? std::string("stdin") : path.string();
   silence_opencv_log();
-  {
+  std::string text;
+  if (from_stdin) {
+    text = read_file(path);
+    if (text.empty()) throw InputError("stdin: empty input (0 bytes), not a background model");
+  } else {
     struct stat st {};
     if (::stat(src.c_str(), &st) != 0) {
       const int err = errno;
@@ -205,7 +211,8 @@ BackgroundModel BackgroundModel::load(const std::filesystem::path& path) {
   }
   BackgroundModel m;
   try {
-    cv::FileStorage fs(src, cv::FileStorage::READ);
+    cv::FileStorage fs = from_stdin ? cv::FileStorage(text, cv::FileStorage::READ | cv::FileStorage::MEMORY)
+                                    : cv::FileStorage(src, cv::FileStorage::READ);
     if (!fs.isOpened()) throw InputError(fmt::format("{}: cannot read background model", src));
     const cv::FileNode root = fs["jig_background_model"];
     if (root.empty() || !root.isMap())

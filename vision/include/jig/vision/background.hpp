@@ -29,7 +29,7 @@ class BackgroundModel {
 
   // cv::FileStorage (YAML/XML; a name ending in .gz compresses). Written atomically.
   // load throws InputError naming the file: unreadable, not a model, another
-  // format version, or inconsistent contents.
+  // format version, or inconsistent contents. `-` loads the YAML text from stdin.
   void save(const std::filesystem::path& path) const;
   static BackgroundModel load(const std::filesystem::path& path);
 
