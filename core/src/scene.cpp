@@ -175,9 +175,10 @@ Scene parse_scene_with(const std::string& text, const std::string& source, const
     s.workspace = ws;
     if (warnings) w.warn_unknown({"center", "min_radius", "max_radius"}, *warnings);
   }
+  // "physics" (spec section 6) is read by jig::physics (read_params), not here.
   if (warnings)
     root.warn_unknown({"format", "units", "fixed", "objects", "goal", "support", "gripper", "support_friction",
-                       "clearance", "workspace"},
+                       "clearance", "workspace", "physics"},
                       *warnings);
   return s;
 }
