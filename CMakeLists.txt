@@ -55,12 +55,13 @@ set_target_properties(libsvm::svm PROPERTIES IMPORTED_LOCATION ${LIBSVM_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
 
 # Modules, bottom up (arrows point down only):
-#   core <- geometry <- grasp; core, geometry <- pair; core <- draw; core, geometry <- corpus (tests, bench, `jig bench`);
+#   core <- geometry <- grasp; core, geometry <- pair; core, geometry, draw <- physics; core <- draw; core, geometry <- corpus (tests, bench, `jig bench`);
 #   core <- calib <- vision (-> geometry); core, draw <- arm; everything <- app.
-set(JIG_ALL_MODULES "core;geometry;draw;corpus;grasp;pair;calib;vision;arm")
+set(JIG_ALL_MODULES "core;geometry;draw;corpus;grasp;pair;physics;calib;vision;arm")
 set(JIG_MODULES "${JIG_ALL_MODULES}" CACHE STRING "Modules to build (for partial builds while developing)")
-# A build folder configured before `pair` existed keeps its cached list: bring the old default up to date.
-if(JIG_MODULES STREQUAL "core;geometry;draw;corpus;grasp;calib;vision;arm")
+# A build folder configured before `pair` or `physics` existed keeps its cached list: bring the old default up to date.
+if(JIG_MODULES STREQUAL "core;geometry;draw;corpus;grasp;calib;vision;arm"
+   OR JIG_MODULES STREQUAL "core;geometry;draw;corpus;grasp;pair;calib;vision;arm")
   set(JIG_MODULES "${JIG_ALL_MODULES}" CACHE STRING "Modules to build (for partial builds while developing)" FORCE)
 endif()
 foreach(module ${JIG_MODULES} app)

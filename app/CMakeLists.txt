@@ -4,7 +4,7 @@ add_executable(jig ${JIG_APP_SOURCES})
 jig_target(jig)
 target_link_libraries(jig PRIVATE jig::core jig::geometry jig::draw jig::draw_png jig::corpus CLI11::CLI11 fmt::fmt
   opencv_core opencv_imgproc opencv_imgcodecs)
-foreach(module grasp pair calib vision arm)
+foreach(module grasp pair physics calib vision arm)
   if(TARGET jig::${module})
     target_link_libraries(jig PRIVATE jig::${module})
     target_compile_definitions(jig PRIVATE JIG_HAVE_${module})

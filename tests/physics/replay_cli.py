@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""`jig replay` as a user's script calls it: plan a regression instance, replay the
+plan (--json, --png), replay a plan corrupted to slide past contact (exit 1, the
+failure named), bad input (exit 2, one line). Usage: replay_cli.py JIG REGRESSION_DIR WORKDIR"""
+import json
+import os
+import subprocess
+import sys
+
+jig, regression, work = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(work, exist_ok=True)
+failures = []
+
+
+def run(*args):
+    return subprocess.run([jig, *args], capture_output=True, text=True, timeout=240)
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+scene = os.path.join(regression, "0000-star0-straight-post.json")
+plan = os.path.join(work, "plan.json")
+r = run("plan", scene, "-o", plan)
+check(r.returncode == 0, f"jig plan exit {r.returncode}: {r.stderr}")
+
+png = os.path.join(work, "replay.png")
+r = run("replay", scene, plan, "--json", "--png", png)
+check(r.returncode in (0, 1), f"jig replay exit {r.returncode}: {r.stderr}")
+out = json.loads(r.stdout)
+for k in ("success", "reason", "trials", "success_rate"):
+    check(k in out, f"--json lacks {k}: {r.stdout}")
+check(out["trials"] == 1, f"trials {out['trials']}")
+check((r.returncode == 0) == out["success"], f"exit {r.returncode} vs success {out['success']}")
+check(out["success_rate"] == (1.0 if out["success"] else 0.0), f"success_rate {out['success_rate']}")
+with open(png, "rb") as f:
+    check(f.read(8) == b"\x89PNG\r\n\x1a\n", "--png is not a PNG")
+
+# Noisy trials: a rate in [0, 1], the same for the same seed.
+r1 = run("replay", scene, plan, "--json", "--trials", "3", "--noise", "--seed", "4")
+r2 = run("replay", scene, plan, "--json", "--trials", "3", "--noise", "--seed", "4")
+j1, j2 = json.loads(r1.stdout), json.loads(r2.stdout)
+check(j1["trials"] == 3 and 0.0 <= j1["success_rate"] <= 1.0, f"trials json {j1}")
+check(j1 == {**j2, "time_ms": j1["time_ms"]}, f"same seed, different result: {j1} vs {j2}")
+
+# Corrupted: the support move slides 8 mm further, past its contact.
+with open(plan) as f:
+    p = json.load(f)
+m = p["moves"][0]
+d = m["direction"]
+m["to"][0] += 8 * d[0]
+m["to"][1] += 8 * d[1]
+m["distance"] += 8
+bad = os.path.join(work, "corrupt.json")
+with open(bad, "w") as f:
+    json.dump(p, f)
+r = run("replay", scene, bad, "--json")
+check(r.returncode == 1, f"corrupted plan: exit {r.returncode}: {r.stderr}")
+out = json.loads(r.stdout) if r.stdout else {}
+check(not out.get("success", True), f"corrupted plan replayed as success: {out}")
+check("jammed" in out.get("reason", "") or "slipped" in out.get("reason", ""), f"corrupted plan reason: {out}")
+
+# Bad input: exit 2 with one line naming the file or field.
+r = run("replay", scene, os.path.join(work, "missing.json"))
+check(r.returncode == 2, f"missing plan: exit {r.returncode}")
+check("missing.json" in r.stderr and len(r.stderr.strip().splitlines()) == 1, f"missing plan stderr: {r.stderr!r}")
+with open(scene) as f:
+    s = json.load(f)
+s["physics"] = {"grip_force": -1}
+bad_scene = os.path.join(work, "bad_scene.json")
+with open(bad_scene, "w") as f:
+    json.dump(s, f)
+r = run("replay", bad_scene, plan)
+check(r.returncode == 2 and "physics.grip_force" in r.stderr, f"bad physics: exit {r.returncode}: {r.stderr!r}")
+
+sys.exit(1 if failures else 0)

@@ -1,0 +1,315 @@
+// jig::physics: textbook cases with closed-form answers, the replay's verdicts
+// on hand-made plans, determinism, the "physics" object, the convex pieces.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "jig/core/error.hpp"
+#include "jig/geometry/scene_io.hpp"
+#include "jig/physics/figure.hpp"
+#include "jig/physics/replay.hpp"
+#include "partition.hpp"
+#include "world.hpp"
+
+namespace jig::physics {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<Vec2d> box(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+Scene base_scene() {
+  Scene s;
+  s.gripper = {60.0, 0.0, 3.0, 0.5};
+  s.support_friction = 0.4;
+  return s;
+}
+
+// Runs `seconds` of steps applying `force` [N] at `point` [mm] on `id` each step.
+void push(World& w, const std::string& id, Vec2d point, Vec2d force, double seconds, double dt) {
+  const long long n = std::llround(seconds / dt);
+  for (long long k = 0; k < n; ++k) {
+    w.apply_force(id, w.pose(id).apply(point), force);
+    w.step();
+  }
+}
+
+constexpr double kDt = 1.0 / 240.0;
+
+// A block pushed squarely against a wall: the wall's reaction balances the push, nothing moves.
+TEST(Textbook, BlockPushedSquarelyAgainstWallStays) {
+  Scene s = base_scene();
+  s.fixed.push_back({"wall", box(0, 0, 100, 10)});
+  s.objects.push_back({"block", box(40, 10, 60, 30)});
+  Material m;
+  World w(s, m, kDt);
+  for (int k = 0; k < 48; ++k) w.step();  // let Box2D's contact skin (0.1 mm per polygon) settle
+  const Pose2d p0 = w.pose("block");
+  push(w, "block", {50, 20}, {0, -5.0}, 1.0, kDt);
+  const Pose2d p1 = w.pose("block");
+  EXPECT_LT(std::hypot(p1.tx - p0.tx, p1.ty - p0.ty), 0.1);
+  EXPECT_LT(std::abs(p1.theta - p0.theta), 0.1 * kDeg);
+
+  // The same push without the wall: 5 N >> mu*m*g (2 g block) and it leaves.
+  Scene open = s;
+  open.fixed.clear();
+  World w2(open, m, kDt);
+  push(w2, "block", {50, 20}, {0, -5.0}, 0.2, kDt);
+  EXPECT_GT(std::hypot(w2.pose("block").tx, w2.pose("block").ty), 10.0);
+}
+
+// A bar resting on a frictionless post 4 mm wide, pushed down at offset d from
+// the post's centre, no table friction: the moment F*d about the contact turns
+// it (clockwise for d > 0) exactly when |d| exceeds the half-width of the contact (2 mm).
+TEST(Textbook, OffCentrePushAgainstFrictionlessSupportRotates) {
+  Scene s = base_scene();
+  s.support_friction = 0.0;
+  s.fixed.push_back({"post", box(48, 0, 52, 10)});
+  s.objects.push_back({"bar", box(20, 10, 80, 20)});
+  Material m;
+  m.support_friction = 0.0;
+  m.table_friction = 0.0;
+  for (double d : {-15.0, -1.0, 1.0, 15.0}) {
+    SCOPED_TRACE(d);
+    World w(s, m, kDt);
+    for (int k = 0; k < 48; ++k) w.step();
+    const double th0 = w.pose("bar").theta;
+    push(w, "bar", {50 + d, 20}, {0, -2.0}, 0.5, kDt);
+    const double turn = w.pose("bar").theta - th0;
+    if (std::abs(d) > 2.0) {
+      EXPECT_GT(std::abs(turn), 5 * kDeg);
+      EXPECT_EQ(turn < 0, d > 0);  // clockwise for a push right of the contact
+    } else {
+      EXPECT_LT(std::abs(turn), 0.1 * kDeg);
+    }
+  }
+}
+
+// Slides relative to the palm [mm] of a block held by the fingers (in the air:
+// no table friction) under a lateral load L [N] across the grip for 1 s.
+double held_block_slip(double load, double mu, double grip) {
+  Scene s = base_scene();
+  s.gripper.friction = mu;
+  s.objects.push_back({"block", box(-10, -10, 10, 10)});
+  Material m;
+  m.table_friction = 0.0;
+  m.finger_friction = mu;
+  m.grip_force = grip;
+  World w(s, m, kDt);
+  w.add_gripper({-10, 0}, {10, 0}, 3.0, 0.5);
+  w.set_closing_speed(20.0);
+  for (int k = 0; k < 60; ++k) w.step();
+  const Pose2d before = w.palm().inverse().compose(w.pose("block"));
+  push(w, "block", {0, 0}, {0, load}, 1.0, kDt);
+  const Pose2d after = w.palm().inverse().compose(w.pose("block"));
+  return std::hypot(after.tx - before.tx, after.ty - before.ty);
+}
+
+// Coulomb: two contacts each pressed with F_grip hold a lateral load up to 2*mu*F_grip.
+TEST(Textbook, HeldBlockSlipsWhenLoadExceedsTwiceMuGrip) {
+  const double mu = 0.5, grip = 2.0, coulomb = 2 * mu * grip;
+  EXPECT_LT(held_block_slip(0.9 * coulomb, mu, grip), 0.2);
+  EXPECT_GT(held_block_slip(1.1 * coulomb, mu, grip), 5.0);
+  double lo = 0.5 * coulomb, hi = 1.5 * coulomb;  // bisection on "slipped more than 1 mm in 1 s"
+  for (int i = 0; i < 7; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (held_block_slip(mid, mu, grip) > 1.0 ? hi : lo) = mid;
+  }
+  const double threshold = 0.5 * (lo + hi);
+  EXPECT_NEAR(threshold / coulomb, 1.0, 0.05) << "replay threshold " << threshold << " N, Coulomb " << coulomb << " N";
+}
+
+// A scene for the plans: a wall, a cap `a` to put against it, a pen `b` to insert into it (overlap).
+Scene cap_pen_scene() {
+  Scene s = base_scene();
+  s.fixed.push_back({"wall", box(0, 0, 100, 10)});
+  s.objects.push_back({"a", box(135, 40, 165, 60)});
+  s.objects.push_back({"b", box(245, 40, 255, 80)});
+  s.objects.push_back({"far", box(20, 150, 40, 170)});
+  s.goal.a = "a";
+  s.goal.b = "b";
+  s.goal.overlap = true;
+  // a ends at x 35-65, y 10-30; b at x 45-55, y 20-60 (10 mm into a).
+  s.goal.relative = Pose2d{-100.0, -30.0, 0.0}.inverse().compose(Pose2d{-200.0, -20.0, 0.0});
+  s.support = "wall";
+  return s;
+}
+
+Plan cap_pen_plan() {
+  Plan p;
+  p.solved = true;
+  Move sup;
+  sup.object = "a";
+  sup.role = MoveRole::support;
+  sup.fingers = {Vec2d{135, 50}, Vec2d{165, 50}};
+  sup.from = {};
+  sup.pre = {-100, -20, 0};
+  sup.to = {-100, -30, 0};
+  sup.direction = {0, -1};
+  sup.distance = 10;
+  sup.contact = PlanContact{"wall", {50, 10}};
+  Move ins;
+  ins.object = "b";
+  ins.role = MoveRole::insert;
+  ins.fingers = {Vec2d{245, 70}, Vec2d{255, 70}};
+  ins.from = {};
+  ins.pre = {-200, -5, 0};
+  ins.to = {-200, -20, 0};
+  ins.direction = {0, -1};
+  ins.distance = 15;
+  ins.contact = PlanContact{"wall", {50, 10}};
+  p.moves = {sup, ins};
+  p.final_poses = {{"a", sup.to}, {"b", ins.to}, {"far", {}}};
+  return p;
+}
+
+TEST(Replay, CapPenPlanEndsAssembled) {
+  const Scene s = cap_pen_scene();
+  ReplayOptions o;
+  o.record_frames = true;
+  const ReplayResult r = replay(s, cap_pen_plan(), Params{}, o);
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.reason, "assembled");
+  EXPECT_EQ(r.failure, Failure::none);
+  EXPECT_NEAR(r.final_poses.at("a").ty, -30.0, 1.0);
+  EXPECT_NEAR(r.final_poses.at("b").ty, -20.0, 1.0);
+  ASSERT_GE(r.frames.size(), 10u);  // start, 5 per move... and the verdict
+  EXPECT_EQ(r.frames.front().label, "start");
+  const draw::Canvas c = replay_strip(s, r);
+  EXPECT_NE(c.to_svg().find("replay: assembled"), std::string::npos);
+}
+
+// The support is necessary: the insertion's drag (insert_friction * grip_force = 1 N)
+// exceeds the table's hold on a (mu*m*g = 0.3 * 3 g * g = 0.009 N), so without the wall a goes.
+TEST(Replay, InsertionWithoutSupportPushesTheSupportedObjectAway) {
+  Scene s = cap_pen_scene();
+  s.fixed.clear();
+  s.support.reset();
+  const ReplayResult r = replay(s, cap_pen_plan(), Params{}, {});
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failure, Failure::supported_pushed_off) << r.reason;
+  EXPECT_EQ(r.move, 1);
+  EXPECT_NE(r.reason.find("supported object pushed off the support by"), std::string::npos) << r.reason;
+}
+
+// A plan corrupted to slide 5 mm past the contact with the wall jams 5 mm short.
+TEST(Replay, PlanSlidingPastContactJams) {
+  const Scene s = cap_pen_scene();
+  Plan p = cap_pen_plan();
+  p.moves[0].to = {-100, -35, 0};
+  p.moves[0].distance = 15;
+  const ReplayResult r = replay(s, p, Params{}, {});
+  EXPECT_EQ(r.failure, Failure::jammed_short) << r.reason;
+  EXPECT_EQ(r.move, 0);
+  EXPECT_NE(r.reason.find("move 1 (a, support): jammed 5."), std::string::npos) << r.reason;
+}
+
+// Spec section 6: dropped in the carry exactly when 2 * mu * F_grip < m * g.
+TEST(Replay, DroppedInTheCarryByTheWeightRule) {
+  const Scene s = cap_pen_scene();
+  Params p;
+  p.grip_force = 0.01;  // 2 * 0.5 * 0.01 N = 0.01 N; a is 600 mm^2
+  const double density_at_threshold = 0.01 / 9.81 * 1000.0 / 600.0;  // [g/mm^2]
+  p.density = density_at_threshold * 1.05;
+  ReplayResult r = replay(s, cap_pen_plan(), p, {});
+  EXPECT_EQ(r.failure, Failure::dropped_in_carry) << r.reason;
+  EXPECT_NE(r.reason.find("move 1 (a): dropped in the carry: 2*mu*F = 0.01 N < m*g"), std::string::npos) << r.reason;
+  p.density = density_at_threshold * 0.95;
+  r = replay(s, cap_pen_plan(), p, {});
+  EXPECT_NE(r.failure, Failure::dropped_in_carry) << r.reason;
+}
+
+TEST(Replay, BystanderInTheSlideIsNamed) {
+  Scene s = cap_pen_scene();
+  // In the path of a's right finger (centre x 68.5, y 30 -> 20, radius 3): pushed 7 mm down.
+  s.objects[2].polygon = box(66, 18, 76, 24);
+  const ReplayResult r = replay(s, cap_pen_plan(), Params{}, {});
+  EXPECT_EQ(r.failure, Failure::bystander_pushed) << r.reason;
+  EXPECT_EQ(r.move, 0);
+  EXPECT_NE(r.reason.find("move 1 (a): bystander far pushed by"), std::string::npos) << r.reason;
+}
+
+TEST(Replay, SameSeedSameResult) {
+  const Scene s = cap_pen_scene();
+  const Plan p = cap_pen_plan();
+  const Perturbation q1 = draw_perturbation(s, {}, 7), q2 = draw_perturbation(s, {}, 7), q3 = draw_perturbation(s, {}, 8);
+  EXPECT_EQ(q1.start, q2.start);
+  EXPECT_NE(q1.start, q3.start);
+  const ReplayResult r1 = replay(s, p, Params{}, {}, q1), r2 = replay(s, p, Params{}, {}, q2);
+  EXPECT_EQ(r1.final_poses, r2.final_poses);  // bit for bit
+  EXPECT_EQ(r1.reason, r2.reason);
+  const ReplayResult r3 = replay(s, p, Params{}, {}, q3);
+  EXPECT_NE(r1.final_poses, r3.final_poses);
+  const TrialsResult t1 = replay_trials(s, p, Params{}, 3, true, 11), t2 = replay_trials(s, p, Params{}, 3, true, 11);
+  EXPECT_EQ(t1.successes, t2.successes);
+  EXPECT_EQ(t1.failures, t2.failures);
+  // The noise stays within its bounds.
+  for (const auto& [id, d] : q1.start) {
+    EXPECT_LE(std::abs(d.tx), 0.5);
+    EXPECT_LE(std::abs(d.theta), kDeg);
+  }
+  EXPECT_GE(q1.grip_force, 0.7);
+  EXPECT_LE(q1.grip_force, 1.3);
+}
+
+TEST(Params, DefaultsAndErrors) {
+  const Params d = parse_params(R"({"format": "jig-scene/1"})", "s.json");
+  EXPECT_EQ(d.grip_force, 10.0);
+  std::vector<std::string> warnings;
+  const Params p = parse_params(R"({"physics": {"grip_force": 3, "table_friction": 0.2, "colour": 1}})", "s.json", &warnings);
+  EXPECT_EQ(p.grip_force, 3.0);
+  EXPECT_EQ(p.table_friction, 0.2);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "s.json: physics.colour: unknown field ignored");
+  try {
+    parse_params(R"({"physics": {"table_friction": -0.5}})", "s.json");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.json: physics.table_friction"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-0.5"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_params(R"({"physics": {"grip_force": 0}})", "s.json"), InputError);
+  EXPECT_THROW(parse_params(R"({"physics": [1]})", "s.json"), InputError);
+  // The scene reader knows the field (no "unknown field" warning).
+  std::vector<std::string> scene_warnings;
+  parse_scene(R"({"format": "jig-scene/1", "units": "mm", "fixed": [], "objects": [
+      {"id": "a", "polygon": [[0,0],[10,0],[10,10]]}, {"id": "b", "polygon": [[20,0],[30,0],[30,10]]}],
+      "goal": {"a": "a", "b": "b", "relative": [0,0,0]},
+      "gripper": {"max_opening": 60, "min_opening": 0, "finger_radius": 4, "friction": 0.5},
+      "support_friction": 0.4, "clearance": 10, "physics": {"grip_force": 2}})",
+              "s.json", &scene_warnings);
+  EXPECT_TRUE(scene_warnings.empty()) << scene_warnings[0];
+}
+
+// Convex pieces against the shoelace area, on random star-shaped polygons (seeded).
+TEST(Partition, PiecesAreConvexSmallAndCoverThePolygon) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> radius(5.0, 40.0);
+  for (int t = 0; t < 300; ++t) {
+    const int n = 3 + static_cast<int>(rng() % 40);
+    std::vector<Vec2d> ring;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * std::numbers::pi * i / n, r = radius(rng);
+      ring.push_back({100 + r * std::cos(a), 50 + r * std::sin(a)});
+    }
+    ring = exact_simple_ring(ring, "star");
+    const auto pieces = convex_pieces(ring);
+    double area = 0.0;
+    for (const auto& p : pieces) {
+      ASSERT_GE(p.size(), 3u);
+      ASSERT_LE(p.size(), 8u);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec2d a = p[i], b = p[(i + 1) % p.size()], c = p[(i + 2) % p.size()];
+        ASSERT_GE((b - a).cross(c - b), -1e-9) << "piece not convex, case " << t;
+      }
+      area += signed_area(p);
+    }
+    // Only slivers under 0.1 mm^2 may be dropped.
+    EXPECT_NEAR(area, signed_area(ring), 0.1 * static_cast<double>(n)) << "case " << t;
+  }
+}
+
+}  // namespace
+}  // namespace jig::physics
