@@ -5,6 +5,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -35,6 +36,27 @@ double max_displacement(const std::vector<Vec2d>& polygon, const Pose2d& p, cons
   double m = 0.0;
   for (const Vec2d& v : polygon) m = std::max(m, (p.apply(v) - q.apply(v)).norm());
   return m;
+}
+
+// Outward unit normal of a CCW polygon at boundary point c (spec section 4: the
+// nearest edge's normal; within 1e-6 mm of a vertex the normalised sum of the two).
+Vec2d outward_normal(const std::vector<Vec2d>& poly, Vec2d c) {
+  const std::size_t n = poly.size();
+  auto edge_normal = [&](std::size_t i) {
+    const Vec2d e = poly[(i + 1) % n] - poly[i];
+    return unit(Vec2d{e.y, -e.x});
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    if ((poly[i] - c).norm() <= 1e-6) return unit(edge_normal((i + n - 1) % n) + edge_normal(i));
+  std::size_t best = 0;
+  double best_d = 1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2d a = poly[i], e = poly[(i + 1) % n] - a;
+    const double t = std::clamp((c - a).dot(e) / e.dot(e), 0.0, 1.0);
+    const double d = (a + e * t - c).norm();
+    if (d < best_d) best_d = d, best = i;
+  }
+  return edge_normal(best);
 }
 
 // splitmix64: a seeded stream that is the same on every platform (std:: distributions are not).
@@ -180,7 +202,11 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     // Pick: the palm where the plan puts the fingers; they close on O as it lies.
     const Pose2d X_W_palm_pick = palm_for(m.fingers[0], m.fingers[1]);
     const Pose2d X_O_palm = m.from.inverse().compose(X_W_palm_pick);
-    world.add_gripper(m.fingers[0], m.fingers[1], scene.gripper.finger_radius, opt.finger_gap);
+    const std::vector<Vec2d>& poly = polygon_of(O);
+    const Pose2d R{0, 0, m.from.theta};
+    world.add_gripper(m.fingers[0], m.fingers[1], R.apply(outward_normal(poly, m.from.inverse().apply(m.fingers[0]))),
+                      R.apply(outward_normal(poly, m.from.inverse().apply(m.fingers[1]))), scene.gripper.finger_radius,
+                      opt.finger_gap);
     world.set_closing_speed(opt.close_speed);
     run(opt.close_time);
     snapshot(fmt::format("{} grasp {}", k + 1, O));
@@ -197,7 +223,7 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     snapshot(fmt::format("{} pre", k + 1));
     const Vec2d c_O = world.centroid(O);
     const Vec2d at_pre = world.pose(O).apply(c_O);
-    if (m.role == MoveRole::insert && scene.goal.overlap) world.set_insertion(O, supported);
+    if (m.role == MoveRole::insert && scene.goal.overlap) world.set_insertion(O, supported, m.direction);
 
     // Slide by distance along direction at slide_speed, ending exactly at `to`.
     const Vec2d dir = m.direction;

@@ -91,7 +91,8 @@ struct World::Impl : b2ContactListener, b2ContactFilter {
   std::array<b2Body*, 2> fingers{nullptr, nullptr};
   std::array<b2PrismaticJoint*, 2> joints{nullptr, nullptr};
   std::string drag_held, drag_other;
-  b2FrictionJoint* drag = nullptr;  // the insertion's resistance while held and other overlap
+  b2PrismaticJoint* drag = nullptr;  // the insertion while held and other overlap
+  Vec2d drag_axis;
   long long steps = 0;
 
   static Kind kind(b2Body* b) { return static_cast<Kind>(b->GetUserData().pointer); }
@@ -262,7 +263,7 @@ void World::apply_force(const std::string& id, Vec2d point_W, Vec2d force_N) {
   impl_->obj(id).body->ApplyForce(f, to_b2(point_W), true);
 }
 
-void World::add_gripper(Vec2d c1, Vec2d c2, double radius, double gap) {
+void World::add_gripper(Vec2d c1, Vec2d c2, Vec2d n1, Vec2d n2, double radius, double gap) {
   Impl& w = *impl_;
   JIG_ASSERT(!w.palm, "physics::World: a gripper is already there");
   JIG_ASSERT(radius > 0 && gap >= 0, "physics::World: finger radius <= 0 or gap < 0");
@@ -279,7 +280,8 @@ void World::add_gripper(Vec2d c1, Vec2d c2, double radius, double gap) {
   const b2Vec2 axis_b2(static_cast<float>(axis.x), static_cast<float>(axis.y));
   for (int i = 0; i < 2; ++i) {
     const double sign = i == 0 ? -1.0 : 1.0;
-    const Vec2d centre = mid + axis * (sign * (half + radius + gap));
+    // Tangent to the object at its contact point (spec section 4: centre at c + r*n_out), `gap` back along the axis.
+    const Vec2d centre = (i == 0 ? c1 + n1 * radius : c2 + n2 * radius) + axis * (sign * gap);
     b2BodyDef fd;
     fd.type = b2_dynamicBody;
     fd.position = to_b2(centre);
@@ -298,7 +300,7 @@ void World::add_gripper(Vec2d c1, Vec2d c2, double radius, double gap) {
     jd.Initialize(w.palm, finger, finger->GetWorldCenter(), axis_b2);
     jd.enableLimit = true;
     // Finger 1 moves along +axis to close, finger 2 along -axis; closing stops with the disks touching.
-    const float travel = static_cast<float>((half + gap) * kUnitPerMm);
+    const float travel = static_cast<float>((half + gap + radius) * kUnitPerMm);
     const float back = static_cast<float>(10.0 * kUnitPerMm);
     jd.lowerTranslation = i == 0 ? -back : -travel;
     jd.upperTranslation = i == 0 ? travel : back;
@@ -374,12 +376,13 @@ std::vector<Vec2d> World::finger_centres() const {
   return {to_mm(impl_->fingers[0]->GetPosition()), to_mm(impl_->fingers[1]->GetPosition())};
 }
 
-void World::set_insertion(const std::string& held, const std::string& other) {
+void World::set_insertion(const std::string& held, const std::string& other, Vec2d axis) {
   Impl& w = *impl_;
   if (w.drag) w.world.DestroyJoint(w.drag);
   w.drag = nullptr;
   w.drag_held = held;
   w.drag_other = other;
+  w.drag_axis = axis;
 }
 
 double World::overlap_area(const std::string& id1, const std::string& id2) const {
@@ -388,28 +391,25 @@ double World::overlap_area(const std::string& id1, const std::string& id2) const
 
 void World::step() {
   Impl& w = *impl_;
-  // The insertion's resistance as a friction joint between held and other (Coulomb,
-  // solved implicitly with the contacts: an explicit drag force would be unstable
-  // for gram-sized bodies): max force insert_friction*grip_force, anchored at the
-  // overlap's centroid, max torque that force times 2/3 of the radius of a disk of
-  // the overlap's area (uniform pressure). Created when the overlap begins, gone
-  // when it ends.
-  if (!w.drag_held.empty() && w.mat.insert_friction > 0) {
+  // The insertion: while `held` overlaps `other`, a prismatic joint between them
+  // along the slide (a pen in a cap slides along the cap, it neither turns in it
+  // nor moves sideways), its motor at zero speed with maximum force
+  // insert_friction*grip_force: the Coulomb resistance of the insertion, the
+  // push the support must take. Created when the overlap begins (area > 0.001
+  // mm^2), gone when it ends.
+  if (!w.drag_held.empty()) {
     const auto& h = w.obj(w.drag_held);
     const auto& o = w.obj(w.drag_other);
     const auto [area, c] = w.overlap(h, o);
-    if (area > 1e-3) {
-      const double fmax = w.mat.insert_friction * w.mat.grip_force * kUnitPerN;
-      const double r = 2.0 / 3.0 * std::sqrt(area / b2_pi) * kUnitPerMm;
-      if (!w.drag) {
-        b2FrictionJointDef jd;
-        jd.Initialize(h.body, o.body, to_b2(c));
-        jd.collideConnected = false;
-        w.drag = static_cast<b2FrictionJoint*>(w.world.CreateJoint(&jd));
-      }
-      w.drag->SetMaxForce(static_cast<float>(fmax));
-      w.drag->SetMaxTorque(static_cast<float>(fmax * r));
-    } else if (w.drag) {
+    if (area > 1e-3 && !w.drag) {
+      b2PrismaticJointDef jd;
+      jd.Initialize(o.body, h.body, to_b2(c), b2Vec2(static_cast<float>(w.drag_axis.x), static_cast<float>(w.drag_axis.y)));
+      jd.collideConnected = false;
+      jd.enableMotor = true;
+      jd.motorSpeed = 0.0f;
+      jd.maxMotorForce = static_cast<float>(w.mat.insert_friction * w.mat.grip_force * kUnitPerN);
+      w.drag = static_cast<b2PrismaticJoint*>(w.world.CreateJoint(&jd));
+    } else if (area <= 1e-3 && w.drag) {
       w.world.DestroyJoint(w.drag);
       w.drag = nullptr;
     }

@@ -51,9 +51,11 @@ class World {
   void apply_force(const std::string& id, Vec2d point_W, Vec2d force_N);
 
   // The gripper: a kinematic palm at the midpoint of c1, c2 [mm, world], its x
-  // axis along c2 - c1; finger disks (radius r [mm]) on prismatic joints, each
-  // `gap` mm outside its contact point along the axis, motors at rest.
-  void add_gripper(Vec2d c1, Vec2d c2, double radius, double gap);
+  // axis along c2 - c1; finger disks (radius r [mm]) on prismatic joints along
+  // that axis, geared to move symmetrically, each centred at c_i + r*n_i (n_i the
+  // object's outward unit normal at c_i) moved `gap` mm outwards along the axis;
+  // motors at rest.
+  void add_gripper(Vec2d c1, Vec2d c2, Vec2d n1, Vec2d n2, double radius, double gap);
   bool has_gripper() const;
   void remove_gripper();
   // Motor speed [mm/s] of each finger towards the other (negative opens).
@@ -64,10 +66,10 @@ class World {
   void carry_to(const Pose2d& X_W_palm, const std::string& held);
   std::vector<Vec2d> finger_centres() const;  // [mm] world
 
-  // The overlap:true insertion drag: while `held` overlaps `other`, a force of
-  // insert_friction*grip_force against their relative velocity at the overlap's
-  // centroid on `held`, and the opposite on `other`. Empty ids: off.
-  void set_insertion(const std::string& held, const std::string& other);
+  // The overlap:true insertion: while `held` overlaps `other`, they are joined
+  // by a prismatic joint along `axis` (unit, the slide) resisting the slide with
+  // up to insert_friction*grip_force (see world.cpp). Empty ids: off.
+  void set_insertion(const std::string& held, const std::string& other, Vec2d axis = {1, 0});
   double overlap_area(const std::string& id1, const std::string& id2) const;  // [mm^2]
 
   void step();  // one time step

@@ -98,7 +98,7 @@ double held_block_slip(double load, double mu, double grip) {
   m.finger_friction = mu;
   m.grip_force = grip;
   World w(s, m, kDt);
-  w.add_gripper({-10, 0}, {10, 0}, 3.0, 0.5);
+  w.add_gripper({-10, 0}, {10, 0}, {-1, 0}, {1, 0}, 3.0, 0.5);
   w.set_closing_speed(20.0);
   for (int k = 0; k < 60; ++k) w.step();
   const Pose2d before = w.palm().inverse().compose(w.pose("block"));

@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""Physical success of jig's solved plans on a set of scenes (issue 16).
+
+For each scene: `jig plan` (planning time from the plan's stats.time_ms), then
+`jig replay --json` (the unperturbed replay: success and reason; its time) and,
+with --trials N, `jig replay --json --trials N --noise --seed S` (the robust
+success rate). Writes one JSON with the per-instance records, the summary
+(solved, physical successes, failure reasons counted, success rate under noise,
+median replay vs planning time) and the command.
+
+    replay_set.py JIG OUT.json DIR_OR_SCENE... [--trials N] [--jobs J] [--plans DIR] [--ranker R]
+"""
+import argparse
+import concurrent.futures as cf
+import glob
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def one(jig, scene, plans, trials, seed, ranker):
+    name = os.path.splitext(os.path.basename(scene))[0]
+    plan = os.path.join(plans, name + ".plan.json")
+    rec = {"instance": name, "scene": scene}
+    t0 = time.monotonic()
+    r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker], capture_output=True, text=True)
+    rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000
+    if r.returncode != 0 or not os.path.exists(plan):
+        rec["solved"] = False
+        rec["plan_error"] = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
+        return rec
+    with open(plan) as f:
+        p = json.load(f)
+    rec["solved"] = p.get("status") == "solved"
+    rec["planning_ms"] = p.get("stats", {}).get("time_ms")
+    if not rec["solved"]:
+        return rec
+    r = subprocess.run([jig, "replay", scene, plan, "--json"], capture_output=True, text=True)
+    if r.returncode not in (0, 1):
+        rec["replay_error"] = r.stderr.strip()
+        return rec
+    j = json.loads(r.stdout)
+    rec.update(success=j["success"], reason=j["reason"], failure=j["failure"], replay_ms=j["time_ms"])
+    if trials > 0:
+        r = subprocess.run([jig, "replay", scene, plan, "--json", "--trials", str(trials), "--noise", "--seed", str(seed)],
+                           capture_output=True, text=True)
+        j = json.loads(r.stdout)
+        rec.update(noise_trials=j["trials"], noise_success_rate=j["success_rate"], noise_failures=j["failures"])
+    return rec
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("jig")
+    ap.add_argument("out")
+    ap.add_argument("inputs", nargs="+")
+    ap.add_argument("--trials", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--plans", default=None)
+    ap.add_argument("--ranker", default="quality")
+    a = ap.parse_args()
+    scenes = []
+    for i in a.inputs:
+        if os.path.isdir(i):
+            scenes += sorted(s for s in glob.glob(os.path.join(i, "*.json"))
+                             if os.path.basename(s) not in ("manifest.json", "expected.json"))
+        else:
+            scenes.append(i)
+    plans = a.plans or tempfile.mkdtemp(prefix="replay_set_")
+    os.makedirs(plans, exist_ok=True)
+    records = []
+    with cf.ThreadPoolExecutor(a.jobs) as ex:
+        futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker) for s in scenes]
+        for k, f in enumerate(cf.as_completed(futs)):
+            records.append(f.result())
+            if (k + 1) % 10 == 0 or k + 1 == len(scenes):
+                print(f"{k + 1}/{len(scenes)}", file=sys.stderr, flush=True)
+    records.sort(key=lambda r: r["instance"])
+    solved = [r for r in records if r.get("solved") and "success" in r]
+    ok = [r for r in solved if r["success"]]
+    reasons = {}
+    for r in solved:
+        if not r["success"]:
+            reasons[r["failure"]] = reasons.get(r["failure"], 0) + 1
+    noise = [r for r in solved if "noise_success_rate" in r]
+    noise_fail = {}
+    for r in noise:
+        for k, n in r["noise_failures"].items():
+            noise_fail[k] = noise_fail.get(k, 0) + n
+    summary = {
+        "instances": len(records),
+        "solved": len(solved),
+        "physical_success": len(ok),
+        "physical_success_rate": len(ok) / len(solved) if solved else None,
+        "failures": reasons,
+        "noise_trials_per_plan": a.trials,
+        "noise_success_rate": statistics.mean(r["noise_success_rate"] for r in noise) if noise else None,
+        "noise_plans_all_trials_succeed": sum(1 for r in noise if r["noise_success_rate"] == 1.0),
+        "noise_failures": noise_fail,
+        "median_replay_ms": statistics.median(r["replay_ms"] for r in solved) if solved else None,
+        "median_planning_ms": statistics.median(r["planning_ms"] for r in solved) if solved else None,
+    }
+    out = {"command": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]), "summary": summary, "records": records}
+    tmp = a.out + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(out, f, indent=1)
+    os.replace(tmp, a.out)
+    print(json.dumps(summary, indent=1))
+
+
+if __name__ == "__main__":
+    main()
