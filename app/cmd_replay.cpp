@@ -25,6 +25,7 @@ struct Options {
   int trials = 1;
   bool noise = false, json = false;
   std::uint64_t seed = 1;
+  jig::physics::ReplayOptions replay;
 };
 
 const bool registered = jig::app::add_command(
@@ -40,6 +41,12 @@ const bool registered = jig::app::add_command(
       sub.add_option("--seed", o->seed, "Seed of the noise (trial i uses seed + i)")->capture_default_str();
       sub.add_flag("--json", o->json,
                    "Print {\"success\", \"reason\", \"trials\", \"success_rate\", ...} on stdout");
+      sub.add_option("--slide-speed", o->replay.slide_speed, "Palm speed along the slide [mm/s]")
+          ->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+      sub.add_option("--close-speed", o->replay.close_speed, "Finger speed closing and opening [mm/s]")
+          ->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+      sub.add_option("--finger-gap", o->replay.finger_gap, "Each finger's gap to the object before closing [mm]")
+          ->capture_default_str()->check(CLI::Range(0.0, 10.0));
       sub.add_option("--png", o->png, "Write a strip of the replay's frames as PNG");
       sub.add_option("--svg", o->svg, "Write a strip of the replay's frames as SVG");
       return [o]() {
@@ -58,14 +65,14 @@ const bool registered = jig::app::add_command(
             throw jig::InputError(fmt::format("{}: moves[{}].object: \"{}\" is not an object of {}",
                                               jig::display_name(o->plan), i, plan.moves[i].object,
                                               jig::display_name(o->scene)));
-        jig::physics::ReplayOptions options;
+        jig::physics::ReplayOptions options = o->replay;
         options.record_frames = !o->png.empty() || !o->svg.empty();
         const auto t0 = std::chrono::steady_clock::now();
         const jig::physics::ReplayResult r = jig::physics::replay(scene, plan, params, options);
         const double replay_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         jig::physics::TrialsResult t;
         if (o->trials > 1 || o->noise) {
-          t = jig::physics::replay_trials(scene, plan, params, o->trials, o->noise, o->seed);
+          t = jig::physics::replay_trials(scene, plan, params, o->trials, o->noise, o->seed, options);
         } else {
           t.trials = 1;
           t.successes = r.success ? 1 : 0;
