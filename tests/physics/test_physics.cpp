@@ -121,6 +121,30 @@ TEST(Textbook, HeldBlockSlipsWhenLoadExceedsTwiceMuGrip) {
   EXPECT_NEAR(threshold / coulomb, 1.0, 0.05) << "replay threshold " << threshold << " N, Coulomb " << coulomb << " N";
 }
 
+// A wedge squeezed by the two fingers on faces at half-angle alpha to the grip
+// axis: friction holds it exactly when alpha < atan(mu) (26.6 degrees for mu =
+// 0.5); beyond, the squeeze expels it along its axis (the watermelon seed).
+double wedge_travel(double alpha_deg) {
+  const double t = std::tan(alpha_deg * kDeg), c = std::cos(alpha_deg * kDeg), s = std::sin(alpha_deg * kDeg);
+  Scene sc = base_scene();
+  sc.objects.push_back({"w", {{-10 + t * 15, -15}, {10 - t * 15, -15}, {10 + t * 15, 15}, {-10 - t * 15, 15}}});
+  Material m;
+  m.finger_friction = 0.5;
+  World w(sc, m, kDt);
+  w.add_gripper({-10, 0}, {10, 0}, {-c, -s}, {c, -s}, 3.0, 0.5);
+  w.set_closing_speed(20.0);
+  for (int k = 0; k < 120; ++k) w.step();
+  return std::hypot(w.pose("w").tx, w.pose("w").ty);
+}
+
+TEST(Textbook, SqueezedWedgeHeldExactlyInsideTheFrictionCone) {
+  EXPECT_LT(wedge_travel(0.0), 0.1);
+  EXPECT_LT(wedge_travel(20.0), 1.0);   // settles by a few tenths of a mm at the closing's impact
+  EXPECT_LT(wedge_travel(24.0), 1.0);
+  EXPECT_GT(wedge_travel(29.0), 5.0);
+  EXPECT_GT(wedge_travel(32.0), 5.0);
+}
+
 // A scene for the plans: a wall, a cap `a` to put against it, a pen `b` to insert into it (overlap).
 Scene cap_pen_scene() {
   Scene s = base_scene();
