@@ -31,7 +31,14 @@ constexpr double kFingerMassKg = 0.005;      // each finger disk: 5 g (before th
 // changed with the iteration count); at 10x it is steady and the same across
 // 8 to 100 velocity iterations (measured on the cap/pen test plan).
 constexpr double kInertiaScale = 10.0;
-constexpr int kVelocityIterations = 16, kPositionIterations = 6;
+// Velocity iterations: 64 (was 16). A grasp whose axis is tilted inside the
+// friction cone must not turn the object (closed form: the two contact forces
+// lie on one line; Textbook.TiltedAntipodalGraspDoesNotTurnTheObject). With 16
+// iterations the unconverged friction impulses turned a 40 mm square 0.40 deg
+// (axis 14 deg off the normals) and 0.59 deg (22 deg): the model's part of the
+// turn at the pick. 64: 0.07 and 0.13 deg; 128 and 256: 0.0000 deg, but at 128
+// the cap/pen plan's pen moves 1.7 mm on release (not understood yet), so 64.
+constexpr int kVelocityIterations = 64, kPositionIterations = 6;
 
 b2Vec2 to_b2(Vec2d p_mm) { return b2Vec2(static_cast<float>(p_mm.x * kUnitPerMm), static_cast<float>(p_mm.y * kUnitPerMm)); }
 Vec2d to_mm(b2Vec2 p) { return {p.x / kUnitPerMm, p.y / kUnitPerMm}; }

@@ -145,6 +145,39 @@ TEST(Textbook, SqueezedWedgeHeldExactlyInsideTheFrictionCone) {
   EXPECT_GT(wedge_travel(32.0), 5.0);
 }
 
+
+// Fingers closed on a 40 mm square (no table friction), each on a face with
+// normal -x / +x, the grip axis through both contacts: the contact forces lie
+// on one line, inside the friction cone (mu = 0.5, atan 26.6 deg) when the
+// axis is tilted less than that off the normals. Closed form: the object is in
+// equilibrium and does not turn, however the axis is offset or tilted.
+double grasp_turn_deg(Vec2d c1, Vec2d c2) {
+  Scene sc = base_scene();
+  sc.objects.push_back({"o", box(-20, -20, 20, 20)});
+  Material m;
+  m.finger_friction = 0.5;
+  m.table_friction = 0.0;
+  World w(sc, m, kDt);
+  w.add_gripper(c1, c2, {-1, 0}, {1, 0}, 3.0, 0.5);
+  w.set_closing_speed(20.0);
+  double turn = 0;
+  for (int k = 0; k < 240; ++k) {
+    w.step();
+    turn = std::max(turn, std::abs(w.pose("o").theta));
+  }
+  EXPECT_LT(std::abs(w.finger_centres()[1].x - w.finger_centres()[0].x), 40 + 2 * 3.0 + 0.3) << "fingers not closed";
+  return turn / kDeg;
+}
+
+// The bound 0.2 deg is the solver's residual at 64 velocity iterations (0.07,
+// 0.13 deg measured); 16 iterations gave 0.40 and 0.59 deg and fail it.
+TEST(Textbook, TiltedAntipodalGraspDoesNotTurnTheObject) {
+  EXPECT_LT(grasp_turn_deg({-20, 0}, {20, 0}), 0.01);    // through the centre
+  EXPECT_LT(grasp_turn_deg({-20, 12}, {20, 12}), 0.1);   // offset
+  EXPECT_LT(grasp_turn_deg({-20, 5}, {20, -5}), 0.2);    // axis tilted 14 deg off the normals
+  EXPECT_LT(grasp_turn_deg({-20, 8}, {20, -8}), 0.2);    // 21.8 deg
+}
+
 // A scene for the plans: a wall, a cap `a` to put against it, a pen `b` to insert into it (overlap).
 Scene cap_pen_scene() {
   Scene s = base_scene();
