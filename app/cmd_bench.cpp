@@ -318,7 +318,9 @@ const bool registered = jig::app::add_command(
     [](CLI::App& sub) -> jig::app::Runner {
       auto o = std::make_shared<Options>();
       sub.add_option("DATASET", o->datasets, "Folders of jig-scene/1 files (or scene files); default datasets/regression");
-      sub.add_option("--json", o->json, "Write one record per instance plus the summary (JSON)");
+      // `--json` alone prints to stdout as every other command's --json does; `--json FILE` writes FILE (as before).
+      sub.add_option("--json", o->json, "One record per instance plus the summary (JSON): to FILE, or stdout without one (or -)")
+          ->expected(0, 1)->default_str("-");
       sub.add_option("--plots", o->plots, "Write SVG plots into this folder");
       sub.add_option("--ranker", o->rankers, "quality | svm:MODEL | random; several (comma-separated) compare them, the first is reported")
           ->delimiter(',')->capture_default_str();

@@ -14,6 +14,7 @@
 
 #include "arg_checks.hpp"
 #include "command.hpp"
+#include "ui.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/calib/calibration.hpp"
 #include "jig/core/error.hpp"
@@ -95,13 +96,6 @@ class CameraOutlines {
   jig::calib::Calibration calib_;
 };
 
-void progress(std::size_t done, std::size_t total, const std::string& what) {
-  const int width = 30;
-  const int fill = total ? static_cast<int>(width * done / total) : width;
-  fmt::print(stderr, "\r[{}{}] {}/{} {}", std::string(fill, '#'), std::string(width - fill, '-'), done, total, what);
-  if (done == total) fmt::print(stderr, "\n");
-}
-
 const bool registered = jig::app::add_command(
     "label", "Writes labelled grasps (spec section 8) from the analytic grasp quality",
     [](CLI::App& sub) -> jig::app::Runner {
@@ -162,6 +156,7 @@ const bool registered = jig::app::add_command(
         jig::grasp::LabelStats stats;
         std::size_t labelled = 0;  // scenes labelled (--camera skips those whose objects it does not see as one each)
         std::set<std::string> objects;
+        jig::app::Progress progress("scenes labelled");  // redrawn on a terminal, plain lines elsewhere
         for (std::size_t i = 0; i < scenes.size(); ++i) {
           const auto& [name, scene] = scenes[i];
           jig::grasp::LabelOptions o = a->opt;
@@ -179,17 +174,18 @@ const bool registered = jig::app::add_command(
               objects.insert(scene.goal.a), objects.insert(scene.goal.b);
               ++labelled;
             } else {
-              fmt::print(stderr, "\nwarning: {}: --camera: {}: scene skipped\n", name, why);
+              progress.finish();
+              fmt::print(stderr, "warning: {}: --camera: {}: scene skipped\n", name, why);
             }
           } catch (const jig::InputError& e) {
             throw jig::InputError(fmt::format("{}: {}", name, e.what()));
           }
-          progress(i + 1, scenes.size(), "scenes labelled");
+          progress.update(i + 1, scenes.size());
         }
         if (all.empty()) throw jig::InputError("no grasp could be labelled in the scenes given");
-        fmt::print(stderr, "{} distinct objects in the goal pairs\n", objects.size());
+        jig::app::info("{} distinct objects in the goal pairs\n", objects.size());
         jig::grasp::write_labels(a->out, all);
-        fmt::print(stderr, "{}: {} labels ({} good, {} bad) from {} scenes, {} triples tried\n", a->out, all.size(),
+        jig::app::info("{}: {} labels ({} good, {} bad) from {} scenes, {} triples tried\n", a->out, all.size(),
                    stats.good, stats.bad, labelled, stats.tried);
         return 0;
       };

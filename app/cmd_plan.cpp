@@ -34,10 +34,11 @@
 #include "jig/core/limits.hpp"
 #include "jig/grasp/planner.hpp"
 #include "plan_output.hpp"
+#include "ui.hpp"
 
 namespace {
 struct Options {
-  std::string scene, out, svg, png, ranker = "quality";
+  std::string scene, out, svg, png, geojson, ranker = "quality";
   std::uint64_t seed = 1;
   double time_limit = 60;
   double spacing = 2.0;
@@ -103,7 +104,8 @@ struct Work {
 // exception of the worker (a bad scene) is rethrown here.
 std::shared_ptr<Work> read_and_plan(const std::function<jig::Scene()>& read,
                                     const std::function<jig::Plan(const jig::Scene&)>& plan,
-                                    std::chrono::steady_clock::time_point until) {
+                                    std::chrono::steady_clock::time_point until, const std::string& label,
+                                    double limit_s) {
   auto w = std::make_shared<Work>();
   std::thread worker([w, read, plan] {
     try {
@@ -123,12 +125,24 @@ std::shared_ptr<Work> read_and_plan(const std::function<jig::Scene()>& read,
     w->done = true;
     w->cv.notify_all();
   });
+  // On a terminal, a status line redrawn while waiting (what, elapsed, limit).
+  jig::app::Status status;
+  const auto start = std::chrono::steady_clock::now();
   std::unique_lock lock(w->m);
-  if (!w->cv.wait_until(lock, until, [&] { return w->done; })) {
-    worker.detach();  // still inside a long step; the process ends without it
-    return w;
+  for (;;) {
+    const auto tick = std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(250));
+    if (w->cv.wait_until(lock, tick, [&] { return w->done; })) break;
+    if (std::chrono::steady_clock::now() >= until) {
+      lock.unlock();
+      status.clear();
+      worker.detach();  // still inside a long step; the process ends without it
+      return w;
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    status.show(fmt::format("{} {}: {:.1f} s of {:g} s", w->scene ? "planning" : "reading", label, s, limit_s));
   }
   lock.unlock();
+  status.clear();
   worker.join();
   if (w->error) std::rethrow_exception(w->error);
   return w;
@@ -149,6 +163,7 @@ const bool registered = jig::app::add_command(
       sub.add_option("-o,--out", o->out, "Plan file to write (jig-plan/1)")->required();
       sub.add_option("--svg", o->svg, "Also draw the plan as SVG");
       sub.add_option("--png", o->png, "Also draw the plan as PNG");
+      sub.add_option("--geojson", o->geojson, "Also write every body where the plan leaves it (GeoJSON FeatureCollection)");
       sub.add_option("--ranker", o->ranker, "quality | svm:MODEL | random")->capture_default_str();
       sub.add_option("--seed", o->seed, "Seed (random ranker, tie-breaking)")->capture_default_str()
           ->check(jig::app::decimal_digits());
@@ -182,7 +197,8 @@ const bool registered = jig::app::add_command(
         po.search.insert_directions = checked("--insert-directions", o->insert_directions, 0, kMax);
         po.search.max_finger_pairs = checked("--finger-pairs", o->finger_pairs, 1, kMax);
         po.search.clear_attempts = checked("--clear-attempts", o->clear_attempts, 1, kMax);
-        jig::app::check_plan_outputs(o->out, o->svg, o->png);  // a typo costs nothing
+        if (o->json && jig::is_stdio(o->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
+        jig::app::check_plan_outputs(o->out, o->svg, o->png, o->geojson);  // a typo costs nothing
         std::optional<jig::arm::ArmConfig> arm;
         if (!o->arm.empty()) arm = jig::arm::read_arm_config(o->arm);
         po.ranker = o->ranker;
@@ -217,7 +233,7 @@ const bool registered = jig::app::add_command(
         };
         const auto until = end - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                      std::chrono::duration<double>(reserve / 2));
-        const std::shared_ptr<Work> work = read_and_plan(read, plan_it, until);
+        const std::shared_ptr<Work> work = read_and_plan(read, plan_it, until, o->scene, o->time_limit);
         std::shared_ptr<const jig::Scene> scene;
         std::optional<jig::Plan> result;
         {
@@ -235,23 +251,31 @@ const bool registered = jig::app::add_command(
         }
         const jig::Plan& plan = *result;
         if (scene) {
-          jig::app::write_plan_outputs(*scene, plan, o->out, o->svg, o->png);
+          jig::app::write_plan_outputs(*scene, plan, o->out, o->svg, o->png, o->geojson);
         } else {
           // Still reading the scene at the limit: the plan file says so; no pictures.
           jig::write_file_atomic(o->out, jig::plan_to_json(plan));
-          if (!o->svg.empty() || !o->png.empty())
+          if (!o->svg.empty() || !o->png.empty() || !o->geojson.empty())
             fmt::print(stderr, "warning: no pictures: the scene was still being read at the time limit\n");
         }
         if (plan.solved)
-          fmt::print(stderr, "solved: {} moves, {} candidates, {} backtracks, {:.1f} ms -> {}\n", plan.moves.size(),
-                     plan.stats.candidates, plan.stats.backtracks, plan.stats.time_ms, o->out);
+          jig::app::info("{}: {} moves, {} candidates, {} backtracks, {:.1f} ms -> {}\n", jig::app::paint("solved", jig::app::Colour::green),
+                         plan.moves.size(), plan.stats.candidates, plan.stats.backtracks, plan.stats.time_ms,
+                         jig::display_name(o->out, true));
         else
-          fmt::print(stderr, "infeasible: {}{} ({:.1f} ms) -> {}\n", *plan.reason,
-                     plan.detail ? " (" + *plan.detail + ")" : std::string(), plan.stats.time_ms, o->out);
+          jig::app::info("{}: {}{} ({} candidates, {} backtracks, {:.1f} ms) -> {}\n",
+                         jig::app::paint("infeasible", jig::app::Colour::yellow), *plan.reason,
+                         plan.detail ? " (" + *plan.detail + ")" : std::string(), plan.stats.candidates,
+                         plan.stats.backtracks, plan.stats.time_ms, jig::display_name(o->out, true));
+        jig::app::detail("stats: {} candidates, {} ranked, {} tried, {} backtracks, {} checker rejections, {} arm rejections\n",
+                         plan.stats.candidates, plan.stats.ranked, plan.stats.tried, plan.stats.backtracks,
+                         plan.stats.checker_rejections, plan.stats.arm_rejections);
         if (o->json) {
           nlohmann::json j{{"status", plan.solved ? "solved" : "infeasible"},
                            {"moves", plan.moves.size()},
                            {"time_ms", plan.stats.time_ms},
+                           {"candidates", plan.stats.candidates},
+                           {"backtracks", plan.stats.backtracks},
                            {"checker_rejections", plan.stats.checker_rejections},
                            {"arm_rejections", plan.stats.arm_rejections}};
           if (plan.reason) j["reason"] = *plan.reason;

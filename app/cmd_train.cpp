@@ -11,6 +11,7 @@
 
 #include "arg_checks.hpp"
 #include "command.hpp"
+#include "ui.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/error.hpp"
 #include "jig/grasp/svm.hpp"
@@ -50,7 +51,7 @@ const bool registered = jig::app::add_command(
         const auto data = jig::grasp::read_labels(a->labels);
         std::size_t good = 0;
         for (const auto& r : data) good += r.label == 1;
-        fmt::print(stderr, "{}: {} labels ({} good, {} bad), features {}, kernel {}\n", a->labels, data.size(), good,
+        jig::app::info("{}: {} labels ({} good, {} bad), features {}, kernel {}\n", a->labels, data.size(), good,
                    data.size() - good, a->opt.features, a->opt.kernel);
         // The labels decide what training can do (both classes, enough per fold): name the file.
         const auto about_labels = [&](auto&& f) {
@@ -60,19 +61,19 @@ const bool registered = jig::app::add_command(
             throw jig::InputError(fmt::format("{}: {}", a->labels, e.what()));
           }
         };
-        static const bool tty = isatty(fileno(stderr)) != 0;  // the bar redrawn in place only on a terminal
-        const auto cv = about_labels([&] { return jig::grasp::cross_validate(data, a->folds, a->opt, [](int done, int total) {
-          if (!tty) return;
-          const int width = 30, fill = width * done / total;
-          fmt::print(stderr, "\r[{}{}] fold {}/{}", std::string(fill, '#'), std::string(width - fill, '-'), done, total);
-          if (done == total) fmt::print(stderr, "\n");
-        }); });
-        fmt::print(stderr, "{}-fold CV: accuracy {:.2f}% +/- {:.2f}, precision {:.2f}% +/- {:.2f}, recall {:.2f}% +/- {:.2f}\n",
+        jig::app::Progress bar("folds");  // redrawn on a terminal, plain lines elsewhere
+        const auto cv = about_labels([&] {
+          return jig::grasp::cross_validate(data, a->folds, a->opt, [&bar](int done, int total) {
+            bar.update(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+          });
+        });
+        bar.finish();
+        jig::app::info("{}-fold CV: accuracy {:.2f}% +/- {:.2f}, precision {:.2f}% +/- {:.2f}, recall {:.2f}% +/- {:.2f}\n",
                    cv.folds, 100 * cv.accuracy.mean, 100 * cv.accuracy.std, 100 * cv.precision.mean,
                    100 * cv.precision.std, 100 * cv.recall.mean, 100 * cv.recall.std);
         const auto model = about_labels([&] { return jig::grasp::SvmModel::train(data, a->opt); });
         model.save(a->out);
-        fmt::print(stderr, "{}: C = {:g}, gamma = {:g}, {} support vectors\n", a->out, model.c(), model.gamma(),
+        jig::app::info("{}: C = {:g}, gamma = {:g}, {} support vectors\n", a->out, model.c(), model.gamma(),
                    model.support_vectors());
         if (a->json) {
           auto ms = [](const jig::grasp::MeanStd& m) { return nlohmann::json{{"mean", m.mean}, {"std", m.std}}; };

@@ -3,16 +3,18 @@
 #include "jig/core/file_io.hpp"
 #include "jig/draw/plan_figure.hpp"
 #include "jig/draw/png.hpp"
+#include "polygon_io.hpp"
 
 namespace jig::app {
 
-void check_plan_outputs(const std::string& plan_path, const std::string& svg, const std::string& png) {
-  for (const std::string& p : {plan_path, svg, png})
+void check_plan_outputs(const std::string& plan_path, const std::string& svg, const std::string& png,
+                        const std::string& geojson) {
+  for (const std::string& p : {plan_path, svg, png, geojson})
     if (!p.empty()) check_writable(p);
 }
 
 void write_plan_outputs(const Scene& scene, const Plan& plan, const std::string& plan_path, const std::string& svg,
-                        const std::string& png) {
+                        const std::string& png, const std::string& geojson) {
   std::vector<std::pair<std::filesystem::path, std::string>> out;
   out.emplace_back(plan_path, plan_to_json(plan));
   if (!svg.empty() || !png.empty()) {
@@ -23,6 +25,7 @@ void write_plan_outputs(const Scene& scene, const Plan& plan, const std::string&
       out.emplace_back(png, std::string(bytes.begin(), bytes.end()));
     }
   }
+  if (!geojson.empty()) out.emplace_back(geojson, final_poses_geojson(scene, plan));
   write_files_atomic(out);
 }
 

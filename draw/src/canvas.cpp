@@ -51,20 +51,64 @@ Canvas::Canvas(double width, double height, std::string background)
     throw InputError(fmt::format("picture size must be > 0 px, got {:g} x {:g}", width, height));
 }
 
-void Canvas::line(Vec2d from, Vec2d to, const Style& style) { items_.push_back(make_item(Item::Kind::line, {from, to}, 0, style)); }
+Box text_box(Vec2d at, const std::string& text, double font_size, Anchor anchor) {
+  std::size_t chars = 0;
+  for (unsigned char c : text) chars += (c & 0xC0) != 0x80;  // UTF-8 code points
+  const double w = kCharWidthEm * font_size * static_cast<double>(chars);
+  const double x0 = anchor == Anchor::start ? at.x : anchor == Anchor::middle ? at.x - w / 2 : at.x - w;
+  return {x0, at.y - 0.8 * font_size, x0 + w, at.y + 0.25 * font_size};
+}
+
+Box text_box(const Item& it) { return text_box(it.points.at(0), it.text, it.font_size, it.anchor); }
+
+int Canvas::begin_panel(Box box) {
+  panels_.push_back(box);
+  current_panel_ = static_cast<int>(panels_.size()) - 1;
+  return current_panel_;
+}
+void Canvas::end_panel() { current_panel_ = -1; }
+
+std::vector<std::string> layout_problems(const Canvas& canvas) {
+  std::vector<std::string> out;
+  const Box whole{0, 0, canvas.width(), canvas.height()};
+  std::vector<std::pair<Box, const Item*>> texts;
+  for (const Item& it : canvas.items()) {
+    if (it.kind != Item::Kind::text || it.text.empty()) continue;
+    const Box b = text_box(it);
+    const Box& room = it.panel >= 0 ? canvas.panels()[static_cast<std::size_t>(it.panel)] : whole;
+    if (!b.inside(room) || !b.inside(whole))
+      out.push_back(fmt::format("\"{}\" at ({:.1f}, {:.1f})..({:.1f}, {:.1f}) is not inside {} ({:.1f}, {:.1f})..({:.1f}, {:.1f})",
+                                it.text, b.x0, b.y0, b.x1, b.y1, it.panel >= 0 ? fmt::format("panel {}", it.panel + 1) : "the picture",
+                                room.x0, room.y0, room.x1, room.y1));
+    texts.emplace_back(b, &it);
+  }
+  for (std::size_t i = 0; i < texts.size(); ++i)
+    for (std::size_t j = i + 1; j < texts.size(); ++j)
+      if (texts[i].first.overlaps(texts[j].first))
+        out.push_back(fmt::format("\"{}\" and \"{}\" overlap", texts[i].second->text, texts[j].second->text));
+  return out;
+}
+
+void Canvas::line(Vec2d from, Vec2d to, const Style& style) { items_.push_back(make_item(Item::Kind::line, {from, to}, 0, style)); items_.back().panel = current_panel_; }
 void Canvas::polyline(std::vector<Vec2d> points, const Style& style) {
   items_.push_back(make_item(Item::Kind::polyline, std::move(points), 0, style));
+  items_.back().panel = current_panel_;
 }
 void Canvas::polygon(std::vector<Vec2d> points, const Style& style) {
   items_.push_back(make_item(Item::Kind::polygon, std::move(points), 0, style));
+  items_.back().panel = current_panel_;
 }
 void Canvas::rect(Vec2d c, double w, double h, const Style& style) {
   polygon({c, {c.x + w, c.y}, {c.x + w, c.y + h}, {c.x, c.y + h}}, style);
 }
 void Canvas::circle(Vec2d centre, double r, const Style& style) {
   items_.push_back(make_item(Item::Kind::circle, {centre}, r, style));
+  items_.back().panel = current_panel_;
 }
-void Canvas::arrow(Vec2d from, Vec2d to, const Style& style) { items_.push_back(make_item(Item::Kind::arrow, {from, to}, 0, style)); }
+void Canvas::arrow(Vec2d from, Vec2d to, const Style& style) {
+  items_.push_back(make_item(Item::Kind::arrow, {from, to}, 0, style));
+  items_.back().panel = current_panel_;
+}
 void Canvas::text(Vec2d at, std::string text, double font_size, Anchor anchor, std::string colour) {
   Style ink;
   ink.stroke = "none";
@@ -73,6 +117,7 @@ void Canvas::text(Vec2d at, std::string text, double font_size, Anchor anchor, s
   it.text = std::move(text);
   it.font_size = font_size;
   it.anchor = anchor;
+  it.panel = current_panel_;
   items_.push_back(std::move(it));
 }
 
@@ -97,7 +142,19 @@ std::string Canvas::to_svg() const {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"0 0 {:.1f} {:.1f}\" "
       "font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"{}\"/>\n",
       std::ceil(width_), std::ceil(height_), width_, height_, background_);
+  // Each panel's items in a group clipped to the panel.
+  for (std::size_t k = 0; k < panels_.size(); ++k) {
+    const Box& b = panels_[k];
+    s += fmt::format("<clipPath id=\"panel{}\"><rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\"/></clipPath>\n", k,
+                     b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
+  }
+  int open = -1;
   for (const Item& it : items_) {
+    if (it.panel != open) {
+      if (open >= 0) s += "</g>\n";
+      if (it.panel >= 0) s += fmt::format("<g clip-path=\"url(#panel{})\">\n", it.panel);
+      open = it.panel;
+    }
     switch (it.kind) {
       case Item::Kind::line:
         s += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\"{}/>\n", it.points[0].x, it.points[0].y,
@@ -131,6 +188,7 @@ std::string Canvas::to_svg() const {
       }
     }
   }
+  if (open >= 0) s += "</g>\n";
   s += "</svg>\n";
   return s;
 }

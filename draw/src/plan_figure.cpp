@@ -17,6 +17,71 @@ const char* kFinger = "#43a047";
 const char* kContact = "#e53935";
 constexpr double kPanelSize = 400.0;   // [px] the larger side of a panel's view
 constexpr double kTitleHeight = 24.0;  // [px]
+constexpr double kMinPanelWidth = 300.0;  // [px]
+const char* kArrow = "#6a1b9a";
+
+// The key to the symbols, below the panels.
+struct LegendEntry {
+  enum class Symbol { dashed_outline, filled_moved, filled_object, filled_fixed, filled_support, finger, contact, arrow };
+  Symbol symbol;
+  std::string text;
+};
+std::vector<LegendEntry> legend_entries() {
+  using S = LegendEntry::Symbol;
+  return {{S::dashed_outline, "moved body at pick (start)"},
+          {S::filled_moved, "moved body at the end of the move"},
+          {S::arrow, "slide (pre -> to)"},
+          {S::finger, "finger (dashed: at pick)"},
+          {S::contact, "contact point"},
+          {S::filled_support, "support"},
+          {S::filled_fixed, "fixed body"},
+          {S::filled_object, "other object"}};
+}
+constexpr double kLegendFont = 11.0, kLegendRow = 20.0, kLegendSymbol = 22.0, kLegendGap = 14.0;  // [px]
+double legend_entry_width(const LegendEntry& e) {
+  return kLegendSymbol + 6 + text_box({0, 0}, e.text, kLegendFont, Anchor::start).x1 + kLegendGap;
+}
+// Rows of entries that fit `width`.
+std::vector<std::vector<const LegendEntry*>> legend_rows(const std::vector<LegendEntry>& es, double width) {
+  std::vector<std::vector<const LegendEntry*>> rows(1);
+  double x = 8;
+  for (const auto& e : es) {
+    const double ew = legend_entry_width(e);
+    if (x + ew > width - 4 && !rows.back().empty()) rows.emplace_back(), x = 8;
+    rows.back().push_back(&e);
+    x += ew;
+  }
+  return rows;
+}
+double legend_height(const std::vector<LegendEntry>& es, double width) {
+  return static_cast<double>(legend_rows(es, width).size()) * kLegendRow + 10;
+}
+void draw_legend(Canvas& canvas, const std::vector<LegendEntry>& es, Box box) {
+  using S = LegendEntry::Symbol;
+  canvas.begin_panel(box);
+  double y = box.y0 + 6;
+  for (const auto& row : legend_rows(es, box.x1 - box.x0)) {
+    double x = box.x0 + 8;
+    for (const LegendEntry* e : row) {
+      const double cy = y + kLegendRow / 2, x1 = x + kLegendSymbol;
+      const Vec2d tl{x, cy - 6};
+      switch (e->symbol) {
+        case S::dashed_outline: canvas.rect(tl, kLegendSymbol, 12, Style{"#ef6c00", "none", 1.0, true}); break;
+        case S::filled_moved: canvas.rect(tl, kLegendSymbol, 12, Style{"#ef6c00", kMoved, 1.0, false, 0.8}); break;
+        case S::filled_object: canvas.rect(tl, kLegendSymbol, 12, Style{"#1565c0", kObject, 1.0, false, 0.8}); break;
+        case S::filled_fixed: canvas.rect(tl, kLegendSymbol, 12, Style{"#424242", kFixed, 1.0, false, 0.8}); break;
+        case S::filled_support: canvas.rect(tl, kLegendSymbol, 12, Style{"#424242", kSupport, 1.0, false, 0.8}); break;
+        case S::finger: canvas.circle({x + kLegendSymbol / 2, cy}, 6, Style{kFinger, "none", 1.5}); break;
+        case S::contact: canvas.circle({x + kLegendSymbol / 2, cy}, 3.5, Style{"none", kContact}); break;
+        case S::arrow: canvas.arrow({x, cy}, {x1, cy}, Style{kArrow, "none", 2.0}); break;
+      }
+      canvas.text({x1 + 6, cy + 4}, e->text, kLegendFont, Anchor::start);
+      x += legend_entry_width(*e);
+    }
+    y += kLegendRow;
+  }
+  canvas.end_panel();
+}
 
 std::vector<Vec2d> placed(const Body& b, const Pose2d& p) {
   std::vector<Vec2d> out;
@@ -110,6 +175,7 @@ Canvas plan_canvas(const Scene& scene, const Plan& plan) {
       const auto at_pick = placed(*body, m.from), at_to = placed(*body, m.to);
       grow(at_pick);
       grow(at_to);
+      grow(placed(*body, m.pre));  // the slide starts there: its arrow stays in the view
       panel.shapes.push_back(poly(at_pick, "none", "#ef6c00", true));
       panel.shapes.push_back(poly(at_to, kMoved, "#ef6c00"));
       panel.shapes.push_back(text(centroid(at_to), m.object));
@@ -123,7 +189,7 @@ Canvas plan_canvas(const Scene& scene, const Plan& plan) {
       Shape arrow;
       arrow.kind = Shape::Kind::arrow;
       arrow.points = {mid_to - m.direction * m.distance, mid_to};
-      arrow.stroke = "#6a1b9a";
+      arrow.stroke = kArrow;
       panel.shapes.push_back(arrow);
     }
     if (m.contact) {
@@ -149,14 +215,34 @@ Canvas plan_canvas(const Scene& scene, const Plan& plan) {
   const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
   const double w = xmax - xmin, h = ymax - ymin;
   const double scale = kPanelSize / std::max(w, h);  // [px per mm]
-  const double pw = w * scale, ph = h * scale + kTitleHeight;
-  Canvas canvas(cols * pw, rows * ph);
+  // A panel is at least kMinPanelWidth wide (room for its title); the view is centred in it.
+  const double pw = std::max(w * scale, kMinPanelWidth), ph = h * scale + kTitleHeight;
+  const double view_dx = (pw - w * scale) / 2;
+  const std::vector<LegendEntry> legend = legend_entries();
+  const double legend_h = legend_height(legend, cols * pw);
+  Canvas canvas(cols * pw, rows * ph + legend_h);
+  std::vector<Box> taken;  // text boxes placed so far (labels must not overlap)
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const double ox = static_cast<double>(k % cols) * pw, oy = static_cast<double>(k / cols) * ph;
     // Table frame [mm] -> panel pixels, y up.
-    auto X = [&](Vec2d p) { return Vec2d{ox + (p.x - xmin) * scale, oy + kTitleHeight + (ymax - p.y) * scale}; };
+    auto X = [&](Vec2d p) { return Vec2d{ox + view_dx + (p.x - xmin) * scale, oy + kTitleHeight + (ymax - p.y) * scale}; };
+    const Box panel_box{ox, oy, ox + pw, oy + ph};
+    canvas.begin_panel(panel_box);
     canvas.rect({ox, oy}, pw, ph, Style{"#cccccc"});
-    canvas.text({ox + 6, oy + 17}, panels[k].title, 14, Anchor::start);
+    // The title in one line: smaller type, then cut with "...", until it fits.
+    {
+      std::string title = panels[k].title;
+      double fs = 14;
+      const Vec2d at{ox + 6, oy + 17};
+      while (text_box(at, title, fs, Anchor::start).x1 > ox + pw - 4) {
+        if (fs > 10) fs -= 1;
+        else if (title.size() > 4) title = title.substr(0, title.size() - 4) + "...";
+        else break;
+      }
+      canvas.text(at, title, fs, Anchor::start);
+      taken.push_back(text_box(at, title, fs, Anchor::start));
+    }
+    std::vector<const Shape*> labels;
     for (const Shape& sh : panels[k].shapes) {
       switch (sh.kind) {
         case Shape::Kind::polygon: {
@@ -175,11 +261,41 @@ Canvas plan_canvas(const Scene& scene, const Plan& plan) {
           canvas.arrow(X(sh.points[0]), X(sh.points[1]), Style{sh.stroke, "none", 2.0});
           break;
         case Shape::Kind::text:
-          canvas.text(X(sh.points[0]), sh.text, 11, Anchor::middle);
+          labels.push_back(&sh);  // placed after the shapes, clear of each other
           break;
       }
     }
+    // Labels: at the body's centroid if that is free, else the nearest free
+    // spot on rings around it, inside the panel below the title.
+    const Box room{ox + 2, oy + kTitleHeight, ox + pw - 2, oy + ph - 2};
+    for (const Shape* sh : labels) {
+      const Vec2d c = X(sh->points[0]) + Vec2d{0, 4};
+      bool placed_ok = false;
+      for (double fs : {11.0, 9.0}) {
+        for (int ring = 0; ring <= 12 && !placed_ok; ++ring) {
+          const int n = ring == 0 ? 1 : 8 + 4 * ring;
+          for (int j = 0; j < n && !placed_ok; ++j) {
+            const double a = 2 * 3.141592653589793 * j / n + (ring % 2) * 0.3;
+            const Vec2d at = c + Vec2d{std::cos(a) * 9.0 * ring, -std::sin(a) * 6.0 * ring};
+            const Box b = text_box(at, sh->text, fs, Anchor::middle);
+            if (!b.inside(room)) continue;
+            if (std::any_of(taken.begin(), taken.end(), [&](const Box& t) { return t.overlaps(b); })) continue;
+            canvas.text(at, sh->text, fs, Anchor::middle);
+            taken.push_back(b);
+            placed_ok = true;
+          }
+        }
+        if (placed_ok) break;
+      }
+      if (!placed_ok) {
+        // No free spot: drawn where it belongs (layout_problems reports it).
+        canvas.text(c, sh->text, 9.0, Anchor::middle);
+        taken.push_back(text_box(c, sh->text, 9.0, Anchor::middle));
+      }
+    }
+    canvas.end_panel();
   }
+  draw_legend(canvas, legend, {0, rows * ph, cols * pw, rows * ph + legend_h});
   return canvas;
 }
 

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numbers>
@@ -33,11 +34,13 @@ cv::Scalar bgr(const std::string& hex) {
 }
 
 struct Raster {
-  cv::Mat img;
+  cv::Mat img;           // where items are drawn: the whole picture or the view of one panel (clipped to it)
   double scale;
+  Vec2d origin{0, 0};    // [canvas px] the top left corner of `img`
   cv::Point at(Vec2d p) const {
     // OpenCV's fractional-bit coordinates (shift 4) keep sub-pixel positions.
-    return {static_cast<int>(std::lround(p.x * scale * 16)), static_cast<int>(std::lround(p.y * scale * 16))};
+    return {static_cast<int>(std::lround((p.x - origin.x) * scale * 16)),
+            static_cast<int>(std::lround((p.y - origin.y) * scale * 16))};
   }
   int thickness(double w) const { return std::max(1, static_cast<int>(std::lround(w * scale))); }
 
@@ -86,7 +89,24 @@ std::vector<unsigned char> to_png(const Canvas& canvas, double scale) {
   Raster r{cv::Mat(static_cast<int>(std::ceil(canvas.height() * scale)), static_cast<int>(std::ceil(canvas.width() * scale)), CV_8UC3,
                    bgr(canvas.background())),
            scale};
+  const cv::Mat full = r.img;
+  int view = -2;
   for (const Item& it : canvas.items()) {
+    if (it.panel != view) {  // drawing into a panel's view clips to it
+      view = it.panel;
+      r.img = full, r.origin = {0, 0};
+      if (view >= 0) {
+        const Box& b = canvas.panels()[static_cast<std::size_t>(view)];
+        const int x0 = std::clamp(static_cast<int>(std::floor(b.x0 * scale)), 0, full.cols);
+        const int y0 = std::clamp(static_cast<int>(std::floor(b.y0 * scale)), 0, full.rows);
+        const int x1 = std::clamp(static_cast<int>(std::ceil(b.x1 * scale)), x0, full.cols);
+        const int y1 = std::clamp(static_cast<int>(std::ceil(b.y1 * scale)), y0, full.rows);
+        if (x1 > x0 && y1 > y0) {
+          r.img = full(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+          r.origin = {x0 / scale, y0 / scale};
+        }
+      }
+    }
     switch (it.kind) {
       case Item::Kind::line: r.segment(it.points[0], it.points[1], it.style); break;
       case Item::Kind::polyline: r.path(it.points, false, it.style); break;
@@ -117,21 +137,30 @@ std::vector<unsigned char> to_png(const Canvas& canvas, double scale) {
         break;
       }
       case Item::Kind::text: {
-        // Hershey simplex: a cap height of about 22 px at font scale 1.
-        const double fs = it.font_size * scale / 30.0;
+        // Hershey simplex: a cap height of about 22 px at font scale 1;
+        // narrowed when wider than the text's box (text_box), which layout
+        // checks rely on.
+        double fs = it.font_size * scale / 30.0;
         int base = 0;
-        const cv::Size sz = cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base);
+        cv::Size sz = cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base);
+        const Box box = text_box(it);
+        const double room = (box.x1 - box.x0) * scale;
+        if (sz.width > room && sz.width > 0) {
+          fs *= room / sz.width;
+          sz = cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base);
+        }
         double x = it.points[0].x * scale;
         if (it.anchor == Anchor::middle) x -= sz.width / 2.0;
         if (it.anchor == Anchor::end) x -= sz.width;
-        cv::putText(r.img, it.text, {static_cast<int>(x), static_cast<int>(it.points[0].y * scale)}, cv::FONT_HERSHEY_SIMPLEX,
-                    fs, bgr(it.style.fill), 1, cv::LINE_AA);
+        x -= r.origin.x * scale;
+        cv::putText(r.img, it.text, {static_cast<int>(x), static_cast<int>((it.points[0].y - r.origin.y) * scale)},
+                    cv::FONT_HERSHEY_SIMPLEX, fs, bgr(it.style.fill), 1, cv::LINE_AA);
         break;
       }
     }
   }
   std::vector<unsigned char> out;
-  if (!cv::imencode(".png", r.img, out)) throw InputError("picture: PNG encoding failed");
+  if (!cv::imencode(".png", full, out)) throw InputError("picture: PNG encoding failed");
   return out;
 }
 

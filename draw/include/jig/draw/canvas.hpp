@@ -26,6 +26,21 @@ struct Style {
 
 enum class Anchor { start, middle, end };  // where a text's x is: its start, centre or end
 
+// An axis-aligned box [px], x0 <= x1, y0 <= y1.
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+  bool inside(const Box& o) const { return x0 >= o.x0 && x1 <= o.x1 && y0 >= o.y0 && y1 <= o.y1; }
+};
+
+// Per character of text, the width both renderers keep within [em]: the SVG's
+// sans-serif glyphs are narrower on average, and the PNG renderer narrows its
+// Hershey text when it would be wider (png.cpp).
+constexpr double kCharWidthEm = 0.62;
+// The box a text may cover [px]: kCharWidthEm per character (UTF-8 code
+// point), from 0.8 em above the baseline to 0.25 em below it.
+Box text_box(Vec2d at, const std::string& text, double font_size, Anchor anchor);
+
 struct Item {
   enum class Kind { line, polyline, polygon, circle, arrow, text };
   Kind kind = Kind::line;
@@ -35,7 +50,11 @@ struct Item {
   std::string text;           // text: the string (plain, escaped when written)
   double font_size = 12.0;    // text [px]
   Anchor anchor = Anchor::middle;
+  int panel = -1;             // index into Canvas::panels(), or -1: the whole canvas
 };
+
+// The box of a text item (text_box of its position, text, size and anchor).
+Box text_box(const Item& text_item);
 
 class Canvas {
  public:
@@ -52,6 +71,12 @@ class Canvas {
   void text(Vec2d at, std::string text, double font_size = 12.0, Anchor anchor = Anchor::middle,
             std::string colour = "#000000");
 
+  // Starts a panel: items added until end_panel() belong to it and are
+  // clipped to `box` in both renderers. Returns its index.
+  int begin_panel(Box box);
+  void end_panel();
+  const std::vector<Box>& panels() const { return panels_; }
+
   double width() const { return width_; }
   double height() const { return height_; }
   const std::vector<Item>& items() const { return items_; }
@@ -64,7 +89,14 @@ class Canvas {
   double width_, height_;
   std::string background_;
   std::vector<Item> items_;
+  std::vector<Box> panels_;
+  int current_panel_ = -1;
 };
+
+// What is wrong with the text layout of `canvas`, one line each: a text whose
+// box (text_box) is not inside its panel (or the canvas), and two texts whose
+// boxes overlap. Empty when every label can be read.
+std::vector<std::string> layout_problems(const Canvas& canvas);
 
 // Atomic write (temp file + rename). Throws InputError naming the path.
 void write_svg(const std::filesystem::path& path, const Canvas& canvas);
