@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "command.hpp"
+#include "ui.hpp"
+#include <nlohmann/json.hpp>
 #include "jig/core/file_io.hpp"
 #include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
@@ -16,6 +18,7 @@ struct BgOptions {
   std::vector<std::string> images, masks;
   std::string out;
   int bins = 32;
+  bool json = false;
 };
 
 const bool registered = jig::app::add_command(
@@ -29,6 +32,7 @@ const bool registered = jig::app::add_command(
                         "Where the background is (8-bit image, non-zero = background); one for all images or one per image");
       learn->add_option("-o,--out", o->out, "Output model file (.yml, .xml, .yml.gz)")->required();
       learn->add_option("--bins", o->bins, "Histogram bins per colour channel")->check(CLI::Range(4, 128));
+      learn->add_flag("--json", o->json, "Print the model's summary as one JSON object on stdout");
       return [o, learn]() {
         if (!learn->parsed()) return 2;
         jig::check_writable(o->out);  // before reading the images
@@ -56,9 +60,18 @@ const bool registered = jig::app::add_command(
         }();
         model.save(o->out);
         const auto& m = model.mean();
-        fmt::print(stderr, "background model: {} pixels from {} images, mean BGR ({:.1f}, {:.1f}, {:.1f}), sd ({:.1f}, {:.1f}, {:.1f}) -> {}\n",
+        if (o->json && jig::is_stdio(o->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
+        jig::app::info("background model: {} pixels from {} images, mean BGR ({:.1f}, {:.1f}, {:.1f}), sd ({:.1f}, {:.1f}, {:.1f}) -> {}\n",
                    model.pixel_count(), imgs.size(), m[0], m[1], m[2], std::sqrt(model.covariance()(0, 0)),
-                   std::sqrt(model.covariance()(1, 1)), std::sqrt(model.covariance()(2, 2)), o->out);
+                   std::sqrt(model.covariance()(1, 1)), std::sqrt(model.covariance()(2, 2)), jig::display_name(o->out, true));
+        if (o->json)
+          fmt::print("{}\n", nlohmann::json{{"pixels", model.pixel_count()},
+                                            {"images", imgs.size()},
+                                            {"mean_bgr", {m[0], m[1], m[2]}},
+                                            {"sd_bgr", {std::sqrt(model.covariance()(0, 0)), std::sqrt(model.covariance()(1, 1)),
+                                                        std::sqrt(model.covariance()(2, 2))}},
+                                            {"out", jig::display_name(o->out, true)}}
+                                 .dump());
         return 0;
       };
     });

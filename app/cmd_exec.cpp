@@ -12,6 +12,8 @@
 
 #include "arg_checks.hpp"
 #include "command.hpp"
+#include "ui.hpp"
+#include "jig/geometry/scene_io.hpp"
 #include "interrupt.hpp"
 #include "jig/arm/bus.hpp"
 #include "jig/arm/config.hpp"
@@ -29,7 +31,7 @@ namespace {
 constexpr double kSlideEndTolerance = 1e-3;
 
 struct ExecArgs {
-  std::string plan, port, arm, log = "jig-exec.jsonl", svg;
+  std::string plan, port, arm, log = "jig-exec.jsonl", svg, scene;
   unsigned baud = 0;
   double speed = 1;
   bool dry_run = false, json = false;
@@ -48,6 +50,7 @@ const bool registered = jig::app::add_command(
           ->check(jig::app::finite_above(0.0, 1.0))->capture_default_str();
       sub.add_option("--log", a->log, "Execution log, JSONL: every command and reply")->capture_default_str();
       sub.add_option("--svg", a->svg, "Top-down picture of the trajectory (written before any motion)");
+      sub.add_option("--scene", a->scene, "With --svg: draw the scene's bodies under the trajectory (at the start and where the plan leaves them)");
       sub.add_flag("--json", a->json, "Print the summary as one JSON object on stdout");
       return [a]() {
         // Counted from here on: a signal while reading files still ends in 130 before any motion.
@@ -77,7 +80,24 @@ const bool registered = jig::app::add_command(
           return 1;
         }
         const auto& traj = *tr.trajectory;
-        if (!a->svg.empty()) jig::draw::write_svg(a->svg, jig::arm::trajectory_canvas(traj, arm));
+        if (!a->svg.empty()) {
+          std::vector<jig::arm::PictureBody> bodies;
+          if (!a->scene.empty()) {
+            const jig::Scene scene = jig::read_scene(a->scene);
+            for (const jig::Body& b : scene.fixed) bodies.push_back({b.id, b.polygon, false});
+            for (const jig::Body& b : scene.objects) {
+              bodies.push_back({b.id, b.polygon, true});
+              const auto it = plan.final_poses.find(b.id);
+              if (it == plan.final_poses.end()) continue;
+              std::vector<jig::Vec2d> moved;
+              for (const jig::Vec2d& v : b.polygon) moved.push_back(it->second.apply(v));
+              bodies.push_back({b.id, std::move(moved), false});
+            }
+          } else {
+            jig::app::detail("exec: --svg without --scene: the picture shows no bodies\n");
+          }
+          jig::draw::write_svg(a->svg, jig::arm::trajectory_canvas(traj, arm, bodies));
+        }
         if (a->dry_run && a->json) {
           const auto d = jig::arm::dry_run(traj, arm);
           nlohmann::json packets = nlohmann::json::array();
@@ -93,6 +113,7 @@ const bool registered = jig::app::add_command(
           return 0;
         }
         if (a->dry_run) {
+          // (--dry-run --json is handled above: one JSON object)
           for (const auto& line : jig::arm::dry_run_lines(traj, arm)) fmt::print("{}\n", line);
           return 0;
         }

@@ -14,6 +14,7 @@
 
 #include "arg_checks.hpp"
 #include "command.hpp"
+#include <nlohmann/json.hpp>
 #include "ui.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/calib/calibration.hpp"
@@ -35,6 +36,7 @@ struct LabelArgs {
   std::string write_scenes;
   bool camera = false;
   std::size_t mpeg7_per_class = 2;
+  bool json = false;
   jig::grasp::LabelOptions opt;
 };
 
@@ -124,7 +126,9 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--camera", a->camera,
                    "Features measured on the outlines jig's vision pipeline extracts from a rendered camera image");
       sub.add_option("--seed", a->opt.seed, "Random seed")->check(jig::app::decimal_digits());
+      sub.add_flag("--json", a->json, "Print the counts as one JSON object on stdout");
       return [a]() {
+        if (a->json && jig::is_stdio(a->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
         jig::check_writable(a->out);  // before the labelling (a typo costs nothing)
         std::vector<std::pair<std::string, jig::Scene>> scenes;
         for (const auto& f : a->scenes) {
@@ -185,8 +189,17 @@ const bool registered = jig::app::add_command(
         if (all.empty()) throw jig::InputError("no grasp could be labelled in the scenes given");
         jig::app::info("{} distinct objects in the goal pairs\n", objects.size());
         jig::grasp::write_labels(a->out, all);
-        jig::app::info("{}: {} labels ({} good, {} bad) from {} scenes, {} triples tried\n", a->out, all.size(),
-                   stats.good, stats.bad, labelled, stats.tried);
+        jig::app::info("{}: {} labels ({} good, {} bad) from {} scenes, {} triples tried\n", jig::display_name(a->out, true),
+                       all.size(), stats.good, stats.bad, labelled, stats.tried);
+        if (a->json)
+          fmt::print("{}\n", nlohmann::json{{"labels", all.size()},
+                                            {"good", stats.good},
+                                            {"bad", stats.bad},
+                                            {"scenes", labelled},
+                                            {"objects", objects.size()},
+                                            {"tried", stats.tried},
+                                            {"out", jig::display_name(a->out, true)}}
+                                 .dump());
         return 0;
       };
     });

@@ -46,12 +46,13 @@ const bool registered = jig::app::add_command(
           ->check(jig::app::finite_above(0, 1e12));
       sub.add_option("--seed", a->opt.seed, "Fold assignment seed")->check(jig::app::decimal_digits());
       return [a]() {
+        if (a->json && jig::is_stdio(a->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
         jig::check_writable(a->out);  // before the cross-validation (a typo costs nothing)
         if (!a->gamma_grid.empty()) a->opt.gamma_grid = a->opt.poly_gamma_grid = a->gamma_grid;
         const auto data = jig::grasp::read_labels(a->labels);
         std::size_t good = 0;
         for (const auto& r : data) good += r.label == 1;
-        jig::app::info("{}: {} labels ({} good, {} bad), features {}, kernel {}\n", a->labels, data.size(), good,
+        jig::app::info("{}: {} labels ({} good, {} bad), features {}, kernel {}\n", jig::display_name(a->labels), data.size(), good,
                    data.size() - good, a->opt.features, a->opt.kernel);
         // The labels decide what training can do (both classes, enough per fold): name the file.
         const auto about_labels = [&](auto&& f) {
@@ -73,7 +74,7 @@ const bool registered = jig::app::add_command(
                    100 * cv.precision.std, 100 * cv.recall.mean, 100 * cv.recall.std);
         const auto model = about_labels([&] { return jig::grasp::SvmModel::train(data, a->opt); });
         model.save(a->out);
-        jig::app::info("{}: C = {:g}, gamma = {:g}, {} support vectors\n", a->out, model.c(), model.gamma(),
+        jig::app::info("{}: C = {:g}, gamma = {:g}, {} support vectors\n", jig::display_name(a->out, true), model.c(), model.gamma(),
                    model.support_vectors());
         if (a->json) {
           auto ms = [](const jig::grasp::MeanStd& m) { return nlohmann::json{{"mean", m.mean}, {"std", m.std}}; };

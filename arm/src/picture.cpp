@@ -21,7 +21,7 @@ double reach_at(const ArmConfig& arm, double z) {
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
 }  // namespace
 
-draw::Canvas trajectory_canvas(const Trajectory& traj, const ArmConfig& arm) {
+draw::Canvas trajectory_canvas(const Trajectory& traj, const ArmConfig& arm, const std::vector<PictureBody>& bodies) {
   using draw::Style;
   const double r_grasp = reach_at(arm, arm.motion.grasp_height), r_safe = reach_at(arm, arm.motion.safe_height);
   double x0 = arm.X_WB.tx - r_grasp, x1 = arm.X_WB.tx + r_grasp, y0 = arm.X_WB.ty - r_grasp, y1 = arm.X_WB.ty + r_grasp;
@@ -29,6 +29,8 @@ draw::Canvas trajectory_canvas(const Trajectory& traj, const ArmConfig& arm) {
     if (w.move < 0) continue;
     x0 = std::min(x0, w.pose.x), x1 = std::max(x1, w.pose.x), y0 = std::min(y0, w.pose.y), y1 = std::max(y1, w.pose.y);
   }
+  for (const auto& b : bodies)
+    for (const Vec2d& v : b.polygon) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   const double W = x1 - x0 + 2 * kPad, H = y1 - y0 + 2 * kPad;
   draw::Canvas c(W * kPxPerMm, H * kPxPerMm);
   // Table frame [mm] -> pixels, y up.
@@ -37,6 +39,19 @@ draw::Canvas trajectory_canvas(const Trajectory& traj, const ArmConfig& arm) {
   c.circle(base, r_grasp * kPxPerMm, Style{"#bbbbbb", "#f4f4f4", 1.5});
   c.circle(base, r_safe * kPxPerMm, Style{"#bbbbbb", "none", 1.5, true});
   c.circle(base, 4 * kPxPerMm, Style{"none", "#444444"});
+  // The bodies under the paths: dashed outlines where they start, filled where the plan leaves them.
+  for (const auto& b : bodies) {
+    if (b.polygon.empty()) continue;
+    std::vector<Vec2d> px;
+    Vec2d mid{0, 0};
+    for (const Vec2d& v : b.polygon) px.push_back(P(v.x, v.y)), mid = mid + P(v.x, v.y);
+    mid = mid * (1.0 / static_cast<double>(px.size()));
+    if (b.at_start)
+      c.polygon(std::move(px), Style{"#9e9e9e", "none", 1.5, true});
+    else
+      c.polygon(std::move(px), Style{"#616161", "#e0e0e0", 1.5, false, 0.8});
+    c.text(mid + Vec2d{0, 7}, b.id, 21, draw::Anchor::middle, b.at_start ? "#9e9e9e" : "#424242");
+  }
   c.text(base + Vec2d{18, 9},
          fmt::format("base; reach {:.0f} mm at z {:.0f}, {:.0f} mm at z {:.0f}", r_grasp, arm.motion.grasp_height, r_safe,
                      arm.motion.safe_height),

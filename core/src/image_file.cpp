@@ -1,4 +1,6 @@
 #include "jig/core/image_file.hpp"
+#include "jig/core/file_io.hpp"
+#include "jig/core/limits.hpp"
 
 #include <fmt/core.h>
 
@@ -106,6 +108,13 @@ ImageHeader check_image_bytes(const std::string& b, const std::string& src, cons
 }
 
 std::string read_image_file(const std::filesystem::path& path, const char* what, ImageHeader* header) {
+  if (is_stdio(path)) {  // `-`: the bytes of stdin, with the same checks
+    std::string bytes = read_file(path, kMaxInputFileBytes);
+    if (bytes.empty()) throw InputError(fmt::format("stdin: empty ({} expected)", what));
+    const ImageHeader h = check_image_bytes(bytes, "stdin", what);
+    if (header) *header = h;
+    return bytes;
+  }
   const std::string src = path.string();
   struct stat st {};
   if (::stat(src.c_str(), &st) != 0) {

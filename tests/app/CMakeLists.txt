@@ -24,3 +24,14 @@ if(TARGET jig)
   target_compile_definitions(app_bad_inputs_tests PRIVATE JIG_BINARY="$<TARGET_FILE:jig>")
   add_dependencies(app_bad_inputs_tests jig)
 endif()
+
+# The command line as a user meets it: suggestions, help, version, `-` as
+# stdin/stdout, every --json, progress and colour on a pty, completion, man,
+# convert and plan --geojson (the binary as a child process).
+if(TARGET jig)
+  jig_test(app_cli_tests SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+  target_include_directories(app_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+  target_compile_definitions(app_cli_tests PRIVATE JIG_BINARY="$<TARGET_FILE:jig>" JIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CMAKE_COMMAND="${CMAKE_COMMAND}")
+  add_dependencies(app_cli_tests jig)
+endif()
