@@ -218,19 +218,24 @@ TEST(Cli, QuietAndVerbose) {
 bool is_png(const std::string& s) { return s.rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 bool is_json(const std::string& s) { return nlohmann::json::accept(s); }
 
-TEST(Cli, DashIsStdinOrStdoutForEveryFileArgument) {
+// `-` for every file argument of the commands of `group` (planner, vision, arm):
+// the command succeeds, its output on stdout is what it should be, and no file
+// named `-` appears.
+void check_dash(const std::string& group) {
   const std::string scene = (kDemo / "scene.json").string(), scene_text = slurp(kDemo / "scene.json");
   const std::string plan = demo_plan().string(), plan_text = slurp(demo_plan());
   // exec needs a plan the arm can execute (the demo's, made with --arm).
   const std::string arm_plan = (fs::path(JIG_DATASETS) / "arm" / "plan-demo.json").string(), arm_plan_text = slurp(arm_plan);
   const fs::path bg = tmp() / "bg.yml", calib = tmp() / "calib.json";
-  ASSERT_EQ(jig({"bg", "learn", (kDemo / "background1.jpg").string(), "-o", bg.string()}).exit_code, 0);
-  ASSERT_EQ(jig({"calib", "fit", (kDemo / "points.json").string(), "-o", calib.string()}).exit_code, 0);
+  if (group == "vision") {
+    ASSERT_EQ(jig({"bg", "learn", (kDemo / "background1.jpg").string(), "-o", bg.string()}).exit_code, 0);
+    ASSERT_EQ(jig({"calib", "fit", (kDemo / "points.json").string(), "-o", calib.string()}).exit_code, 0);
+  }
   const std::string img = (kDemo / "image.jpg").string(), goal = (kDemo / "goal.json").string();
   const std::string labels = (kGrasp / "labels_own.csv").string();
   const std::string o = (tmp() / "o.out").string();
   struct Case {
-    std::string what;
+    std::string group, what;
     std::vector<std::string> args;
     std::string stdin_data;
     std::function<bool(const std::string&)> stdout_ok;  // null: stdout not the output
@@ -239,38 +244,41 @@ TEST(Cli, DashIsStdinOrStdoutForEveryFileArgument) {
   const auto svg = [](const std::string& s) { return s.rfind("<svg", 0) == 0 && s.find("</svg>") != std::string::npos; };
   const auto yml = [](const std::string& s) { return s.rfind("%YAML", 0) == 0; };
   const std::vector<Case> cases = {
-      {"plan SCENE -", {"plan", "-", "-o", o}, scene_text, nullptr},
-      {"plan -o -", {"plan", scene, "-o", "-"}, "", is_json},
-      {"plan --svg -", {"plan", scene, "-o", o, "--svg", "-"}, "", svg},
-      {"plan --png -", {"plan", scene, "-o", o, "--png", "-"}, "", is_png},
-      {"plan --geojson -", {"plan", scene, "-o", o, "--geojson", "-"}, "", is_json},
-      {"check SCENE -", {"check", "-", plan}, scene_text, nullptr},
-      {"check PLAN -", {"check", scene, "-"}, plan_text, nullptr},
-      {"grasps -", {"grasps", "-", "--json"}, scene_text, is_json},
-      {"label SCENE -", {"label", "-", "-o", o, "--per-scene", "4"}, scene_text, nullptr},
-      {"label -o -", {"label", scene, "-o", "-", "--per-scene", "4"}, "", csv},
-      {"train LABELS -", {"train", "-", "-o", o, "--folds", "2"}, slurp(labels), nullptr},
-      {"train -o -", {"train", labels, "-o", "-", "--folds", "2"}, "", [](const std::string& s) { return s.find("jig-svm") != std::string::npos; }},
-      {"bg learn IMAGE -", {"bg", "learn", "-", "-o", o}, slurp(kDemo / "background1.jpg"), nullptr},
-      {"bg learn -o -", {"bg", "learn", (kDemo / "background1.jpg").string(), "-o", "-"}, "", yml},
-      {"calib fit -", {"calib", "fit", "-", "-o", o}, slurp(kDemo / "points.json"), nullptr},
-      {"calib fit -o -", {"calib", "fit", (kDemo / "points.json").string(), "-o", "-"}, "", is_json},
-      {"calib map -", {"calib", "map", "-", "100", "100"}, slurp(calib), [](const std::string& s) { return !s.empty(); }},
-      {"scene IMAGE -", {"scene", "-", "--background", bg.string(), "--calib", calib.string(), "--goal", goal, "-o", o}, slurp(kDemo / "image.jpg"), nullptr},
-      {"scene --calib -", {"scene", img, "--background", bg.string(), "--calib", "-", "--goal", goal, "-o", o}, slurp(calib), nullptr},
-      {"scene --goal -", {"scene", img, "--background", bg.string(), "--calib", calib.string(), "--goal", "-", "-o", o}, slurp(goal), nullptr},
-      {"scene -o -", {"scene", img, "--background", bg.string(), "--calib", calib.string(), "--goal", goal, "-o", "-"}, "", is_json},
-      {"scene --overlay -", {"scene", img, "--background", bg.string(), "--calib", calib.string(), "--overlay", "-"}, "", is_png},
-      {"exec PLAN -", {"exec", "-", "--dry-run"}, arm_plan_text, [](const std::string& s) { return !s.empty(); }},
-      {"exec --arm -", {"exec", arm_plan, "--dry-run", "--arm", "-"}, slurp(fs::path(JIG_DATASETS) / "arm" / "arm.json"), [](const std::string& s) { return !s.empty(); }},
-      {"exec --svg -", {"exec", arm_plan, "--dry-run", "--json", "--svg", "/dev/null", "--scene", "-"}, scene_text, is_json},
-      {"exec --svg - (picture)", {"exec", arm_plan, "--dry-run", "--svg", "-", "--scene", scene}, "", [&](const std::string& s) { return s.find("<svg") != std::string::npos; }},
-      {"convert FILE -", {"convert", "-", "--format", "wkt"}, "POLYGON((0 0, 10 0, 10 10, 0 0))\n", nullptr},
-      {"convert -o -", {"convert", "-", "--format", "wkt", "--ids", "w,a,b", "--support", "w", "--goal", "a,b", "--relative", "0,0,0", "-o", "-"},
+      {"planner", "plan SCENE -", {"plan", "-", "-o", o}, scene_text, nullptr},
+      {"planner", "plan -o -", {"plan", scene, "-o", "-"}, "", is_json},
+      {"planner", "plan --svg -", {"plan", scene, "-o", o, "--svg", "-"}, "", svg},
+      {"planner", "plan --png -", {"plan", scene, "-o", o, "--png", "-"}, "", is_png},
+      {"planner", "plan --geojson -", {"plan", scene, "-o", o, "--geojson", "-"}, "", is_json},
+      {"planner", "check SCENE -", {"check", "-", plan}, scene_text, nullptr},
+      {"planner", "check PLAN -", {"check", scene, "-"}, plan_text, nullptr},
+      {"planner", "grasps -", {"grasps", "-", "--json"}, scene_text, is_json},
+      {"planner", "label SCENE -", {"label", "-", "-o", o, "--per-scene", "4"}, scene_text, nullptr},
+      {"planner", "label -o -", {"label", scene, "-o", "-", "--per-scene", "4"}, "", csv},
+      {"planner", "train LABELS -", {"train", "-", "-o", o, "--folds", "2"}, slurp(labels), nullptr},
+      {"planner", "train -o -", {"train", labels, "-o", "-", "--folds", "2"}, "", [](const std::string& s) { return s.find("jig-svm") != std::string::npos; }},
+      {"vision", "bg learn IMAGE -", {"bg", "learn", "-", "-o", o}, slurp(kDemo / "background1.jpg"), nullptr},
+      {"vision", "bg learn -o -", {"bg", "learn", (kDemo / "background1.jpg").string(), "-o", "-"}, "", yml},
+      {"vision", "calib fit -", {"calib", "fit", "-", "-o", o}, slurp(kDemo / "points.json"), nullptr},
+      {"vision", "calib fit -o -", {"calib", "fit", (kDemo / "points.json").string(), "-o", "-"}, "", is_json},
+      {"vision", "calib map -", {"calib", "map", "-", "100", "100"}, slurp(calib), [](const std::string& s) { return !s.empty(); }},
+      {"vision", "scene IMAGE -", {"scene", "-", "--background", bg.string(), "--calib", calib.string(), "--goal", goal, "-o", o}, slurp(kDemo / "image.jpg"), nullptr},
+      {"vision", "scene --calib -", {"scene", img, "--background", bg.string(), "--calib", "-", "--goal", goal, "-o", o}, slurp(calib), nullptr},
+      {"vision", "scene --goal -", {"scene", img, "--background", bg.string(), "--calib", calib.string(), "--goal", "-", "-o", o}, slurp(goal), nullptr},
+      {"vision", "scene -o -", {"scene", img, "--background", bg.string(), "--calib", calib.string(), "--goal", goal, "-o", "-"}, "", is_json},
+      {"vision", "scene --overlay -", {"scene", img, "--background", bg.string(), "--calib", calib.string(), "--overlay", "-"}, "", is_png},
+      {"arm", "exec PLAN -", {"exec", "-", "--dry-run"}, arm_plan_text, [](const std::string& s) { return !s.empty(); }},
+      {"arm", "exec --arm -", {"exec", arm_plan, "--dry-run", "--arm", "-"}, slurp(fs::path(JIG_DATASETS) / "arm" / "arm.json"), [](const std::string& s) { return !s.empty(); }},
+      {"arm", "exec --svg -", {"exec", arm_plan, "--dry-run", "--json", "--svg", "/dev/null", "--scene", "-"}, scene_text, is_json},
+      {"arm", "exec --svg - (picture)", {"exec", arm_plan, "--dry-run", "--svg", "-", "--scene", scene}, "", [&](const std::string& s) { return s.find("<svg") != std::string::npos; }},
+      {"planner", "convert FILE -", {"convert", "-", "--format", "wkt"}, "POLYGON((0 0, 10 0, 10 10, 0 0))\n", nullptr},
+      {"planner", "convert -o -", {"convert", "-", "--format", "wkt", "--ids", "w,a,b", "--support", "w", "--goal", "a,b", "--relative", "0,0,0", "-o", "-"},
        "POLYGON((0 0, 100 0, 100 10, 0 10, 0 0))\nPOLYGON((0 20, 10 20, 10 30, 0 20))\nPOLYGON((50 20, 60 20, 60 30, 50 20))\n", is_json},
-      {"man -o -", {"man", "-o", "-"}, "", [](const std::string& s) { return s.rfind(".TH JIG 1", 0) == 0; }},
+      {"planner", "man -o -", {"man", "-o", "-"}, "", [](const std::string& s) { return s.rfind(".TH JIG 1", 0) == 0; }},
   };
+  std::size_t ran = 0;
   for (const Case& c : cases) {
+    if (c.group != group) continue;
+    ++ran;
     RunOptions ro;
     ro.stdin_data = c.stdin_data;
     const RunResult r = jig(c.args, ro);
@@ -281,7 +289,12 @@ TEST(Cli, DashIsStdinOrStdoutForEveryFileArgument) {
     EXPECT_FALSE(fs::exists(tmp() / "-")) << c.what << ": wrote a file named -";
     fs::remove(tmp() / "-");
   }
+  EXPECT_GT(ran, 3u);
 }
+
+TEST(Cli, DashIsStdinOrStdoutForThePlannersFiles) { check_dash("planner"); }
+TEST(Cli, DashIsStdinOrStdoutForTheVisionFiles) { check_dash("vision"); }
+TEST(Cli, DashIsStdinOrStdoutForExecsFiles) { check_dash("arm"); }
 
 // ------------------------------------------------------------------- json
 
