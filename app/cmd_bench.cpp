@@ -1,4 +1,4 @@
-// `jig bench [DATASET...] [--json FILE] [--plots DIR] [--ranker R]... [--jobs N]
+// `jig bench [DATASET...] [--json [FILE]] [--plots DIR] [--ranker R]... [--jobs N]
 // [--plans DIR] [--generate DIR --from SRC ...]`: plans every instance, writes
 // every plan to a file and re-checks each solved one from that file in a
 // separate `jig check` process (this executable, /proc/self/exe), prints a
@@ -21,6 +21,7 @@
 
 #include "arg_checks.hpp"
 #include "command.hpp"
+#include "ui.hpp"
 #include "jig/grasp/ranker.hpp"
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
@@ -60,6 +61,7 @@ struct Options {
 
 // A bar redrawn in place on a terminal; on a log (not a tty), a line every 10%.
 void progress(std::size_t done, std::size_t total, const std::string& what) {
+  if (jig::app::verbosity() == jig::app::Verbosity::quiet) return;
   static const bool tty = isatty(fileno(stderr)) != 0;
   if (!tty) {
     if (done == total || (done * 10 / total) != ((done - 1) * 10 / total))

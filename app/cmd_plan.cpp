@@ -1,4 +1,4 @@
-// `jig plan SCENE -o PLAN [--svg FILE] [--png FILE] [--ranker R] [--seed N]
+// `jig plan SCENE -o PLAN [--svg FILE] [--png FILE] [--geojson FILE] [--ranker R] [--seed N]
 // [--time-limit S] [--brute] [--json] [--max-grasps N] [--positions-per-edge N]
 // [--insert-directions N] [--finger-pairs N] [--clear-attempts N]`: plans
 // (spec section 5), writes a jig-plan/1 file; exit 1 when infeasible (the file

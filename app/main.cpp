@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < near.size() && i < 3; ++i)
         hint += fmt::format("{}'{}'", i == 0 ? "; did you mean " : " or ", near[i]);
       if (!hint.empty()) hint += "?";
-      fmt::print(stderr, "jig: unknown command '{}' for '{}'{} (see {} --help)\n", u.word, u.path, hint, u.path);
+      fmt::print(stderr, "jig: unknown subcommand '{}' for '{}'{} (see {} --help)\n", u.word, u.path, hint, u.path);
       return 2;
     }
     // The help to see is the deepest command named on the line.

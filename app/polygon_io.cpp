@@ -69,7 +69,9 @@ std::vector<NamedPolygon> parse_wkt(const std::string& text, const std::string& 
       } else {
         throw InputError(fmt::format("{}: expected POLYGON or MULTIPOLYGON, got '{}'", where, line.substr(a, 30)));
       }
-    } catch (const bg::read_wkt_exception& e) {
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {  // read_wkt_exception, and Boost's lexical casts of the numbers
       throw InputError(fmt::format("{}: not WKT: {}", where, std::string(e.what()).substr(0, 200)));
     }
   }
@@ -126,7 +128,7 @@ std::vector<NamedPolygon> parse_geojson(const std::string& text, const std::stri
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number beyond double (out_of_range.406)
     throw InputError(fmt::format("{}: not JSON: {}", source, e.what()));
   }
   std::vector<NamedPolygon> out;

@@ -29,6 +29,17 @@ std::string paint(const std::string& text, Colour c) {
   return fmt::format("\x1b[{}m{}\x1b[0m", code, text);
 }
 
+double line_interval_s() {
+  static const double s = [] {
+    const char* e = std::getenv("JIG_PROGRESS_INTERVAL");
+    if (!e || !*e) return 2.0;
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    return end && *end == 0 && v >= 0 && v <= 3600 ? v : 2.0;
+  }();
+  return s;
+}
+
 Progress::Progress(std::string what) : what_(std::move(what)), start_(std::chrono::steady_clock::now()) {}
 
 void Progress::update(std::size_t done, std::size_t total) {
@@ -44,11 +55,15 @@ void Progress::update(std::size_t done, std::size_t total) {
     std::fflush(stderr);
     return;
   }
-  // A log: a line when a further tenth is done, and the last.
+  // A log: a line when a further tenth is done and the interval has passed
+  // since the last line (a quick run writes none), and the last once any was.
   const std::size_t decile = total ? done * 10 / total : 10;
-  if (done >= total || !started_ || decile > last_decile_) {
-    if (done > 0 || total == 0) fmt::print(stderr, "{}/{} {} ({:.1f} s)\n", done, total, what_, s);
+  const auto now = std::chrono::steady_clock::now();
+  const bool due = std::chrono::duration<double>(now - (started_ ? last_line_ : start_)).count() >= line_interval_s();
+  if (done >= total ? started_ : decile > last_decile_ && due) {
+    fmt::print(stderr, "{}/{} {} ({:.1f} s)\n", done, total, what_, s);
     last_decile_ = decile;
+    last_line_ = now;
     started_ = true;
   }
 }

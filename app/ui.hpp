@@ -7,7 +7,9 @@
 //   - colour only on a terminal, never when NO_COLOR is set (any value,
 //     https://no-color.org) or TERM=dumb;
 //   - Progress: a line redrawn in place ("\r") only on a terminal; on a pipe
-//     or a file, plain lines at every 10% (and none with -q).
+//     or a file, plain lines at every further 10% once JIG_PROGRESS_INTERVAL
+//     seconds (default 2) have passed since the last one (so a quick run
+//     writes none), and none with -q.
 #include <fmt/core.h>
 
 #include <chrono>
@@ -42,10 +44,14 @@ void detail(fmt::format_string<A...> f, A&&... a) {
   if (verbosity() == Verbosity::verbose) fmt::print(stderr, f, std::forward<A>(a)...);
 }
 
+// Seconds between plain progress lines off a terminal: JIG_PROGRESS_INTERVAL, default 2.
+double line_interval_s();
+
 // Progress of `total` steps. On a terminal: "[#####-----] 3/10 what (1.2 s)"
 // redrawn in place, ended with a newline at the last step or by finish(); on
 // anything else: "3/10 what (1.2 s)" as a plain line when a further 10% is
-// done (and the last). Nothing with -q.
+// done and line_interval_s() has passed (and the last, once a line was
+// written). Nothing with -q.
 class Progress {
  public:
   explicit Progress(std::string what);
@@ -59,7 +65,7 @@ class Progress {
 
  private:
   std::string what_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, last_line_;
   bool open_ = false;
   std::size_t last_decile_ = 0;
   bool started_ = false;

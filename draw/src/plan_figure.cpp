@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 namespace jig::draw {
 
@@ -243,6 +244,20 @@ Canvas plan_canvas(const Scene& scene, const Plan& plan) {
       taken.push_back(text_box(at, title, fs, Anchor::start));
     }
     std::vector<const Shape*> labels;
+    // What labels keep off as well (not a layout error when they cannot): the
+    // slide arrows, the fingers and the contact dots of this panel [px].
+    std::vector<Box> marks;
+    const auto mark = [&](Vec2d a, Vec2d b, double grow_px) {
+      marks.push_back({std::min(a.x, b.x) - grow_px, std::min(a.y, b.y) - grow_px, std::max(a.x, b.x) + grow_px,
+                       std::max(a.y, b.y) + grow_px});
+    };
+    for (const Shape& sh : panels[k].shapes) {
+      if (sh.kind == Shape::Kind::arrow) mark(X(sh.points[0]), X(sh.points[1]), 4);
+      if (sh.kind == Shape::Kind::circle || sh.kind == Shape::Kind::dot) {
+        const double rp = std::max(3.0, sh.radius * scale);
+        mark(X(sh.points[0]), X(sh.points[0]), rp);
+      }
+    }
     for (const Shape& sh : panels[k].shapes) {
       switch (sh.kind) {
         case Shape::Kind::polygon: {
@@ -271,21 +286,25 @@ Canvas plan_canvas(const Scene& scene, const Plan& plan) {
     for (const Shape* sh : labels) {
       const Vec2d c = X(sh->points[0]) + Vec2d{0, 4};
       bool placed_ok = false;
+      for (int pass = 0; pass < 2 && !placed_ok; ++pass) {  // clear of the marks first, then of labels only
       for (double fs : {11.0, 9.0}) {
         for (int ring = 0; ring <= 12 && !placed_ok; ++ring) {
           const int n = ring == 0 ? 1 : 8 + 4 * ring;
           for (int j = 0; j < n && !placed_ok; ++j) {
-            const double a = 2 * 3.141592653589793 * j / n + (ring % 2) * 0.3;
+            const double a = 2 * std::numbers::pi * j / n + (ring % 2) * 0.3;
             const Vec2d at = c + Vec2d{std::cos(a) * 9.0 * ring, -std::sin(a) * 6.0 * ring};
             const Box b = text_box(at, sh->text, fs, Anchor::middle);
             if (!b.inside(room)) continue;
             if (std::any_of(taken.begin(), taken.end(), [&](const Box& t) { return t.overlaps(b); })) continue;
+            if (pass == 0 && (ring > 6 || std::any_of(marks.begin(), marks.end(), [&](const Box& t) { return t.overlaps(b); })))
+              continue;
             canvas.text(at, sh->text, fs, Anchor::middle);
             taken.push_back(b);
             placed_ok = true;
           }
         }
         if (placed_ok) break;
+      }
       }
       if (!placed_ok) {
         // No free spot: drawn where it belongs (layout_problems reports it).

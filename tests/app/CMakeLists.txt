@@ -35,3 +35,11 @@ if(TARGET jig)
     CMAKE_COMMAND="${CMAKE_COMMAND}")
   add_dependencies(app_cli_tests jig)
 endif()
+
+# libFuzzer target of `jig convert`'s polygon readers (-DJIG_FUZZ=ON, scripts/fuzz):
+# app/polygon_io.cpp instrumented, on core's (tests/core).
+if(JIG_FUZZ)
+  jig_fuzz(fuzz_polygons SOURCES fuzz/polygons_fuzz.cpp ${PROJECT_SOURCE_DIR}/app/polygon_io.cpp
+    INCLUDES ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/tests/core/fuzz
+    LIBS jig_fuzz_core fmt::fmt nlohmann_json::nlohmann_json Boost::boost)
+endif()

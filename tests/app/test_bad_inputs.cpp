@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,9 @@ constexpr bool kSanitized = true;
 constexpr bool kSanitized = false;
 #endif
 constexpr auto kTimeout = std::chrono::seconds(kSanitized ? 90 : 20);  // per case, then SIGKILL
+// The corpus counts the lines a bad input costs: plain progress lines (off a
+// terminal, every 2 s of a long step) are not among them (progress: test_cli.cpp).
+[[maybe_unused]] const bool kNoProgressLines = [] { return ::setenv("JIG_PROGRESS_INTERVAL", "3600", 1) == 0; }();
 constexpr rlim_t kMemoryLimit = rlim_t{4} << 30;                      // RLIMIT_AS of the child [bytes]
 constexpr int kWorkers = 3;                                           // cases run at once
 

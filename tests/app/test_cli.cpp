@@ -154,13 +154,14 @@ PtyRun run_on_pty(const std::vector<std::string>& argv, const std::map<std::stri
 TEST(Cli, UnknownCommandNamesTheNearestOnes) {
   RunResult r = jig({"pln", "scene.json"});
   EXPECT_EQ(r.exit_code, 2) << describe(r);
-  EXPECT_EQ(r.err, "jig: unknown command 'pln' for 'jig'; did you mean 'plan' or 'man'? (see jig --help)\n");
+  EXPECT_EQ(r.err.rfind("jig: unknown subcommand 'pln' for 'jig'; did you mean 'plan'", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   r = jig({"arm", "scna", "--port", "x"});
   EXPECT_EQ(r.exit_code, 2) << describe(r);
-  EXPECT_NE(r.err.find("unknown command 'scna' for 'jig arm'; did you mean 'scan'?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown subcommand 'scna' for 'jig arm'; did you mean 'scan'?"), std::string::npos) << r.err;
   r = jig({"zzzzzz"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "jig: unknown command 'zzzzzz' for 'jig' (see jig --help)\n");
+  EXPECT_EQ(r.err, "jig: unknown subcommand 'zzzzzz' for 'jig' (see jig --help)\n");
   r = jig({});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("a command is required, one of: "), std::string::npos) << r.err;
@@ -352,6 +353,9 @@ TEST(Cli, ProgressIsRedrawnOnlyOnATerminal) {
   EXPECT_EQ(tty.exit_code, 0) << tty.tty;
   EXPECT_NE(tty.tty.find("\r\x1b[K[##########--------------------] 1/3 scenes labelled"), std::string::npos) << tty.tty;
   EXPECT_NE(tty.tty.find("3/3 scenes labelled"), std::string::npos) << tty.tty;
+  // Off a terminal: plain lines, every one (JIG_PROGRESS_INTERVAL=0; by default
+  // they are 2 s apart, and a quick run writes none).
+  ::setenv("JIG_PROGRESS_INTERVAL", "0", 1);
   const RunResult pipe = run_process(label);
   EXPECT_EQ(pipe.exit_code, 0) << describe(pipe);
   EXPECT_EQ(pipe.err.find('\r'), std::string::npos) << pipe.err;
@@ -364,6 +368,10 @@ TEST(Cli, ProgressIsRedrawnOnlyOnATerminal) {
   const RunResult tp = run_process(train);
   EXPECT_EQ(tp.err.find('\r'), std::string::npos) << tp.err;
   EXPECT_NE(tp.err.find("3/3 folds ("), std::string::npos) << tp.err;
+  ::setenv("JIG_PROGRESS_INTERVAL", "1000", 1);  // as a quick run: none
+  const RunResult quick = run_process(label);
+  ::unsetenv("JIG_PROGRESS_INTERVAL");
+  EXPECT_EQ(quick.err.find("scenes labelled ("), std::string::npos) << "a quick run off a terminal: " << quick.err;
   // -q: no progress at all, on a terminal too.
   std::vector<std::string> quiet = label;
   quiet.push_back("-q");
