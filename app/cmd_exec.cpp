@@ -13,6 +13,7 @@
 #include "arg_checks.hpp"
 #include "command.hpp"
 #include "ui.hpp"
+#include "jig/draw/png.hpp"
 #include "jig/geometry/scene_io.hpp"
 #include "interrupt.hpp"
 #include "jig/arm/bus.hpp"
@@ -31,7 +32,7 @@ namespace {
 constexpr double kSlideEndTolerance = 1e-3;
 
 struct ExecArgs {
-  std::string plan, port, arm, log = "jig-exec.jsonl", svg, scene;
+  std::string plan, port, arm, log = "jig-exec.jsonl", svg, png, scene;
   unsigned baud = 0;
   double speed = 1;
   bool dry_run = false, json = false;
@@ -50,6 +51,7 @@ const bool registered = jig::app::add_command(
           ->check(jig::app::finite_above(0.0, 1.0))->capture_default_str();
       sub.add_option("--log", a->log, "Execution log, JSONL: every command and reply")->capture_default_str();
       sub.add_option("--svg", a->svg, "Top-down picture of the trajectory (written before any motion)");
+      sub.add_option("--png", a->png, "The same picture as PNG");
       sub.add_option("--scene", a->scene, "With --svg: draw the scene's bodies under the trajectory (at the start and where the plan leaves them)");
       sub.add_flag("--json", a->json, "Print the summary as one JSON object on stdout");
       return [a]() {
@@ -80,10 +82,14 @@ const bool registered = jig::app::add_command(
           return 1;
         }
         const auto& traj = *tr.trajectory;
-        if (!a->svg.empty()) {
+        if (!a->svg.empty() || !a->png.empty()) {
           std::vector<jig::arm::PictureBody> bodies;
           if (!a->scene.empty()) {
             const jig::Scene scene = jig::read_scene(a->scene);
+            for (const jig::Move& m : plan.moves)
+              if (!scene.find(m.object))
+                throw jig::InputError(fmt::format("--scene {}: no body \"{}\" (moved by {}): not the plan's scene",
+                                                  jig::display_name(a->scene), m.object, jig::display_name(a->plan)));
             for (const jig::Body& b : scene.fixed) bodies.push_back({b.id, b.polygon, false});
             for (const jig::Body& b : scene.objects) {
               bodies.push_back({b.id, b.polygon, true});
@@ -94,9 +100,16 @@ const bool registered = jig::app::add_command(
               bodies.push_back({b.id, std::move(moved), false});
             }
           } else {
-            jig::app::detail("exec: --svg without --scene: the picture shows no bodies\n");
+            jig::app::detail("exec: a picture without --scene: the picture shows no bodies\n");
           }
-          jig::draw::write_svg(a->svg, jig::arm::trajectory_canvas(traj, arm, bodies));
+          const jig::draw::Canvas picture = jig::arm::trajectory_canvas(traj, arm, bodies);
+          std::vector<std::pair<std::filesystem::path, std::string>> files;
+          if (!a->svg.empty()) files.emplace_back(a->svg, picture.to_svg());
+          if (!a->png.empty()) {
+            const auto bytes = jig::draw::to_png(picture);
+            files.emplace_back(a->png, std::string(bytes.begin(), bytes.end()));
+          }
+          jig::write_files_atomic(files);
         }
         if (a->dry_run && a->json) {
           const auto d = jig::arm::dry_run(traj, arm);

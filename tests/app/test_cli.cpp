@@ -225,8 +225,13 @@ bool is_json(const std::string& s) { return nlohmann::json::accept(s); }
 void check_dash(const std::string& group) {
   const std::string scene = (kDemo / "scene.json").string(), scene_text = slurp(kDemo / "scene.json");
   const std::string plan = demo_plan().string(), plan_text = slurp(demo_plan());
-  // exec needs a plan the arm can execute (the demo's, made with --arm).
-  const std::string arm_plan = (fs::path(JIG_DATASETS) / "arm" / "plan-demo.json").string(), arm_plan_text = slurp(arm_plan);
+  // exec needs a plan the arm can execute: the demo scene's, planned with --arm.
+  const std::string arm_plan = (tmp() / "arm_plan.json").string();
+  if (group == "arm") {
+    const RunResult p = jig({"plan", scene, "--arm", (fs::path(JIG_DATASETS) / "arm" / "arm.json").string(), "-o", arm_plan});
+    ASSERT_EQ(p.exit_code, 0) << describe(p);
+  }
+  const std::string arm_plan_text = group == "arm" ? slurp(arm_plan) : std::string();
   const fs::path bg = tmp() / "bg.yml", calib = tmp() / "calib.json";
   if (group == "vision") {
     ASSERT_EQ(jig({"bg", "learn", (kDemo / "background1.jpg").string(), "-o", bg.string()}).exit_code, 0);
