@@ -43,3 +43,8 @@ if(JIG_FUZZ)
     INCLUDES ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/tests/core/fuzz
     LIBS jig_fuzz_core fmt::fmt nlohmann_json::nlohmann_json Boost::boost)
 endif()
+
+# `jig convert`'s polygon readers in-process (app/polygon_io.cpp compiled in).
+jig_test(app_polygon_io_tests SOURCES test_polygon_io.cpp ${PROJECT_SOURCE_DIR}/app/polygon_io.cpp
+  LIBS jig::core fmt::fmt nlohmann_json::nlohmann_json Boost::boost)
+target_include_directories(app_polygon_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)

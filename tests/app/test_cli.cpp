@@ -480,24 +480,11 @@ TEST(Convert, WktGeoJsonAndCgalDatGiveTheSameScene) {
 }
 
 TEST(Convert, BadPolygonsAreOneLineAndExit2) {
-  const std::vector<std::pair<std::string, std::string>> bad = {
-      {"h.wkt", "POLYGON((0 0, 10 0, 10 10, 0 10, 0 0), (2 2, 4 2, 4 4, 2 2))\n"},
-      {"x.wkt", "POLYGON((0 0, 10 0, 10\n"},
-      {"l.wkt", "LINESTRING(0 0, 1 1)\n"},
-      {"h.geojson", R"({"type": "Polygon", "coordinates": [[[0,0],[9,0],[9,9],[0,0]], [[1,1],[2,1],[2,2],[1,1]]]})"},
-      {"p.geojson", R"({"type": "Point", "coordinates": [0, 0]})"},
-      {"n.geojson", R"({"type": "Polygon", "coordinates": [[[0,0],["a",0],[9,9],[0,0]]]})"},
-      {"h.dat", "3 0 0 10 0 0 10 1 3 1 1 2 1 1 2\n"},
-      {"short.dat", "4 0 0 10 0 0 10\n"},
-      {"z.dat", "3 0 0 1/0 0 0 10\n"},
-  };
-  for (const auto& [name, text] : bad) {
-    spit(tmp() / name, text);
-    const RunResult r = jig({"convert", (tmp() / name).string()});
-    EXPECT_EQ(r.exit_code, 2) << name << ": " << describe(r);
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": " << r.err;
-    EXPECT_NE(r.err.find(name), std::string::npos) << name << ": the message does not name the file: " << r.err;
-  }
+  // (Every reader's refusals are tested in-process: test_polygon_io.cpp.)
+  spit(tmp() / "h.wkt", "POLYGON((0 0, 10 0, 10 10, 0 10, 0 0), (2 2, 4 2, 4 4, 2 2))\n");
+  const RunResult h = jig({"convert", (tmp() / "h.wkt").string()});
+  EXPECT_EQ(h.exit_code, 2) << describe(h);
+  EXPECT_EQ(h.err, "jig: " + (tmp() / "h.wkt").string() + ":1: a polygon with 1 hole(s): jig bodies are one ring each\n");
   // A self-intersecting ring: the scene reader's exact check, through convert.
   spit(tmp() / "bow.wkt", "POLYGON((0 0, 10 10, 10 0, 0 10, 0 0))\nPOLYGON((20 0, 30 0, 30 10, 20 0))\nPOLYGON((40 0, 50 0, 50 10, 40 0))\n");
   const RunResult r = jig({"convert", (tmp() / "bow.wkt").string(), "--goal", "p2,p3", "--relative", "0,0,0", "-o", (tmp() / "bow.json").string()});
