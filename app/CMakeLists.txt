@@ -12,7 +12,7 @@ jig_target(jig)
 target_compile_definitions(jig PRIVATE JIG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(jig PRIVATE jig::core jig::geometry jig::draw jig::draw_png jig::corpus CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json Boost::boost opencv_core opencv_imgproc opencv_imgcodecs)
-foreach(module grasp calib vision arm)
+foreach(module grasp pair calib vision arm)
   if(TARGET jig::${module})
     target_link_libraries(jig PRIVATE jig::${module})
     target_compile_definitions(jig PRIVATE JIG_HAVE_${module})
