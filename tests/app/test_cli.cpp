@@ -38,6 +38,18 @@ namespace {
 const std::string kJig = JIG_BINARY;
 const fs::path kDemo = fs::path(JIG_DATASETS) / "demo";
 const fs::path kGrasp = fs::path(JIG_DATASETS) / "grasp";
+// Per child process, then SIGKILL: a generous cap (a sanitized build on a loaded
+// machine is 3-5x slower; a normal run of any of these takes a second or two).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr double kChildTimeoutS = 600;
+#else
+constexpr double kChildTimeoutS = 120;
+#endif
+const RunOptions kLong = [] {
+  RunOptions o;
+  o.timeout_s = kChildTimeoutS;
+  return o;
+}();
 
 std::string describe(const RunResult& r) {
   return "exit " + std::to_string(r.exit_code) + " signal " + std::to_string(r.signal) + "\nstderr:\n" + r.err;
@@ -71,6 +83,7 @@ RunResult jig(std::vector<std::string> args, const RunOptions& o = {}) {
   args.insert(args.begin(), kJig);
   RunOptions oo = o;
   if (oo.cwd.empty()) oo.cwd = tmp().string();
+  if (o.timeout_s == RunOptions{}.timeout_s) oo.timeout_s = kChildTimeoutS;
   return run_process(args, oo);
 }
 
@@ -129,7 +142,7 @@ PtyRun run_on_pty(const std::vector<std::string>& argv, const std::map<std::stri
   // Read both until the child is gone (EIO on the master once the slave closes).
   pollfd fds[2] = {{master, POLLIN, 0}, {out_pipe[0], POLLIN, 0}};
   bool open_tty = true, open_out = true;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(kChildTimeoutS);
   while ((open_tty || open_out) && std::chrono::steady_clock::now() < end) {
     fds[0].fd = open_tty ? master : -1;
     fds[1].fd = open_out ? out_pipe[0] : -1;
@@ -142,6 +155,7 @@ PtyRun run_on_pty(const std::vector<std::string>& argv, const std::map<std::stri
       else (k == 0 ? r.tty : r.out).append(buf, static_cast<std::size_t>(n));
     }
   }
+  if (open_tty || open_out) ::kill(pid, SIGKILL);  // over the cap: fail, never hang
   ::close(master), ::close(out_pipe[0]);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -361,7 +375,7 @@ TEST(Cli, ProgressIsRedrawnOnlyOnATerminal) {
   // Off a terminal: plain lines, every one (JIG_PROGRESS_INTERVAL=0; by default
   // they are 2 s apart, and a quick run writes none).
   ::setenv("JIG_PROGRESS_INTERVAL", "0", 1);
-  const RunResult pipe = run_process(label);
+  const RunResult pipe = run_process(label, kLong);
   EXPECT_EQ(pipe.exit_code, 0) << describe(pipe);
   EXPECT_EQ(pipe.err.find('\r'), std::string::npos) << pipe.err;
   EXPECT_NE(pipe.err.find("1/3 scenes labelled ("), std::string::npos) << pipe.err;
@@ -370,11 +384,11 @@ TEST(Cli, ProgressIsRedrawnOnlyOnATerminal) {
   const std::vector<std::string> train = {kJig, "train", (kGrasp / "labels_own.csv").string(), "-o", (tmp() / "pt.svm").string(), "--folds", "3"};
   const PtyRun ttt = run_on_pty(train);
   EXPECT_NE(ttt.tty.find("\r\x1b[K["), std::string::npos) << ttt.tty;
-  const RunResult tp = run_process(train);
+  const RunResult tp = run_process(train, kLong);
   EXPECT_EQ(tp.err.find('\r'), std::string::npos) << tp.err;
   EXPECT_NE(tp.err.find("3/3 folds ("), std::string::npos) << tp.err;
   ::setenv("JIG_PROGRESS_INTERVAL", "1000", 1);  // as a quick run: none
-  const RunResult quick = run_process(label);
+  const RunResult quick = run_process(label, kLong);
   ::unsetenv("JIG_PROGRESS_INTERVAL");
   EXPECT_EQ(quick.err.find("scenes labelled ("), std::string::npos) << "a quick run off a terminal: " << quick.err;
   // -q: no progress at all, on a terminal too.
@@ -390,7 +404,7 @@ TEST(Cli, ColourOnlyOnATerminalAndNeverWithNoColor) {
   const PtyRun plain = run_on_pty(plan, {{"NO_COLOR", "1"}, {"TERM", "xterm"}});
   EXPECT_EQ(plain.tty.find("\x1b[3"), std::string::npos) << plain.tty;
   EXPECT_NE(plain.tty.find("solved: 3 moves"), std::string::npos) << plain.tty;
-  const RunResult pipe = run_process(plan);
+  const RunResult pipe = run_process(plan, kLong);
   EXPECT_EQ(pipe.err.find('\x1b'), std::string::npos) << pipe.err;
 }
 
