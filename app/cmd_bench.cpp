@@ -1,4 +1,4 @@
-// `jig bench [DATASET...] [--json FILE] [--plots DIR] [--ranker R]... [--jobs N]
+// `jig bench [DATASET...] [--json [FILE]] [--plots DIR] [--ranker R]... [--jobs N]
 // [--plans DIR] [--generate DIR --from SRC ...]`: plans every instance, writes
 // every plan to a file and re-checks each solved one from that file in a
 // separate `jig check` process (this executable, /proc/self/exe), prints a
@@ -21,6 +21,7 @@
 
 #include "arg_checks.hpp"
 #include "command.hpp"
+#include "ui.hpp"
 #include "jig/grasp/ranker.hpp"
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
@@ -60,6 +61,7 @@ struct Options {
 
 // A bar redrawn in place on a terminal; on a log (not a tty), a line every 10%.
 void progress(std::size_t done, std::size_t total, const std::string& what) {
+  if (jig::app::verbosity() == jig::app::Verbosity::quiet) return;
   static const bool tty = isatty(fileno(stderr)) != 0;
   if (!tty) {
     if (done == total || (done * 10 / total) != ((done - 1) * 10 / total))
@@ -318,7 +320,9 @@ const bool registered = jig::app::add_command(
     [](CLI::App& sub) -> jig::app::Runner {
       auto o = std::make_shared<Options>();
       sub.add_option("DATASET", o->datasets, "Folders of jig-scene/1 files (or scene files); default datasets/regression");
-      sub.add_option("--json", o->json, "Write one record per instance plus the summary (JSON)");
+      // `--json` alone prints to stdout as every other command's --json does; `--json FILE` writes FILE (as before).
+      sub.add_option("--json", o->json, "One record per instance plus the summary (JSON): to FILE, or stdout without one (or -)")
+          ->expected(0, 1)->default_str("-");
       sub.add_option("--plots", o->plots, "Write SVG plots into this folder");
       sub.add_option("--ranker", o->rankers, "quality | svm:MODEL | random; several (comma-separated) compare them, the first is reported")
           ->delimiter(',')->capture_default_str();
