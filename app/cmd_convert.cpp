@@ -112,27 +112,18 @@ const bool registered = jig::app::add_command(
         }
         nlohmann::json scene{{"format", "jig-scene/1"}, {"units", "mm"}, {"fixed", fixed_j}, {"objects", objects_j}, {"goal", goal}};
         if (!support.empty()) scene["support"] = support;
-        // The rest of the scene: from --like, else the defaults of jig::Scene (scene.hpp).
-        const jig::Scene defaults;
-        scene["gripper"] = {{"max_opening", defaults.gripper.max_opening},
-                            {"min_opening", defaults.gripper.min_opening},
-                            {"finger_radius", defaults.gripper.finger_radius},
-                            {"friction", defaults.gripper.friction}};
-        scene["support_friction"] = defaults.support_friction;
-        scene["clearance"] = defaults.clearance;
-        if (!a->like.empty()) {
-          const jig::Scene like = jig::read_scene(a->like);  // validated as any scene
-          scene["gripper"] = {{"max_opening", like.gripper.max_opening},
-                              {"min_opening", like.gripper.min_opening},
-                              {"finger_radius", like.gripper.finger_radius},
-                              {"friction", like.gripper.friction}};
-          scene["support_friction"] = like.support_friction;
-          scene["clearance"] = like.clearance;
-          if (like.workspace)
-            scene["workspace"] = {{"center", {like.workspace->center.x, like.workspace->center.y}},
-                                  {"min_radius", like.workspace->min_radius},
-                                  {"max_radius", like.workspace->max_radius}};
-        }
+        // The rest of the scene: from --like (validated as any scene), else the defaults of jig::Scene (scene.hpp).
+        const jig::Scene like = a->like.empty() ? jig::Scene{} : jig::read_scene(a->like);
+        scene["gripper"] = {{"max_opening", like.gripper.max_opening},
+                            {"min_opening", like.gripper.min_opening},
+                            {"finger_radius", like.gripper.finger_radius},
+                            {"friction", like.gripper.friction}};
+        scene["support_friction"] = like.support_friction;
+        scene["clearance"] = like.clearance;
+        if (like.workspace)
+          scene["workspace"] = {{"center", {like.workspace->center.x, like.workspace->center.y}},
+                                {"min_radius", like.workspace->min_radius},
+                                {"max_radius", like.workspace->max_radius}};
         // Read back exactly as `jig plan` reads it: the same messages for a bad ring or goal.
         const jig::Scene parsed = jig::parse_scene(scene.dump(), jig::display_name(a->out, true));
         jig::write_scene(a->out, parsed);

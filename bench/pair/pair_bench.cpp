@@ -114,8 +114,6 @@ std::optional<Case> make_case(const std::vector<Outline>& outlines, const std::s
   }
   const int n_distract = 2 + static_cast<int>(rng() % 5);
   const std::vector<Vec2d>& support = s.fixed.front().polygon;
-  double sup_ymax = -1e300, sup_xmax = -1e300;
-  for (Vec2d p : support) sup_ymax = std::max(sup_ymax, p.y), sup_xmax = std::max(sup_xmax, p.x);
   const Vec2d sup_c = centroid(support);
   const double sup_r = radius_about(support, sup_c);
   for (int d = 0; d < n_distract; ++d) {
@@ -161,7 +159,6 @@ std::optional<Case> make_case(const std::vector<Outline>& outlines, const std::s
     }
     if (!placed) return std::nullopt;
   }
-  (void)sup_ymax, (void)sup_xmax;
   // Shuffle and rename.
   std::vector<std::size_t> order(bodies.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -259,10 +256,9 @@ int main(int argc, char** argv) {
           c->name = fmt::format("{}-{}-{:03d}", source, to_string(cut), k);
           ++k, ++total;
           if (!scenes.empty()) write_scene(scenes / (c->name + ".json"), c->scene);
-          Scene no_goal = c->scene;
           pair::PairOptions po;
           po.top = 3;
-          const pair::PairResult r = pair::propose(no_goal.objects, po);
+          const pair::PairResult r = pair::propose(c->scene.objects, po);  // the goal is not looked at
           json rec{{"name", c->name}, {"source", source}, {"cut", c->cut}, {"outline", c->outline},
                    {"objects", c->objects}, {"vertices", c->vertices}, {"distractors", c->distractors},
                    {"time_ms", r.stats.time_ms}, {"hypotheses", r.stats.hypotheses}};

@@ -31,7 +31,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kNoOverlapArea = 5e-7;
 // Two candidate poses closer than these are one [mm], [rad].
 constexpr double kSamePoseDistance = 0.3, kSamePoseAngle = 0.01;
-// Candidate poses refined and checked exactly per object pair, best coarse contact first.
+// Candidate poses checked exactly per object pair, best score first.
 constexpr std::size_t kRefinedPerPair = 4;
 // Candidate poses scored in full per object pair, best coarse contact first.
 constexpr std::size_t kFullScoredPerPair = 16;
@@ -380,8 +380,8 @@ PairResult propose(const std::vector<Body>& objects, const PairOptions& o) {
           if (area > o.max_overlap_area * s.contact) continue;
           // Back off: the push doubles until the interiors are disjoint, then bisection
           // brings the gap down to within a sixty-fourth of the last step.
-          const Vec2d n = contact_normal(A, B, X, o.contact_tolerance);
-          if (area > kNoOverlapArea && n.norm() > 0) {
+          const Vec2d n = area > kNoOverlapArea ? contact_normal(A, B, X, o.contact_tolerance) : Vec2d{0, 0};
+          if (n.norm() > 0) {
             auto moved = [&](double d) { return Pose2d{X.tx + n.x * d, X.ty + n.y * d, X.theta}; };
             double lo = 0, hi = 1.5 * area / std::max(s.contact, 1e-9) + 1e-9;
             double hi_area = detail::exact_overlap_area(A.ring, placed(moved(hi), B.ring));
