@@ -17,12 +17,12 @@ namespace {
 struct BgOptions {
   std::vector<std::string> images, masks;
   std::string out;
-  int bins = 32;
-  bool json = false;
+  int bins = 32, border = 0;
+  bool json = false, robust = false;
 };
 
 const bool registered = jig::app::add_command(
-    "bg", "Background model: `jig bg learn IMAGE... [--mask MASK] -o BG`",
+    "bg", "Background model: `jig bg learn IMAGE... [--mask MASK] [--robust] -o BG`",
     [](CLI::App& sub) -> jig::app::Runner {
       auto o = std::make_shared<BgOptions>();
       sub.require_subcommand(1);
@@ -32,6 +32,11 @@ const bool registered = jig::app::add_command(
                         "Where the background is (8-bit image, non-zero = background); one for all images or one per image");
       learn->add_option("-o,--out", o->out, "Output model file (.yml, .xml, .yml.gz)")->required();
       learn->add_option("--bins", o->bins, "Histogram bins per colour channel")->check(CLI::Range(4, 128));
+      learn->add_flag("--robust", o->robust,
+                      "Learn the main colour only, rejecting outliers (images that contain objects)");
+      learn->add_option("--border", o->border,
+                        "Learn only from a strip this wide [px] along the image border (where no objects lie)")
+          ->check(CLI::Range(1, 10000));
       learn->add_flag("--json", o->json, "Print the model's summary as one JSON object on stdout");
       return [o, learn]() {
         if (!learn->parsed()) return 2;
@@ -50,7 +55,11 @@ const bool registered = jig::app::add_command(
                                                 imgs[i].rows, o->masks[0], masks[0].cols, masks[0].rows));
         const auto model = [&] {
           try {
-            return jig::vision::BackgroundModel::learn(imgs, masks, o->bins);
+            jig::vision::LearnOptions lo;
+            lo.bins = o->bins;
+            lo.robust = o->robust;
+            lo.border_px = o->border;
+            return jig::vision::BackgroundModel::learn(imgs, masks, lo);
           } catch (const jig::InputError& e) {  // about the images given: name them
             std::string names;
             for (std::size_t i = 0; i < o->images.size() && i < 3; ++i) names += (i ? ", " : "") + o->images[i];
@@ -58,18 +67,26 @@ const bool registered = jig::app::add_command(
             throw jig::InputError(fmt::format("{}: {}", names, e.what()));
           }
         }();
+        for (const auto& w : model.warnings()) fmt::print(stderr, "warning: {}\n", w);
         model.save(o->out);
         const auto& m = model.mean();
         if (o->json && jig::is_stdio(o->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
-        jig::app::info("background model: {} pixels from {} images, mean BGR ({:.1f}, {:.1f}, {:.1f}), sd ({:.1f}, {:.1f}, {:.1f}) -> {}\n",
+        jig::app::info("background model: {} pixels from {} images, mean BGR ({:.1f}, {:.1f}, {:.1f}), sd ({:.1f}, {:.1f}, {:.1f}){}{} -> {}\n",
                    model.pixel_count(), imgs.size(), m[0], m[1], m[2], std::sqrt(model.covariance()(0, 0)),
-                   std::sqrt(model.covariance()(1, 1)), std::sqrt(model.covariance()(2, 2)), jig::display_name(o->out, true));
+                   std::sqrt(model.covariance()(1, 1)), std::sqrt(model.covariance()(2, 2)),
+                   model.mask().empty() ? "" : ", keeps the mask (jig scene looks only there)",
+                   model.default_shadow_floor() < 1 ? "" : ", grey or white sheet: no shadow test by default",
+                   jig::display_name(o->out, true));
         if (o->json)
           fmt::print("{}\n", nlohmann::json{{"pixels", model.pixel_count()},
                                             {"images", imgs.size()},
                                             {"mean_bgr", {m[0], m[1], m[2]}},
                                             {"sd_bgr", {std::sqrt(model.covariance()(0, 0)), std::sqrt(model.covariance()(1, 1)),
                                                         std::sqrt(model.covariance()(2, 2))}},
+                                            {"mask", !model.mask().empty()},
+                                            {"outlier_fraction", model.outlier_fraction()},
+                                            {"bimodality", model.bimodality()},
+                                            {"warnings", model.warnings()},
                                             {"out", jig::display_name(o->out, true)}}
                                  .dump());
         return 0;

@@ -22,8 +22,10 @@ namespace {
 struct SceneOptions {
   std::string image, background, calib, goal, goal_out, out, overlay, region, normals = "gradient";
   double threshold = 4.0, min_area = 150, max_area = 0, simplify = 0.1, overlay_scale = 1.0;
+  double shadow = -1;  // the model's default
   int open = 1, close = 1;
   bool json = false, whole_pixel = false, fill_holes = false, interactive = false, auto_pair = false;
+  bool whole_image = false, keep_edge = false;
 };
 
 const bool registered = jig::app::add_command(
@@ -42,7 +44,16 @@ const bool registered = jig::app::add_command(
                    "Instead of --goal: the largest object is the support and `jig pair` proposes the pair and its goal");
       sub.add_option("--overlay", o->overlay, "PNG: mask, component ids and polygons on the image");
       sub.add_option("--overlay-scale", o->overlay_scale, "Scale of the overlay picture")->check(jig::app::finite_in(0.1, 4.0));
-      sub.add_option("--mask", o->region, "Where to look (8-bit image, non-zero = look), same size as the image");
+      sub.add_option("--mask", o->region,
+                     "Where to look (8-bit image, non-zero = look), same size as the image (default: the mask the "
+                     "background model was learnt with)");
+      sub.add_flag("--whole-image", o->whole_image, "Look in the whole image, not only inside the model's mask");
+      sub.add_flag("--keep-edge", o->keep_edge,
+                   "Keep components touching the image border or the mask's edge (dropped by default: only partly seen)");
+      sub.add_option("--shadow", o->shadow,
+                     "Shadows: a colour darkened down to this fraction of the sheet's, with its chromaticity, is "
+                     "background (1: no shadow test; default 0.35 on a coloured sheet, 1 on a grey or white one)")
+          ->check(jig::app::finite_in(0.01, 1.0));
       sub.add_option("--threshold", o->threshold, "Foreground beyond this many background sigmas")
           ->check(jig::app::finite_above(0, jig::vision::kMaxThresholdSigma));
       sub.add_option("--min-area", o->min_area, "Drop components smaller than this [px]")
@@ -89,7 +100,17 @@ const bool registered = jig::app::add_command(
         p.subpixel = !o->whole_pixel;
         p.fill_holes = o->fill_holes;
         p.normals = o->normals == "polygon" ? NormalSource::polygon : NormalSource::mask_gradient;
+        p.shadow_floor = o->shadow;
+        p.use_model_mask = !o->whole_image;
+        p.keep_edge_components = o->keep_edge;
         if (!o->region.empty()) p.region = read_mask(o->region, img.size());
+        for (const auto& w : model.warnings())
+          fmt::print(stderr, "warning: {}: {}\n", o->background, w);
+        if (!model.mask().empty() && o->region.empty() && !o->whole_image && model.mask().size() != img.size())
+          throw jig::InputError(fmt::format("{}: the image is {}x{}, the background model {} was learnt with a {}x{} mask "
+                                            "(relearn it, or give --mask or --whole-image)",
+                                            o->image, img.cols, img.rows, o->background, model.mask().cols,
+                                            model.mask().rows));
         Detection det;
         try {
           det = detect(img, model, &calib, p);
@@ -99,13 +120,18 @@ const bool registered = jig::app::add_command(
         for (const auto& w : det.warnings) fmt::print(stderr, "warning: {}: {}\n", o->image, w);
         fmt::print(stderr, "{}: {} objects\n", o->image, det.objects.size());
         const bool listing = o->goal.empty() && !o->interactive && !o->auto_pair;  // with a goal, the scene says what was found
-        nlohmann::json list = nlohmann::json::array();
+        if (!det.region.empty() && listing)
+          fmt::print(stderr, "  looking inside {}\n",
+                     !o->region.empty() ? fmt::format("the mask {}", o->region)
+                                        : fmt::format("the mask {} was learnt with", o->background));
+        nlohmann::json list = nlohmann::json::array(), dropped = nlohmann::json::array();
         for (const auto& ob : det.objects) {
           if (listing)
-            fmt::print(stderr, "  {:>3}  area {:9.1f} mm^2  centroid ({:8.2f}, {:8.2f}) mm  box [{} {} {} {}] px  {} vertices{}\n",
-                     ob.label, ob.area_mm2, ob.centroid_mm.x, ob.centroid_mm.y, ob.box.x, ob.box.y, ob.box.width,
-                     ob.box.height, ob.polygon_mm.size(), ob.touches_border ? "  (touches the image border)" : "");
+            fmt::print(stderr, "  {:>3}  click ({:4.0f}, {:4.0f}) px  area {:9.1f} mm^2  centroid ({:8.2f}, {:8.2f}) mm  box [{} {} {} {}] px  {} vertices\n",
+                       ob.label, ob.inside_px.x, ob.inside_px.y, ob.area_mm2, ob.centroid_mm.x, ob.centroid_mm.y, ob.box.x,
+                       ob.box.y, ob.box.width, ob.box.height, ob.polygon_mm.size());
           list.push_back({{"id", ob.label},
+                          {"inside_px", jig::json::to_json(ob.inside_px)},
                           {"area_mm2", ob.area_mm2},
                           {"area_px", ob.area_px},
                           {"centroid_mm", jig::json::to_json(ob.centroid_mm)},
@@ -114,9 +140,25 @@ const bool registered = jig::app::add_command(
                           {"touches_border", ob.touches_border},
                           {"vertices", ob.polygon_mm.size()}});
         }
-        if (!o->overlay.empty()) write_image(o->overlay, draw_overlay(img, det, &calib, o->overlay_scale));
-        if (o->json) fmt::print("{}\n", nlohmann::json{{"objects", list}, {"warnings", det.warnings}}.dump());
+        for (const auto& d : det.dropped) {
+          if (listing)
+            fmt::print(stderr, "  {:>3}  dropped: {} (area {:.0f} px, at ({:.0f}, {:.0f}) px)\n", d.label, d.reason,
+                       d.area_px, d.inside_px.x, d.inside_px.y);
+          dropped.push_back({{"id", d.label},
+                             {"reason", d.reason},
+                             {"inside_px", jig::json::to_json(d.inside_px)},
+                             {"area_px", d.area_px},
+                             {"box_px", {d.box.x, d.box.y, d.box.width, d.box.height}}});
+        }
+        // The overlay names the bodies once the goal has chosen them; until then (and if
+        // the goal fails) it shows the component numbers a GOAL.json refers to.
+        auto write_overlay = [&](const OverlayMarks* marks) {
+          if (!o->overlay.empty()) write_image(o->overlay, draw_overlay(img, det, &calib, o->overlay_scale, marks));
+        };
+        nlohmann::json out_json{{"objects", list}, {"dropped", dropped}, {"warnings", det.warnings}};
         if (o->auto_pair) {
+          write_overlay(nullptr);
+          if (o->json) fmt::print("{}\n", out_json.dump());
           const jig::app::AutoPair ap = jig::app::auto_pair_scene(det, std::nullopt, o->image);
           jig::app::print_proposals(ap.proposals, "  ");
           jig::write_scene(o->out, ap.scene);
@@ -124,7 +166,11 @@ const bool registered = jig::app::add_command(
                      ap.scene.goal.a, ap.scene.goal.b, o->out);
           return 0;
         }
-        if (o->goal.empty() && !o->interactive) return 0;
+        if (o->goal.empty() && !o->interactive) {
+          write_overlay(nullptr);
+          if (o->json) fmt::print("{}\n", out_json.dump());
+          return 0;
+        }
         std::string goal_source = o->goal;
         if (o->interactive) {
           const auto picked = pick_goal_interactively(img, det, calib);
@@ -135,9 +181,30 @@ const bool registered = jig::app::add_command(
         } else {
           for (const auto& w : goal_warnings) fmt::print(stderr, "warning: {}\n", w);
         }
-        const jig::Scene scene = build_scene(det, calib, goal, goal_source);
+        ImageScene built;
+        try {
+          built = build_image_scene(det, calib, goal, goal_source);
+        } catch (const jig::InputError&) {
+          write_overlay(nullptr);  // what was found, numbered, to fix the goal by
+          throw;
+        }
+        const jig::Scene& scene = built.scene;
+        write_overlay(&built.marks);
+        for (std::size_t i = 0; i < det.objects.size(); ++i)
+          list[i]["scene_id"] = built.body_ids[i].empty() ? nlohmann::json(nullptr) : nlohmann::json(built.body_ids[i]);
+        out_json["objects"] = list;
+        if (o->json) fmt::print("{}\n", out_json.dump());
         if (o->out.empty()) throw jig::InputError("--goal needs -o SCENE (where to write the scene)");
         jig::write_scene(o->out, scene);
+        // Which component became which body (the overlay names them too).
+        for (std::size_t i = 0; i < det.objects.size(); ++i) {
+          const auto& ob = det.objects[i];
+          const std::string& id = built.body_ids[i];
+          fmt::print(stderr, "  {:>8} = component {:>3}  click ({:4.0f}, {:4.0f}) px  area {:9.1f} mm^2\n",
+                     id.empty() ? "-" : id, ob.label, ob.inside_px.x, ob.inside_px.y, ob.area_mm2);
+        }
+        for (const auto& d : det.dropped)
+          fmt::print(stderr, "  {:>8}   component {:>3}  dropped: {}\n", "-", d.label, d.reason);
         fmt::print(stderr, "scene: support {}, a, b, {} other bodies -> {}\n", scene.support ? "yes" : "none",
                    scene.fixed.size() - (scene.support ? 1 : 0), o->out);
         return 0;

@@ -646,8 +646,25 @@ std::vector<Case> background_cases() {
   y("bins_3", [](const std::string& s) { return rep(s, "bins: 32", "bins: 3"); }, {"bg.yml", "bins"});
   y("bins_huge", [](const std::string& s) { return rep(s, "bins: 32", "bins: 2000000000"); }, {"bg.yml", "bins"});
   y("bins_string", [](const std::string& s) { return rep(s, "bins: 32", "bins: many"); }, {"bg.yml", "bins"});
-  y("version_99", [](const std::string& s) { return rep(s, "format_version: 1", "format_version: 99"); },
+  y("version_99", [](const std::string& s) { return rep(s, "format_version: 2", "format_version: 99"); },
     {"bg.yml", "version"});
+  // Version 2 fields: the mask (run-length rows) and the learning warnings.
+  const auto with_mask = [](const std::string& s, const std::string& size, const std::string& runs) {
+    const auto at = s.rfind("warnings:");
+    if (at == std::string::npos) throw std::runtime_error("test setup: no warnings:");
+    return s.substr(0, at) + "mask_size: " + size + "\n   mask_runs: !!opencv-matrix\n      rows: 1\n      cols: 3\n      dt: i\n      data: " +
+           runs + "\n   " + s.substr(at);
+  };
+  y("mask_run_outside", [=](const std::string& s) { return with_mask(s, "[ 10, 10 ]", "[ 3, 2, 40 ]"); },
+    {"bg.yml", "mask_runs", "outside the 10x10 mask"});
+  y("mask_size_huge", [=](const std::string& s) { return with_mask(s, "[ 2000000, 10 ]", "[ 3, 2, 4 ]"); },
+    {"bg.yml", "mask_size"});
+  y("warnings_not_strings", [](const std::string& s) { return rep(s, "warnings:\n      []", "warnings: [ 1, 2 ]"); },
+    {"bg.yml", "warnings"});
+  y("mask_empty", [=](const std::string& s) {
+      return rep(with_mask(s, "[ 10, 10 ]", "[ 3, 2, 4 ]"), "      rows: 1\n      cols: 3\n      dt: i\n      data: [ 3, 2, 4 ]",
+                 "      rows: 0\n      cols: 0\n      dt: i\n      data: []");
+    }, {"bg.yml", "mask", "empty"});
   y("table_datum_nan", [=](const std::string& s) { return first_datum(s, "table:", ".nan"); }, {"bg.yml", "table"});
   y("pixel_count_negative", [](const std::string& s) {
       const auto at = s.find("pixel_count:");

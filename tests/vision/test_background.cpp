@@ -99,13 +99,13 @@ TEST(Background, SaveLoadAndBadFiles) {
   {
     std::ifstream in(kTmp + "/bg.yml");
     std::string text((std::istreambuf_iterator<char>(in)), {});
-    const auto at = text.find("format_version: 1");
+    const auto at = text.find("format_version: 2");
     ASSERT_NE(at, std::string::npos);
-    text.replace(at, 17, "format_version: 2");
-    std::ofstream(kTmp + "/bg_v2.yml") << text;
+    text.replace(at, 17, "format_version: 3");
+    std::ofstream(kTmp + "/bg_v3.yml") << text;
   }
-  auto msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/bg_v2.yml"); });
-  EXPECT_NE(msg.find("bg_v2.yml: background model format version 2, this jig reads version 1"), std::string::npos) << msg;
+  auto msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/bg_v3.yml"); });
+  EXPECT_NE(msg.find("bg_v3.yml: background model format version 3, this jig reads versions 1 to 2"), std::string::npos) << msg;
   std::ofstream(kTmp + "/bg_corrupt.yml") << "%YAML:1.0\njig_background_model: {format_version: 1, bins: [";
   msg = error_of<InputError>([&] { BackgroundModel::load(kTmp + "/bg_corrupt.yml"); });
   EXPECT_NE(msg.find("bg_corrupt.yml: not a readable background model"), std::string::npos) << msg;

@@ -169,7 +169,7 @@ TEST_F(Cli, BadInputOneLineExit2) {
   {
     std::ifstream in(kTmp / "bg.yml");
     std::string text((std::istreambuf_iterator<char>(in)), {});
-    text.replace(text.find("format_version: 1"), 17, "format_version: 7");
+    text.replace(text.find("format_version: 2"), 17, "format_version: 7");
     std::ofstream(kTmp / "bg_v7.yml") << text;
   }
   std::ofstream(kTmp / "collinear.json") << R"({"pairs": [[[100, 100], [0, 0]], [[200, 100], [50, 0]], [[300, 100], [100, 0]], [[150, 300], [20, 80]]]})";
@@ -182,7 +182,7 @@ TEST_F(Cli, BadInputOneLineExit2) {
       {fmt::format("bg learn {} --mask {} -o {}", p(kDemo / "background1.jpg"), p(kTmp / "small_mask.png"), p(kTmp / "x.yml")),
        "small_mask.png: mask is 10x10, the image is 1280x800"},
       {fmt::format("scene {} --background {} --calib {}", p(kDemo / "image.jpg"), p(kTmp / "bg_v7.yml"), p(kTmp / "calib.json")),
-       "bg_v7.yml: background model format version 7, this jig reads version 1"},
+       "bg_v7.yml: background model format version 7, this jig reads versions 1 to 2"},
       {fmt::format("scene {} {} --mask {}", p(kDemo / "image.jpg"), common(), p(kTmp / "small_mask.png")),
        "small_mask.png: mask is 10x10, the image is 1280x800"},
       {fmt::format("calib fit {} -o {}", p(kTmp / "collinear.json"), p(kTmp / "c2.json")), "are collinear in the image"},

@@ -10,6 +10,9 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <random>
 
 #include "jig/core/error.hpp"
@@ -38,18 +41,126 @@ void BackgroundModel::build_table() {
       }
 }
 
+namespace {
+
+// A colour seen while learning and how many pixels had it.
+struct ColourCount {
+  cv::Vec3d bgr;
+  long long n = 0;
+};
+
+// Chi-square CDFs with 3 and 5 degrees of freedom (closed forms for odd degrees).
+double chi2_cdf3(double x) { return std::erf(std::sqrt(x / 2)) - std::sqrt(2 * x / M_PI) * std::exp(-x / 2); }
+double chi2_cdf5(double x) { return chi2_cdf3(x) - std::pow(x / 2, 1.5) * std::exp(-x / 2) / (0.75 * std::sqrt(M_PI)); }
+
+// Mean and covariance (floor not added) of the colours with keep[i] (all when keep is empty).
+void moments(const std::vector<ColourCount>& c, const std::vector<char>& keep, cv::Vec3d& mean, cv::Matx33d& cov,
+             long long& n) {
+  cv::Vec3d s1(0, 0, 0);
+  cv::Matx33d s2 = cv::Matx33d::zeros();
+  n = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!keep.empty() && !keep[i]) continue;
+    const double w = static_cast<double>(c[i].n);
+    const cv::Vec3d& v = c[i].bgr;
+    s1 += v * w;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) s2(a, b) += w * v[a] * v[b];
+    n += c[i].n;
+  }
+  if (n == 0) return;
+  mean = s1 * (1.0 / static_cast<double>(n));
+  cov = s2 * (1.0 / static_cast<double>(n)) - mean * mean.t();
+}
+
+double mahalanobis2(const cv::Vec3d& x, const cv::Vec3d& mean, const cv::Matx33d& icov) {
+  const cv::Vec3d v = x - mean;
+  return (v.t() * icov * v)(0);
+}
+
+// The robust fit: from the most frequent colour, alternate a fit and keeping the
+// colours within kRobustCutSigma, the covariance divided by the variance a
+// Gaussian keeps inside that cut (E[d^2 | d < c] / 3 = F5(c^2) / F3(c^2)).
+// Returns the kept colours' flags; mean and cov (floor included) of the last fit.
+std::vector<char> robust_fit(const std::vector<ColourCount>& c, cv::Vec3d& mean, cv::Matx33d& cov, int* iterations) {
+  constexpr int kModeBin = 16;  // [grey level] bins of the histogram whose peak starts the fit
+  std::vector<long long> hist(16 * 16 * 16, 0);
+  auto bin_of = [&](const cv::Vec3d& v) {
+    return std::array<int, 3>{static_cast<int>(v[0]) / kModeBin, static_cast<int>(v[1]) / kModeBin,
+                              static_cast<int>(v[2]) / kModeBin};
+  };
+  for (const auto& x : c) {
+    const auto b = bin_of(x.bgr);
+    hist[static_cast<std::size_t>((b[0] * 16 + b[1]) * 16 + b[2])] += x.n;
+  }
+  const auto peak = static_cast<int>(std::max_element(hist.begin(), hist.end()) - hist.begin());
+  const int pb = peak / 256, pg = peak / 16 % 16, pr = peak % 16;
+  std::vector<char> keep(c.size(), 0);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const auto b = bin_of(c[i].bgr);
+    keep[i] = std::abs(b[0] - pb) <= 1 && std::abs(b[1] - pg) <= 1 && std::abs(b[2] - pr) <= 1;
+  }
+  const double cut2 = kRobustCutSigma * kRobustCutSigma;
+  const double kept_variance = chi2_cdf5(cut2) / chi2_cdf3(cut2);
+  long long n = 0;
+  int it = 0;
+  for (; it < 200; ++it) {
+    moments(c, keep, mean, cov, n);
+    if (it > 0) cov *= 1.0 / kept_variance;  // the first set is a box around the peak, not a cut
+    for (int a = 0; a < 3; ++a) cov(a, a) += kVarianceFloor;
+    const cv::Matx33d icov = cov.inv(cv::DECOMP_CHOLESKY);
+    bool changed = false;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const char k = mahalanobis2(c[i].bgr, mean, icov) <= cut2;
+      changed = changed || k != keep[i];
+      keep[i] = k;
+    }
+    if (!changed) break;
+  }
+  if (iterations) *iterations = it + 1;
+  return keep;
+}
+
+// Sarle's bimodality coefficient of the colours projected on the covariance's main axis.
+double bimodality_coefficient(const std::vector<ColourCount>& c, const cv::Vec3d& mean, const cv::Matx33d& cov, long long n) {
+  if (n < 4) return 0.0;
+  cv::Mat evals, evecs;
+  cv::eigen(cv::Mat(cov), evals, evecs);  // descending
+  const cv::Vec3d axis(evecs.at<double>(0, 0), evecs.at<double>(0, 1), evecs.at<double>(0, 2));
+  double m2 = 0, m3 = 0, m4 = 0;
+  for (const auto& x : c) {
+    const double t = (x.bgr - mean).dot(axis), w = static_cast<double>(x.n);
+    m2 += w * t * t, m3 += w * t * t * t, m4 += w * t * t * t * t;
+  }
+  const double N = static_cast<double>(n);
+  m2 /= N, m3 /= N, m4 /= N;
+  if (m2 <= 0) return 0.0;
+  const double skew = m3 / std::pow(m2, 1.5), excess = m4 / (m2 * m2) - 3.0;
+  return (skew * skew + 1.0) / (excess + 3.0 * (N - 1) * (N - 1) / ((N - 2) * (N - 3)));
+}
+
+}  // namespace
+
 BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks, int bins) {
+  LearnOptions o;
+  o.bins = bins;
+  return learn(images, masks, o);
+}
+
+BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks,
+                                       const LearnOptions& options) {
+  const int bins = options.bins;
   if (bins < 4 || bins > 128) throw InputError(fmt::format("background model: bins {} not in [4, 128]", bins));
+  if (options.border_px < 0) throw InputError(fmt::format("background model: border {} px is negative", options.border_px));
   if (images.empty()) throw InputError("background model: no background images");
   if (!masks.empty() && masks.size() != images.size() && masks.size() != 1)
     throw InputError(fmt::format("background model: {} masks for {} images (give one, or one per image)", masks.size(),
                                  images.size()));
-  // Moments of the background colours; the Gaussian fitted to the histogram at
-  // full 8-bit resolution (moment matching), then evaluated at the B^3 bin centres.
-  cv::Vec3d s1(0, 0, 0);
-  cv::Matx33d s2 = cv::Matx33d::zeros();
-  long long n = 0;
-  std::vector<long long> hist(256 * 3, 0);
+  // The learning pixels' colours, packed 0xBBGGRR, sorted into (colour, count):
+  // exact moments (integer sums in doubles), and a compact set for the robust fit.
+  std::vector<std::uint32_t> packed;
+  cv::Mat sheet;  // union of the masks
+  bool same_size = true;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const cv::Mat img = to_bgr(images[i], fmt::format("background image {}", i));
     cv::Mat mask;
@@ -59,40 +170,132 @@ BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const
         throw InputError(fmt::format("background mask {}: size {}x{} differs from image {} size {}x{}",
                                      masks.size() == 1 ? 0 : i, mask.cols, mask.rows, i, img.cols, img.rows));
       if (mask.channels() != 1) cv::cvtColor(mask, mask, cv::COLOR_BGR2GRAY);
+      if (sheet.empty() && same_size) sheet = cv::Mat::zeros(img.size(), CV_8U);
+      if (sheet.size() != img.size()) same_size = false;
+      if (same_size) sheet.setTo(255, mask != 0);
     }
-    // Per-row sums in doubles: exact for 8-bit values.
+    cv::Mat use = mask.empty() ? cv::Mat(img.size(), CV_8U, cv::Scalar(255)) : cv::Mat(mask != 0);
+    if (options.border_px > 0) {
+      const int b = options.border_px;
+      if (2 * b < img.cols && 2 * b < img.rows) use(cv::Rect(b, b, img.cols - 2 * b, img.rows - 2 * b)).setTo(0);
+    }
+    packed.reserve(packed.size() + static_cast<std::size_t>(cv::countNonZero(use)));
     for (int y = 0; y < img.rows; ++y) {
       const auto* p = img.ptr<cv::Vec3b>(y);
-      const auto* m = mask.empty() ? nullptr : mask.ptr<unsigned char>(y);
-      for (int x = 0; x < img.cols; ++x) {
-        if (m && m[x] == 0) continue;
-        const cv::Vec3d v(p[x][0], p[x][1], p[x][2]);
-        s1 += v;
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) s2(a, b) += v[a] * v[b];
-        ++n;
-      }
+      const auto* m = use.ptr<unsigned char>(y);
+      for (int x = 0; x < img.cols; ++x)
+        if (m[x]) packed.push_back(static_cast<std::uint32_t>(p[x][0]) << 16 | static_cast<std::uint32_t>(p[x][1]) << 8 | p[x][2]);
     }
   }
-  if (n < 100) throw InputError(fmt::format("background model: only {} background pixels (mask empty?), need >= 100", n));
+  if (packed.size() < 100)
+    throw InputError(fmt::format("background model: only {} background pixels (mask empty?), need >= 100", packed.size()));
+  std::sort(packed.begin(), packed.end());
+  std::vector<ColourCount> colours;
+  for (std::size_t i = 0; i < packed.size();) {
+    std::size_t j = i;
+    while (j < packed.size() && packed[j] == packed[i]) ++j;
+    const std::uint32_t v = packed[i];
+    colours.push_back({cv::Vec3d(v >> 16, (v >> 8) & 255, v & 255), static_cast<long long>(j - i)});
+    i = j;
+  }
+  const long long all = static_cast<long long>(packed.size());
+  packed = {};
+
   BackgroundModel m;
   m.bins_ = bins;
+  if (same_size) m.mask_ = sheet;
+  long long n = 0;
+  moments(colours, {}, m.mean_, m.cov_, n);
+  const cv::Matx33d plain = m.cov_;
+  cv::Vec3d rmean;
+  cv::Matx33d rcov;
+  int iterations = 0;
+  const std::vector<char> kept = robust_fit(colours, rmean, rcov, &iterations);
+  if (options.robust) {
+    m.mean_ = rmean;
+    m.cov_ = rcov;  // floor included
+    n = 0;
+    for (std::size_t i = 0; i < colours.size(); ++i)
+      if (kept[i]) n += colours[i].n;
+  } else {
+    for (int a = 0; a < 3; ++a) m.cov_(a, a) += kVarianceFloor;
+  }
   m.count_ = n;
-  m.mean_ = s1 * (1.0 / static_cast<double>(n));
-  m.cov_ = s2 * (1.0 / static_cast<double>(n)) - m.mean_ * m.mean_.t();
-  for (int a = 0; a < 3; ++a) m.cov_(a, a) += kVarianceFloor;
+  // Diagnostics, on every learning pixel.
+  {
+    const cv::Matx33d ricov = rcov.inv(cv::DECOMP_CHOLESKY);
+    long long out = 0;
+    for (const auto& x : colours)
+      if (mahalanobis2(x.bgr, rmean, ricov) > kOutlierSigma * kOutlierSigma) out += x.n;
+    m.outlier_fraction_ = static_cast<double>(out) / static_cast<double>(all);
+    cv::Vec3d pm;
+    cv::Matx33d pc;
+    long long pn = 0;
+    moments(colours, {}, pm, pc, pn);
+    m.bimodality_ = bimodality_coefficient(colours, pm, plain, pn);
+  }
+  const cv::Vec3d sd(std::sqrt(m.cov_(0, 0)), std::sqrt(m.cov_(1, 1)), std::sqrt(m.cov_(2, 2)));
+  if (std::max({sd[0], sd[1], sd[2]}) > kWideSpreadSd)
+    m.warnings_.push_back(fmt::format(
+        "wide model: sd (B, G, R) = ({:.1f}, {:.1f}, {:.1f}) grey levels, over {:g}: objects of nearby colours will not "
+        "separate (learn from an empty sheet, --mask the sheet, or --robust)",
+        sd[0], sd[1], sd[2], kWideSpreadSd));
+  if (all < kFewPixels)
+    m.warnings_.push_back(fmt::format("only {} learning pixels (under {}): a noisy model", all, kFewPixels));
+  if (!options.robust && m.outlier_fraction_ > kMaxOutlierFraction)
+    m.warnings_.push_back(fmt::format(
+        "{:.1f}% of the learning pixels lie beyond {:g} sigma of the main colour (over {:g}%): objects in the learning "
+        "images? (--robust learns the main colour only; or --mask the sheet)",
+        100 * m.outlier_fraction_, kOutlierSigma, 100 * kMaxOutlierFraction));
+  // Bimodal only when the other mode widens the model: a clipped (saturated) white is skewed too.
+  const double plain_sd = std::sqrt(std::max({plain(0, 0), plain(1, 1), plain(2, 2)}));
+  const double robust_sd = std::sqrt(std::max({rcov(0, 0), rcov(1, 1), rcov(2, 2)}));
+  if (!options.robust && m.bimodality_ > kBimodalCoefficient && plain_sd > kWideningFactor * robust_sd)
+    m.warnings_.push_back(fmt::format(
+        "the colour histogram is bimodal (Sarle's coefficient {:.2f}, over {:g}): two kinds of surface in the learning "
+        "images? (--robust, or --mask the sheet)",
+        m.bimodality_, kBimodalCoefficient));
+  if (!same_size) m.warnings_.push_back("the images differ in size: the model keeps no mask");
   m.build_table();
   return m;
 }
 
-cv::Mat BackgroundModel::foreground(const cv::Mat& bgr, double sigma) const {
+double BackgroundModel::saturation() const {
+  const double hi = std::max({mean_[0], mean_[1], mean_[2]}), lo = std::min({mean_[0], mean_[1], mean_[2]});
+  return hi > 0 ? (hi - lo) / hi : 0.0;
+}
+
+double BackgroundModel::colour_distance(const cv::Vec3d& x, double floor) const {
+  // min over a in [floor, 1] of (x - a mu)^T A (x - a mu): a quadratic in a, minimum at mu^T A x / mu^T A mu.
+  const cv::Vec3d Amu = icov_ * mean_;
+  const double mAm = mean_.dot(Amu);
+  double a = mAm > 0 ? x.dot(Amu) / mAm : 1.0;
+  a = std::clamp(a, floor, 1.0);
+  const cv::Vec3d v = x - a * mean_;
+  return std::sqrt(std::max(0.0, (v.t() * icov_ * v)(0)));
+}
+
+cv::Mat BackgroundModel::foreground(const cv::Mat& bgr, double sigma, double shadow_floor) const {
   CV_Assert(bgr.type() == CV_8UC3);
   if (!(sigma > 0 && sigma <= kMaxThresholdSigma))
     throw InputError(fmt::format("foreground threshold {} sigma not in (0, {}]", sigma, kMaxThresholdSigma));
+  if (!(shadow_floor > 0 && shadow_floor <= 1))
+    throw InputError(fmt::format("shadow floor {} not in (0, 1] (the darkest a shadow leaves the background)", shadow_floor));
   const double thr = value_threshold(sigma);
   // Per-bin decision once, then a byte lookup per pixel.
   std::vector<unsigned char> fg(table_.size());
-  for (std::size_t i = 0; i < table_.size(); ++i) fg[i] = table_[i] < thr ? 255 : 0;
+  if (shadow_floor >= 1) {
+    for (std::size_t i = 0; i < table_.size(); ++i) fg[i] = table_[i] < thr ? 255 : 0;
+  } else {  // the bin centre's distance to the shadow segment
+    const double w = 256.0 / bins_;
+    std::size_t k = 0;
+    for (int b = 0; b < bins_; ++b)
+      for (int g = 0; g < bins_; ++g)
+        for (int r = 0; r < bins_; ++r, ++k) {
+          const cv::Vec3d c((b + 0.5) * w - 0.5, (g + 0.5) * w - 0.5, (r + 0.5) * w - 0.5);
+          fg[k] = table_[k] < thr && colour_distance(c, shadow_floor) > sigma ? 255 : 0;
+        }
+  }
   int shift = 0;
   while ((256 >> shift) > bins_) ++shift;
   const bool pow2 = (256 >> shift) == bins_;
@@ -116,15 +319,22 @@ cv::Mat BackgroundModel::foreground(const cv::Mat& bgr, double sigma) const {
   return out;
 }
 
-cv::Mat BackgroundModel::distance(const cv::Mat& bgr, const cv::Rect& roi) const {
+cv::Mat BackgroundModel::distance(const cv::Mat& bgr, const cv::Rect& roi, double shadow_floor) const {
   CV_Assert(bgr.type() == CV_8UC3);
+  CV_Assert(shadow_floor > 0 && shadow_floor <= 1);
   cv::Mat out(roi.size(), CV_32F);
   const cv::Matx33d& A = icov_;
+  const cv::Vec3d Amu = icov_ * mean_;
+  const double mAm = mean_.dot(Amu);
   for (int y = 0; y < roi.height; ++y) {
     const auto* p = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
     auto* o = out.ptr<float>(y);
     for (int x = 0; x < roi.width; ++x) {
-      const double v0 = p[x][0] - mean_[0], v1 = p[x][1] - mean_[1], v2 = p[x][2] - mean_[2];
+      // The nearest point a * mean of the shadow segment (a = 1 without shadows).
+      const double a = shadow_floor >= 1 || !(mAm > 0)
+                           ? 1.0
+                           : std::clamp((p[x][0] * Amu[0] + p[x][1] * Amu[1] + p[x][2] * Amu[2]) / mAm, shadow_floor, 1.0);
+      const double v0 = p[x][0] - a * mean_[0], v1 = p[x][1] - a * mean_[1], v2 = p[x][2] - a * mean_[2];
       const double d2 = A(0, 0) * v0 * v0 + A(1, 1) * v1 * v1 + A(2, 2) * v2 * v2 +
                         2 * (A(0, 1) * v0 * v1 + A(0, 2) * v0 * v2 + A(1, 2) * v1 * v2);
       o[x] = static_cast<float>(std::sqrt(std::max(0.0, d2)));
@@ -143,6 +353,30 @@ void BackgroundModel::save(const std::filesystem::path& path) const {
     fs << "mean" << cv::Mat(mean_);
     fs << "covariance" << cv::Mat(cov_);
     fs << "table" << cv::Mat(1, static_cast<int>(table_.size()), CV_64F, const_cast<double*>(table_.data()));
+    fs << "outlier_fraction" << outlier_fraction_ << "bimodality" << bimodality_;
+    fs << "warnings" << "[";
+    for (const auto& w : warnings_) fs << w;
+    fs << "]";
+    if (!mask_.empty()) {
+      // Run-length rows (y, x_begin, x_end) of the mask: a sheet's mask is a few
+      // thousand numbers, where FileStorage's text of the raw mask is megabytes.
+      std::vector<int> runs;
+      for (int y = 0; y < mask_.rows; ++y) {
+        const auto* m = mask_.ptr<unsigned char>(y);
+        for (int x = 0; x < mask_.cols;) {
+          if (!m[x]) {
+            ++x;
+            continue;
+          }
+          int e = x;
+          while (e < mask_.cols && m[e]) ++e;
+          runs.insert(runs.end(), {y, x, e});
+          x = e;
+        }
+      }
+      fs << "mask_size" << cv::Size(mask_.cols, mask_.rows);
+      fs << "mask_runs" << cv::Mat(static_cast<int>(runs.size() / 3), 3, CV_32S, runs.data());
+    }
     fs << "}";
   };
   const std::string name = path.filename().string();
@@ -220,10 +454,10 @@ BackgroundModel BackgroundModel::load(const std::filesystem::path& path) {
     if (root["format_version"].empty() || !root["format_version"].isInt())
       throw InputError(fmt::format("{}: background model has no format_version", src));
     const int version = static_cast<int>(root["format_version"]);
-    if (version != kBackgroundFormatVersion)
-      throw InputError(fmt::format("{}: background model format version {}, this jig reads version {} (relearn it with "
-                                   "`jig bg learn`)",
-                                   src, version, kBackgroundFormatVersion));
+    if (version < kOldestBackgroundFormatVersion || version > kBackgroundFormatVersion)
+      throw InputError(fmt::format("{}: background model format version {}, this jig reads versions {} to {} (relearn "
+                                   "it with `jig bg learn`)",
+                                   src, version, kOldestBackgroundFormatVersion, kBackgroundFormatVersion));
     if (!root["bins"].isInt()) throw InputError(fmt::format("{}: bins: expected an integer in [4, 128]", src));
     m.bins_ = static_cast<int>(root["bins"]);
     if (!root["pixel_count"].isReal() && !root["pixel_count"].isInt())
@@ -261,6 +495,42 @@ BackgroundModel BackgroundModel::load(const std::filesystem::path& path) {
       if (!(std::abs(t[i] - m.table_[i]) <= 1e-9 * std::max(1e-300, m.table_[i]) + 1e-300))
         throw InputError(fmt::format("{}: table does not match the stored Gaussian (bin {}: {} vs {})", src, i, t[i],
                                      m.table_[i]));
+    if (version >= 2) {
+      for (const char* key : {"outlier_fraction", "bimodality"})
+        if (!root[key].empty() && !root[key].isReal() && !root[key].isInt())
+          throw InputError(fmt::format("{}: {}: expected a number", src, key));
+      m.outlier_fraction_ = root["outlier_fraction"].empty() ? 0.0 : static_cast<double>(root["outlier_fraction"]);
+      m.bimodality_ = root["bimodality"].empty() ? 0.0 : static_cast<double>(root["bimodality"]);
+      const cv::FileNode w = root["warnings"];
+      if (!w.empty()) {
+        if (!w.isSeq()) throw InputError(fmt::format("{}: warnings: expected a list of strings", src));
+        for (const auto& e : w) {
+          if (!e.isString()) throw InputError(fmt::format("{}: warnings: expected a list of strings", src));
+          m.warnings_.push_back(static_cast<std::string>(e));
+        }
+      }
+      if (!root["mask_size"].empty()) {
+        cv::Size size;
+        cv::Mat runs;
+        root["mask_size"] >> size;
+        root["mask_runs"] >> runs;
+        if (size.width < 1 || size.height < 1 || size.width > kMaxMaskSide || size.height > kMaxMaskSide)
+          throw InputError(fmt::format("{}: mask_size: {}x{} is not an image size (1..{} px a side)", src, size.width,
+                                       size.height, kMaxMaskSide));
+        if (!runs.empty() && (runs.type() != CV_32S || runs.cols != 3))
+          throw InputError(fmt::format("{}: mask_runs: expected rows of 3 integers (y, x_begin, x_end)", src));
+        m.mask_ = cv::Mat::zeros(size, CV_8U);
+        for (int i = 0; i < runs.rows; ++i) {
+          const int y = runs.at<int>(i, 0), x0 = runs.at<int>(i, 1), x1 = runs.at<int>(i, 2);
+          if (y < 0 || y >= size.height || x0 < 0 || x1 > size.width || x0 >= x1)
+            throw InputError(fmt::format("{}: mask_runs: row {} ({}, {}, {}) is outside the {}x{} mask", src, i, y, x0,
+                                         x1, size.width, size.height));
+          m.mask_.row(y).colRange(x0, x1).setTo(255);
+        }
+        if (cv::countNonZero(m.mask_) == 0)
+          throw InputError(fmt::format("{}: mask_runs: the mask is empty (no pixel to look at)", src));
+      }
+    }
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: not a readable background model ({})", src, e.err));
   }

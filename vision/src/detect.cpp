@@ -101,6 +101,18 @@ Vec2d centroid_of(const std::vector<Vec2d>& p) {
   return {cx / (3 * a), cy / (3 * a)};
 }
 
+// The pixel of component `label` farthest from its outside (L2 distance transform
+// of the component in its box, padded by 1 px so the box edge counts as outside).
+Vec2d inside_pixel(const cv::Mat& labels, int label, const cv::Rect& box) {
+  cv::Mat comp;
+  cv::copyMakeBorder(cv::Mat(labels(box) == label), comp, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::Mat dist;
+  cv::distanceTransform(comp, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::Point at;
+  cv::minMaxLoc(dist, nullptr, nullptr, nullptr, &at);
+  return {static_cast<double>(box.x + at.x - 1), static_cast<double>(box.y + at.y - 1)};
+}
+
 // Largest external contour of a binary image.
 std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
   std::vector<std::vector<cv::Point>> cs;
@@ -119,11 +131,11 @@ std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
 
 // Sub-pixel contour of component `label` [image px].
 std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, int label, const cv::Rect& roi,
-                                    const BackgroundModel& model, int U) {
+                                    const BackgroundModel& model, int U, double shadow_floor) {
   const cv::Mat lab = labels(roi);
   const cv::Mat comp = lab == label;
   const cv::Mat others = (lab != label) & (lab != 0);
-  const cv::Mat f = model.distance(bgr, roi);
+  const cv::Mat f = model.distance(bgr, roi, shadow_floor);
   cv::Mat inner;
   cv::erode(comp, inner, disk(kInnerErode));
   if (cv::countNonZero(inner) < 5) inner = comp;
@@ -324,13 +336,32 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
   if (!p.region.empty() && p.region.size() != bgr.size())
     throw InputError(fmt::format("region mask is {}x{}, the image is {}x{}", p.region.cols, p.region.rows, bgr.cols,
                                  bgr.rows));
+  const double shadow_floor = p.shadow_floor < 0 ? model.default_shadow_floor() : p.shadow_floor;
+  if (!(shadow_floor > 0 && shadow_floor <= 1))
+    throw InputError(fmt::format("shadow floor {}: must be in (0, 1] (the darkest a shadow leaves the sheet; 1: no shadows)",
+                                 p.shadow_floor));
   Detection det;
+  det.shadow_floor = shadow_floor;
+  if (!p.region.empty()) {
+    det.region = p.region.channels() == 1 ? cv::Mat(p.region != 0) : cv::Mat();
+    if (det.region.empty()) {
+      cv::Mat g;
+      cv::cvtColor(p.region, g, cv::COLOR_BGR2GRAY);
+      det.region = g != 0;
+    }
+  } else if (p.use_model_mask && !model.mask().empty()) {
+    if (model.mask().size() != bgr.size())
+      throw InputError(fmt::format("the background model's mask is {}x{} (learnt with --mask), the image is {}x{}",
+                                   model.mask().cols, model.mask().rows, bgr.cols, bgr.rows));
+    det.region = model.mask();
+  }
   PhaseClock clock(det);
-  cv::Mat fg = model.foreground(bgr, p.threshold_sigma);
+  cv::Mat fg = model.foreground(bgr, p.threshold_sigma, shadow_floor);
   clock.lap("foreground");
-  if (!p.region.empty()) fg &= (p.region != 0);
+  if (!det.region.empty()) fg &= det.region;
   if (p.open_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_OPEN, disk(p.open_radius));
   if (p.close_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, disk(p.close_radius));
+  if (!det.region.empty()) fg &= det.region;  // closing may reach past the region's edge
   if (p.fill_holes) {
     // Background reachable from the border stays; everything else is object.
     cv::Mat pad;
@@ -348,6 +379,18 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
     det.warnings.push_back("no objects: no foreground in the image (nothing differs from the background model)");
     return det;
   }
+  // Components with a pixel next to the region's outside (8-neighbours): cut by the mask's edge.
+  std::vector<char> at_region_edge(static_cast<std::size_t>(n), 0);
+  if (!det.region.empty()) {
+    cv::Mat near_outside;
+    cv::dilate(det.region == 0, near_outside, cv::Mat());
+    for (int y = 0; y < fg.rows; ++y) {
+      const int* lab = det.labels.ptr<int>(y);
+      const unsigned char* e = near_outside.ptr<unsigned char>(y);
+      for (int x = 0; x < fg.cols; ++x)
+        if (lab[x] > 0 && e[x]) at_region_edge[static_cast<std::size_t>(lab[x])] = 1;
+    }
+  }
   int small = 0;
   const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
   for (int l = 1; l < n; ++l) {
@@ -359,10 +402,26 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
       ++small;
       continue;
     }
-    if (area > max_area) {
-      det.warnings.push_back(fmt::format(
-          "component at ({:.0f}, {:.0f}) px, area {:.0f} px, is larger than the maximum {:.0f} px: dropped", c.x, c.y,
-          area, max_area));
+    const bool at_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
+    std::string reason;
+    if (area > max_area)
+      reason = fmt::format("larger than the maximum area {:.0f} px", max_area);
+    else if (at_border && !p.keep_edge_components)
+      reason = "touches the image border (only partly seen)";
+    else if (at_region_edge[static_cast<std::size_t>(l)] && !p.keep_edge_components)
+      reason = "touches the edge of the mask (only partly inside)";
+    if (!reason.empty()) {
+      DroppedComponent d;
+      d.label = l;
+      d.area_px = area;
+      d.centroid_px = c;
+      d.inside_px = inside_pixel(det.labels, l, box);
+      d.box = {box.x, box.y, box.width, box.height};
+      d.reason = reason;
+      if (area > max_area)  // the others are listed in `dropped` only: a desk at the border is no surprise
+        det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px, area {:.0f} px, is {}: dropped", l, c.x,
+                                           c.y, area, reason));
+      det.dropped.push_back(std::move(d));
       continue;
     }
     DetectedObject o;
@@ -370,7 +429,8 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
     o.area_px = area;
     o.centroid_px = c;
     o.box = {box.x, box.y, box.width, box.height};
-    o.touches_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
+    o.touches_border = at_border;
+    o.inside_px = inside_pixel(det.labels, l, box);
     const cv::Rect roi = cv::Rect(box.x - kRoiPad, box.y - kRoiPad, box.width + 2 * kRoiPad, box.height + 2 * kRoiPad) & whole;
     // Touching objects merge into one component: a neck that an erosion cuts shows it ...
     bool merge_warned = false;
@@ -390,7 +450,7 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
       }
     }
     clock.lap("merge checks");
-    o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.upsample)
+    o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.upsample, shadow_floor)
                               : pixel_contour(det.labels, l, roi);
     if (o.contour_px.size() < 3) o.contour_px = pixel_contour(det.labels, l, roi);
     // ... or a waist in the outline (shadows excluded: the sub-pixel outline).
@@ -427,9 +487,15 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
   return det;
 }
 
-cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::Calibration* calib, double scale) {
+cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::Calibration* calib, double scale,
+                     const OverlayMarks* marks) {
   const cv::Mat bgr = to_bgr(bgr_in, "image");
   cv::Mat out = bgr.clone();
+  if (!det.region.empty() && det.region.size() == bgr.size()) {  // outside the mask: dimmed
+    cv::Mat dim;
+    cv::addWeighted(bgr, 0.35, cv::Mat::zeros(bgr.size(), bgr.type()), 0.65, 0, dim);
+    dim.copyTo(out, det.region == 0);
+  }
   if (!det.foreground.empty()) {
     cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(255, 0, 255));
     cv::Mat blend;
@@ -442,9 +508,32 @@ cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::C
     return cv::Point(static_cast<int>(std::lround((q.x + 0.5) * scale * (1 << kShift) - 0.5 * (1 << kShift))),
                      static_cast<int>(std::lround((q.y + 0.5) * scale * (1 << kShift) - 0.5 * (1 << kShift))));
   };
+  auto Pi = [&](Vec2d q) {  // whole pixels of the scaled picture
+    return cv::Point(static_cast<int>(std::lround((q.x + 0.5) * scale - 0.5)), static_cast<int>(std::lround((q.y + 0.5) * scale - 0.5)));
+  };
   const int thick = std::max(1, static_cast<int>(std::lround(1.2 * scale)));
   const int dot = std::max(1 << kShift, static_cast<int>(std::lround(2.0 * scale * (1 << kShift))));
-  for (const auto& o : det.objects) {
+  auto label = [&](const std::string& text, cv::Point at, double size, cv::Scalar colour) {
+    int base = 0;
+    const cv::Size ts = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, size, 2, &base);
+    at.x = std::clamp(at.x, 2, std::max(2, out.cols - ts.width - 2));
+    at.y = std::clamp(at.y, ts.height + 2, std::max(ts.height + 2, out.rows - base - 2));
+    cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, size, cv::Scalar(0, 0, 0), 4, cv::LINE_AA);
+    cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, size, colour, 2, cv::LINE_AA);
+  };
+  // Dropped components: grey outline (whole pixels) and why.
+  for (const auto& d : det.dropped) {
+    const cv::Rect box(d.box.x, d.box.y, d.box.width, d.box.height);
+    std::vector<std::vector<cv::Point>> cs;
+    cv::findContours(cv::Mat(det.labels(box) == d.label), cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, box.tl());
+    for (auto& c : cs)
+      for (auto& q : c) q = P({static_cast<double>(q.x), static_cast<double>(q.y)});
+    cv::polylines(out, cs, true, cv::Scalar(160, 160, 160), thick, cv::LINE_AA, kShift);
+    const std::string why = d.reason.substr(0, d.reason.find(" ("));
+    label(fmt::format("{} dropped: {}", d.label, why), Pi(d.inside_px), 0.45, cv::Scalar(200, 200, 200));
+  }
+  for (std::size_t i = 0; i < det.objects.size(); ++i) {
+    const auto& o = det.objects[i];
     std::vector<cv::Point> c;
     for (const auto& q : o.contour_px) c.push_back(P(q));
     cv::polylines(out, std::vector<std::vector<cv::Point>>{c}, true, cv::Scalar(0, 255, 255), thick, cv::LINE_AA, kShift);
@@ -454,10 +543,28 @@ cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::C
       cv::polylines(out, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(0, 0, 255), thick, cv::LINE_AA, kShift);
       for (const auto& q : poly) cv::circle(out, q, dot, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA, kShift);
     }
-    const std::string text = std::to_string(o.label);
-    const cv::Point at(static_cast<int>(o.centroid_px.x * scale) - 6, static_cast<int>(o.centroid_px.y * scale) + 6);
-    cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 4, cv::LINE_AA);
-    cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+    const std::string name = marks && i < marks->names.size() && !marks->names[i].empty()
+                                 ? fmt::format("{} ({})", marks->names[i], o.label)
+                                 : std::to_string(o.label);
+    const cv::Point at = Pi(o.inside_px);
+    cv::drawMarker(out, at, cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 9, 1, cv::LINE_AA);
+    label(name, at + cv::Point(6, 6), 0.7, cv::Scalar(255, 255, 255));
+  }
+  if (marks) {
+    for (const auto& [role, q] : marks->clicks) {
+      cv::drawMarker(out, Pi(q), cv::Scalar(0, 255, 0), cv::MARKER_TILTED_CROSS, 16, 2, cv::LINE_AA);
+      label(fmt::format("click {}", role), Pi(q) + cv::Point(8, -8), 0.5, cv::Scalar(0, 255, 0));
+    }
+    const cv::Scalar pair_colour[2] = {cv::Scalar(255, 128, 0), cv::Scalar(0, 128, 255)};
+    for (std::size_t k = 0; k < marks->point_pairs_px.size(); ++k) {
+      const auto& pp = marks->point_pairs_px[k];
+      const cv::Scalar col = pair_colour[k % 2];
+      cv::line(out, P(pp[0]), P(pp[1]), col, 1, cv::LINE_AA, kShift);
+      for (int j = 0; j < 2; ++j) {
+        cv::circle(out, P(pp[static_cast<std::size_t>(j)]), 4 * (1 << kShift), col, 2, cv::LINE_AA, kShift);
+        label(fmt::format("p{}{}", k + 1, j == 0 ? "a" : "b"), Pi(pp[static_cast<std::size_t>(j)]) + cv::Point(6, 14), 0.45, col);
+      }
+    }
   }
   return out;
 }

@@ -67,6 +67,24 @@ std::vector<calib::PointPair> calibration_pairs(const CameraModel& cam, int n, d
   return out;
 }
 
+cv::Mat coverage(const std::vector<Vec2d>& polygon_mm, const CameraModel& camera, int supersample) {
+  const auto H = camera.pixel_from_table();
+  const int S = std::max(1, supersample);
+  constexpr int kShift = 8;
+  std::vector<cv::Point> pts;
+  for (const auto& q : polygon_mm) {
+    const Vec2d v = apply_h(H, q);
+    pts.emplace_back(static_cast<int>(std::lround(((v.x + 0.5) * S - 0.5) * (1 << kShift))),
+                     static_cast<int>(std::lround(((v.y + 0.5) * S - 0.5) * (1 << kShift))));
+  }
+  cv::Mat big = cv::Mat::zeros(camera.height * S, camera.width * S, CV_8U);
+  cv::fillPoly(big, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, kShift);
+  cv::Mat cov;
+  big.convertTo(big, CV_32F, 1.0 / 255.0);
+  cv::resize(big, cov, {camera.width, camera.height}, 0, 0, cv::INTER_AREA);
+  return cov;
+}
+
 cv::Mat render(const std::vector<RenderObject>& objects, const RenderParams& p) {
   const int W = p.camera.width, Hh = p.camera.height;
   const auto H = p.camera.pixel_from_table();
@@ -127,7 +145,17 @@ cv::Mat render(const std::vector<RenderObject>& objects, const RenderParams& p) 
   cv::Mat img(Hh, W, CV_32FC3);
   const cv::Vec3f sheet(static_cast<float>(p.sheet_bgr[0]), static_cast<float>(p.sheet_bgr[1]),
                         static_cast<float>(p.sheet_bgr[2]));
+  const cv::Vec3f desk(static_cast<float>(p.desk_bgr[0]), static_cast<float>(p.desk_bgr[1]),
+                       static_cast<float>(p.desk_bgr[2]));
   const cv::Mat sheet_tex = smooth_noise(img.size(), rng, 80);
+  // The sheet's coverage (1 everywhere without an outline); the desk has a grain.
+  cv::Mat sheet_cover;
+  cv::Mat grain;
+  if (!p.sheet_mm.empty()) {
+    (void)Polygon::from_points(p.sheet_mm, "sheet");
+    sheet_cover = coverage(p.sheet_mm, p.camera, 4);
+    grain = smooth_noise(img.size(), rng, 6);
+  }
   for (int y = 0; y < Hh; ++y)
     for (int x = 0; x < W; ++x) {
       const double u = x / (W - 1.0) - 0.5, v = y / (Hh - 1.0) - 0.5;
@@ -135,7 +163,12 @@ cv::Mat render(const std::vector<RenderObject>& objects, const RenderParams& p) 
                            0.01 * sheet_tex.at<float>(y, x);
       const float a = cover_all.at<float>(y, x);
       const float sh = static_cast<float>(1.0 - p.shadow_strength * shadow.at<float>(y, x));
-      img.at<cv::Vec3f>(y, x) = (sheet * (sh * (1.0f - a)) + obj_col.at<cv::Vec3f>(y, x)) * static_cast<float>(light);
+      cv::Vec3f ground = sheet;
+      if (!sheet_cover.empty()) {
+        const float c = sheet_cover.at<float>(y, x);
+        ground = sheet * c + desk * ((1.0f - c) * (1.0f + 0.08f * grain.at<float>(y, x)));
+      }
+      img.at<cv::Vec3f>(y, x) = (ground * (sh * (1.0f - a)) + obj_col.at<cv::Vec3f>(y, x)) * static_cast<float>(light);
     }
   if (p.blur_px > 0) cv::GaussianBlur(img, img, {0, 0}, p.blur_px);
   cv::Mat noise(img.size(), CV_32FC3);

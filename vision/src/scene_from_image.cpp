@@ -32,33 +32,45 @@ double dist_to(const std::vector<Vec2d>& poly, Vec2d p) {
 }  // namespace
 
 int object_at(const Detection& det, const calib::Calibration& calib, Vec2d p, bool units_mm) {
+  // 1. The component whose pixel it is (in pixels; in mm, the pixel it maps to).
+  const Vec2d q = units_mm ? calib.to_pixel(p) : p;
+  const int u = static_cast<int>(std::lround(q.x)), v = static_cast<int>(std::lround(q.y));
+  if (u >= 0 && v >= 0 && u < det.labels.cols && v < det.labels.rows)
+    for (std::size_t i = 0; i < det.objects.size(); ++i)
+      if (det.labels.at<int>(v, u) == det.objects[i].label) return static_cast<int>(i);
+  // 2. The smallest object whose outer outline holds it (a click in a hole, or inside a nested one).
   int best = -1;
+  double best_area = 1e300;
+  for (std::size_t i = 0; i < det.objects.size(); ++i) {
+    const auto& o = det.objects[i];
+    const bool in = units_mm ? !o.polygon_mm.empty() && inside(o.polygon_mm, p) : inside(o.contour_px, p);
+    if (in && o.area_px < best_area) best_area = o.area_px, best = static_cast<int>(i);
+  }
+  if (best >= 0) return best;
+  // 3. The nearest outline within kPickTolerancePx.
   double best_d = 1e300;
   for (std::size_t i = 0; i < det.objects.size(); ++i) {
     const auto& o = det.objects[i];
-    if (units_mm) {
-      if (!o.polygon_mm.empty() && inside(o.polygon_mm, p)) return static_cast<int>(i);
-      const double d = o.polygon_mm.empty() ? 1e300 : dist_to(o.polygon_mm, p) / calib.mm_per_px(calib.to_pixel(p));
-      if (d < best_d) best_d = d, best = static_cast<int>(i);
-    } else {
-      const int u = static_cast<int>(std::lround(p.x)), v = static_cast<int>(std::lround(p.y));
-      if (u >= 0 && v >= 0 && u < det.labels.cols && v < det.labels.rows && det.labels.at<int>(v, u) == o.label)
-        return static_cast<int>(i);
-      if (inside(o.contour_px, p)) return static_cast<int>(i);
-      const double d = dist_to(o.contour_px, p);
-      if (d < best_d) best_d = d, best = static_cast<int>(i);
-    }
+    const double d = units_mm ? (o.polygon_mm.empty() ? 1e300 : dist_to(o.polygon_mm, p) / calib.mm_per_px(q))
+                              : dist_to(o.contour_px, p);
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
   }
   return best_d <= kPickTolerancePx ? best : -1;
 }
 
 Scene build_scene(const Detection& det, const calib::Calibration& calib, const GoalSpec& g, const std::string& source) {
+  return build_image_scene(det, calib, g, source).scene;
+}
+
+ImageScene build_image_scene(const Detection& det, const calib::Calibration& calib, const GoalSpec& g,
+                             const std::string& source) {
   const char* unit = g.units_mm ? "mm" : "px";
   auto describe = [&]() {
     std::string s;
     for (const auto& o : det.objects)
-      s += g.units_mm ? fmt::format(" {} at ({:.1f}, {:.1f}) mm;", o.label, o.centroid_mm.x, o.centroid_mm.y)
-                      : fmt::format(" {} at ({:.0f}, {:.0f}) px;", o.label, o.centroid_px.x, o.centroid_px.y);
+      s += g.units_mm ? fmt::format(" {} at ({:.1f}, {:.1f}) mm;", o.label, calib.to_table(o.inside_px).x,
+                                    calib.to_table(o.inside_px).y)
+                      : fmt::format(" {} at ({:.0f}, {:.0f}) px;", o.label, o.inside_px.x, o.inside_px.y);
     return s.empty() ? std::string(" none") : s;
   };
   auto pick = [&](const char* role, Vec2d p) {
@@ -74,8 +86,11 @@ Scene build_scene(const Detection& det, const calib::Calibration& calib, const G
   if (is >= 0 && (is == ia || is == ib))
     throw InputError(fmt::format("{}: support and {} pick the same object ({})", source, is == ia ? "a" : "b",
                                  det.objects[is].label));
+  ImageScene out;
+  out.body_ids.assign(det.objects.size(), "");
   Scene s;
   auto body = [&](int k, std::string id) {
+    out.body_ids[static_cast<std::size_t>(k)] = id;
     Body b;
     b.id = std::move(id);
     b.polygon = det.objects[static_cast<std::size_t>(k)].polygon_mm;
@@ -109,7 +124,14 @@ Scene build_scene(const Detection& det, const calib::Calibration& calib, const G
   if (g.clearance) s.clearance = *g.clearance;
   if (g.support_friction) s.support_friction = *g.support_friction;
   // Round trip through the validating parser: what we write is what `jig plan` reads.
-  return parse_scene(scene_to_json(s), source + " (scene)");
+  out.scene = parse_scene(scene_to_json(s), source + " (scene)");
+  out.marks.names = out.body_ids;
+  auto px = [&](Vec2d p) { return g.units_mm ? calib.to_pixel(p) : p; };
+  if (g.support) out.marks.clicks.emplace_back("support", px(*g.support));
+  out.marks.clicks.emplace_back("a", px(g.a));
+  out.marks.clicks.emplace_back("b", px(g.b));
+  for (const auto& pp : g.point_pairs) out.marks.point_pairs_px.push_back({px(pp[0]), px(pp[1])});
+  return out;
 }
 
 }  // namespace jig::vision

@@ -29,7 +29,9 @@ struct RealCase {
   int open_radius = 1;
   int close_radius = 1;
   bool fill_holes = false;
-  // Verified by looking at the image:
+  double shadow_floor = -1;  // DetectParams::shadow_floor (negative: the model's default)
+  // Verified by looking at the image (objects touching the image border or the
+  // region's edge are dropped: only whole objects count):
   int count = 0;                 // objects found
   double min_area = 0, max_area = 0;  // each object's area in this range [px^2] (0, 0: not checked)
   // Cornell: human-labelled good grasp rectangles (cpos.txt); the test measures the
@@ -99,9 +101,14 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
     c.image = opencv / "smarties.png";
     c.background = {{{0, 0}, {230, 0}, {230, 170}, {0, 170}}};
     c.threshold_sigma = 25.0;  // soft grey shadows on the white card are not objects
-    // 14 candies; touching ones merge into 2 components (red+blue, red+brown+orange): 11 objects.
-    c.count = 11;
-    c.min_area = 600, c.max_area = 3200;  // single candies (the 2 cut by the border ~700-1100)
+    // The card is white, so the shadow test is off by default (a dark grey object would pass
+    // for a shadow); these candies are all coloured, so it is on here: it separates the
+    // candies their shadows joined.
+    c.shadow_floor = kDefaultShadowFloor;
+    // 14 candies: 5 touch the image border (dropped, in 4 components); of the 9 left, two
+    // touching ones (red + blue, right) make one component: 8 objects, a merge warning.
+    c.count = 8;
+    c.min_area = 1800, c.max_area = 3200;  // single candies (~2300 px); the merged pair is above
     c.merged_warning = true;
     out.push_back(c);
   }
@@ -117,8 +124,10 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
     c.region = {{{0, 16}, {383, 16}, {383, 302}, {0, 302}}};  // the top rows are a bright band, not cloth
     c.threshold_sigma = 2.5;
     c.min_area_px = 300;
-    // 24 coins: 22 found alone, one dim coin (bottom left) in 2 pieces, two close coins (bottom) as one.
-    c.count = 24;
+    // 24 coins: 3 touch the image border or the region's edge (top right, and two at the
+    // right edge: dropped); of the 21 left, one dim coin (bottom left) is in 2 pieces and two
+    // close coins (bottom) are one component: 21 objects.
+    c.count = 21;
     c.min_area = 300, c.max_area = 3700;
     c.merged_warning = true;  // the two close coins at the bottom are reported as merged
     out.push_back(c);
@@ -148,6 +157,8 @@ inline DetectParams detect_params(const RealCase& c, cv::Size image_size) {
   dp.open_radius = c.open_radius;
   dp.close_radius = c.close_radius;
   dp.fill_holes = c.fill_holes;
+  dp.shadow_floor = c.shadow_floor;
+  dp.use_model_mask = false;  // the case says where to look (its learning region is where the background is)
   if (!c.region.empty()) dp.region = poly_mask(image_size, c.region, 4);
   return dp;
 }

@@ -9,8 +9,10 @@
 // the object's level (median inside) and the background's (median of a ring
 // outside). The iso-line of the bilinearly interpolated d is traced on a grid
 // upsampled `upsample` times and each point is then moved onto the iso-line.
+#include <array>
 #include <opencv2/core/mat.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "jig/calib/calibration.hpp"
@@ -40,7 +42,12 @@ struct DetectParams {
   int upsample = 4;              // grid refinement for tracing the iso-line (1..8); points are then moved onto it
   double simplify_mm = 0.1;      // polygon simplification tolerance [mm]; 0 = none
   NormalSource normals = NormalSource::mask_gradient;
-  cv::Mat region;                // optional CV_8U, image size: where to look (non-zero)
+  cv::Mat region;                // optional CV_8U, image size: where to look (non-zero); empty: the model's mask
+  bool use_model_mask = true;    // with no region, look only inside the mask the model was learnt with
+  // A colour darkened to this fraction of the sheet's, its chromaticity kept, is background
+  // (1: off); negative: the model's default_shadow_floor() (on for a coloured sheet).
+  double shadow_floor = -1.0;
+  bool keep_edge_components = false;  // keep components touching the image border or the region's edge
 };
 
 struct BoxPx {
@@ -49,6 +56,7 @@ struct BoxPx {
 
 struct DetectedObject {
   int label = 0;                     // component label in `Detection::labels` (1-based)
+  Vec2d inside_px;                   // a pixel centre inside the component, farthest from its edge (what to click) [px]
   double area_px = 0.0;              // pixel count of the component [px^2]
   Vec2d centroid_px;                 // [px]
   BoxPx box;                         // [px]
@@ -60,10 +68,23 @@ struct DetectedObject {
   Vec2d centroid_mm;                 // of polygon_mm [mm]
 };
 
+// A component that is not an object, and why.
+struct DroppedComponent {
+  int label = 0;         // in `Detection::labels`
+  double area_px = 0.0;  // [px^2]
+  Vec2d centroid_px;     // [px]
+  Vec2d inside_px;       // [px] a pixel inside it
+  BoxPx box;             // [px]
+  std::string reason;    // "touches the image border", "touches the edge of the mask", "larger than ..."
+};
+
 struct Detection {
   cv::Mat foreground;                  // CV_8U 255/0 after morphology
   cv::Mat labels;                      // CV_32S component labels (0 = background)
+  cv::Mat region;                      // where it looked (CV_8U; empty: the whole image)
+  double shadow_floor = 1.0;           // the shadow floor used (1: no shadow test)
   std::vector<DetectedObject> objects; // sorted by label
+  std::vector<DroppedComponent> dropped;  // components above min_area_px that are not objects, sorted by label
   std::vector<std::string> warnings;   // merged components, no foreground, dropped components...
   // Wall time per phase [ms]: foreground, morphology, components, merge checks,
   // contours, polygons, normals (summed over objects).
@@ -76,7 +97,10 @@ struct Detection {
 // breaks into pieces (textured, many-coloured) fall back to the mask's outline.
 // Warnings: no foreground, only specks, oversized components, merged objects
 // (a neck that an erosion cuts, or a waist in the outline), non-simple outlines.
-// Throws InputError when params.region has the wrong size or params are out of range.
+// Components touching the image border, or the edge of the region (params.region, else
+// the model's mask), are only partly seen: they are dropped, and listed with why.
+// Throws InputError when params.region or the model's mask has the wrong size or
+// params are out of range.
 // An image without foreground gives no objects and a warning.
 Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::Calibration* calib,
                  const DetectParams& params = {});
@@ -86,8 +110,18 @@ Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::
 // point, or from the contour polygon itself (then `mask` is unused).
 std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& contour_px, const cv::Mat& mask, NormalSource source);
 
-// Overlay: foreground tinted, component ids, contours/polygons drawn on the image.
+// What the overlay names and marks, besides the components.
+struct OverlayMarks {
+  std::vector<std::string> names;                     // per det.objects index: its scene id ("": the component number)
+  std::vector<std::pair<std::string, Vec2d>> clicks;  // a label ("support", "a", "b") and the clicked pixel [px]
+  std::vector<std::array<Vec2d, 2>> point_pairs_px;   // each goal point pair: a-point, b-point [px]
+};
+
+// Overlay: foreground tinted, each object named (its scene id in marks, else its
+// component number) with its pixel inside, contours/polygons drawn; dropped
+// components outlined in grey with why; clicks and point pairs marked.
 // `scale` resizes the picture (e.g. 0.5 to keep files small).
-cv::Mat draw_overlay(const cv::Mat& bgr, const Detection& det, const calib::Calibration* calib, double scale = 1.0);
+cv::Mat draw_overlay(const cv::Mat& bgr, const Detection& det, const calib::Calibration* calib, double scale = 1.0,
+                     const OverlayMarks* marks = nullptr);
 
 }  // namespace jig::vision

@@ -36,11 +36,13 @@ struct CameraModel {
 struct RenderParams {
   CameraModel camera;
   cv::Scalar sheet_bgr{70, 150, 55};  // green sheet [grey level]
+  std::vector<Vec2d> sheet_mm;        // the sheet's outline, table frame [mm]; empty: the sheet fills the view
+  cv::Scalar desk_bgr{80, 120, 160};  // the desk around the sheet (wood) [grey level]
   double gradient = 0.25;             // relative brightness change across the image
   double vignette = 0.10;             // relative darkening at the corners
-  double shadow_strength = 0.30;      // fraction of light removed under a full shadow
+  double shadow_strength = 0.30;      // fraction of light removed under a full shadow (on sheet and desk)
   Vec2d shadow_offset_mm{3.0, -2.5};  // light from the upper left
-  double shadow_blur_mm = 3.0;        // softness (Gaussian sigma) [mm]
+  double shadow_blur_mm = 3.0;        // softness (Gaussian sigma) [mm]; 0: a hard shadow
   double blur_px = 0.9;               // optics blur (Gaussian sigma) [px]
   double noise = 3.0;                 // sensor noise sigma [grey level]
   int supersample = 8;                // coverage anti-aliasing per axis
@@ -49,6 +51,8 @@ struct RenderParams {
 
 // Renders the objects (empty list: a background image). Throws InputError
 // on an invalid polygon (names it).
+// Coverage [0, 1] of each pixel by a polygon [mm] seen by the camera (anti-aliased, `supersample` per axis).
+cv::Mat coverage(const std::vector<Vec2d>& polygon_mm, const CameraModel& camera, int supersample = 8);
 cv::Mat render(const std::vector<RenderObject>& objects, const RenderParams& params);
 
 // Exact correspondences for calibration: table points on a grid of n x n over

@@ -22,7 +22,18 @@ namespace jig::vision {
 Scene build_scene(const Detection& det, const calib::Calibration& calib, const GoalSpec& goal,
                   const std::string& source = "goal");
 
-// Index into det.objects of the object at a point (pixel or mm), or -1.
+// The scene and which object became which body.
+struct ImageScene {
+  Scene scene;
+  std::vector<std::string> body_ids;  // per det.objects index: its scene id ("" when not in the scene)
+  OverlayMarks marks;                 // body_ids, the clicks and the point pairs [px], for draw_overlay
+};
+ImageScene build_image_scene(const Detection& det, const calib::Calibration& calib, const GoalSpec& goal,
+                             const std::string& source = "goal");
+
+// Index into det.objects of the object at a point (pixel or mm), or -1: the object
+// whose pixel it is; else the smallest whose outer outline (holes included) holds it;
+// else the nearest within 3 px.
 int object_at(const Detection& det, const calib::Calibration& calib, Vec2d point, bool units_mm);
 
 }  // namespace jig::vision
