@@ -19,7 +19,7 @@
 #include <random>
 #include <set>
 
-#include "demo_case.hpp"
+#include "table_case.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/geometry/scene_io.hpp"
@@ -52,26 +52,9 @@ CliRun jig_cli(const std::string& args) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_file(o), read_file(e)};
 }
 
-// The demo bodies on a sheet smaller than the view (the desk around it), lit with
-// shadows of `strength` (fraction of light removed), hard (blur 0) or soft.
-struct Table {
-  demo::DemoScene d;
-  Scene truth;
-  std::vector<Vec2d> sheet_mm;
-};
-Table make_table(double strength, double blur_mm) {
-  Table t;
-  t.truth = read_scene(kDemo / "scene.json");
-  t.d = demo::demo_scene(t.truth);
-  const Vec2d c = t.d.params.camera.look_at_mm;
-  // The sheet: 30 mm around the marks' area, turned by 2 degrees; the desk shows around it.
-  t.sheet_mm = rectangle(c, (t.d.x1 - t.d.x0) + 60, (t.d.y1 - t.d.y0) + 60, 0.035);
-  t.d.params.sheet_mm = t.sheet_mm;
-  t.d.params.shadow_strength = strength;
-  t.d.params.shadow_blur_mm = blur_mm;
-  t.d.params.shadow_offset_mm = {4.0, -3.5};
-  return t;
-}
+using table::TableCase;
+using Table = TableCase;
+Table make_table(double strength, double blur_mm) { return table::make_table(read_scene(kDemo / "scene.json"), strength, blur_mm); }
 
 // The files a user has: empty-table shot, image, the sheet's mask (painted 4 px
 // inside its edge), the marks' POINTS.json and the clicks' GOAL.json.
@@ -82,21 +65,12 @@ void write_inputs(const Table& t, const fs::path& dir, std::uint64_t seed) {
   cv::imwrite((dir / "image.png").string(), render(t.d.objects, p));
   p.seed = seed + 1;
   cv::imwrite((dir / "empty.png").string(), render({}, p));
-  cv::Mat mask = coverage(t.sheet_mm, p.camera, 4) > 0.99f;
-  cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, {9, 9}));
-  cv::imwrite((dir / "mask.png").string(), mask);
+  cv::imwrite((dir / "mask.png").string(), table::sheet_mask(t));
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& pp : calibration_pairs(p.camera, t.d.grid, t.d.x0, t.d.x1, t.d.y0, t.d.y1))
     pairs.push_back({{pp.pixel.x, pp.pixel.y}, {pp.table.x, pp.table.y}});
   std::ofstream(dir / "points.json") << nlohmann::json{{"pairs", pairs}}.dump();
-  GoalSpec g;
-  g.support = p.camera.project(t.d.support);
-  g.a = p.camera.project(t.d.a);
-  g.b = p.camera.project(t.d.b);
-  for (std::size_t i = 0; i < 2; ++i)
-    g.point_pairs[i] = {p.camera.project(t.d.point_pairs[i][0]), p.camera.project(t.d.point_pairs[i][1])};
-  g.overlap = t.truth.goal.overlap;
-  std::ofstream(dir / "goal.json") << goal_to_json(g);
+  std::ofstream(dir / "goal.json") << goal_to_json(table::clicks(t));
 }
 
 // IoU of the scene's `support`, `a`, `b` against the truth bodies they were clicked on.

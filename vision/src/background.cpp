@@ -78,35 +78,18 @@ double mahalanobis2(const cv::Vec3d& x, const cv::Vec3d& mean, const cv::Matx33d
   return (v.t() * icov * v)(0);
 }
 
-// The robust fit: from the most frequent colour, alternate a fit and keeping the
-// colours within kRobustCutSigma, the covariance divided by the variance a
-// Gaussian keeps inside that cut (E[d^2 | d < c] / 3 = F5(c^2) / F3(c^2)).
+// The robust fit from a start set: alternate a fit and keeping the colours within
+// kRobustCutSigma, the covariance divided by the variance a Gaussian keeps inside
+// that cut (E[d^2 | d < c] / 3 = F5(c^2) / F3(c^2)), until the kept set is stable.
 // Returns the kept colours' flags; mean and cov (floor included) of the last fit.
-std::vector<char> robust_fit(const std::vector<ColourCount>& c, cv::Vec3d& mean, cv::Matx33d& cov, int* iterations) {
-  constexpr int kModeBin = 16;  // [grey level] bins of the histogram whose peak starts the fit
-  std::vector<long long> hist(16 * 16 * 16, 0);
-  auto bin_of = [&](const cv::Vec3d& v) {
-    return std::array<int, 3>{static_cast<int>(v[0]) / kModeBin, static_cast<int>(v[1]) / kModeBin,
-                              static_cast<int>(v[2]) / kModeBin};
-  };
-  for (const auto& x : c) {
-    const auto b = bin_of(x.bgr);
-    hist[static_cast<std::size_t>((b[0] * 16 + b[1]) * 16 + b[2])] += x.n;
-  }
-  const auto peak = static_cast<int>(std::max_element(hist.begin(), hist.end()) - hist.begin());
-  const int pb = peak / 256, pg = peak / 16 % 16, pr = peak % 16;
-  std::vector<char> keep(c.size(), 0);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const auto b = bin_of(c[i].bgr);
-    keep[i] = std::abs(b[0] - pb) <= 1 && std::abs(b[1] - pg) <= 1 && std::abs(b[2] - pr) <= 1;
-  }
+std::vector<char> robust_from(const std::vector<ColourCount>& c, std::vector<char> keep, cv::Vec3d& mean, cv::Matx33d& cov,
+                              long long& kept, int* iterations) {
   const double cut2 = kRobustCutSigma * kRobustCutSigma;
   const double kept_variance = chi2_cdf5(cut2) / chi2_cdf3(cut2);
-  long long n = 0;
   int it = 0;
   for (; it < 200; ++it) {
-    moments(c, keep, mean, cov, n);
-    if (it > 0) cov *= 1.0 / kept_variance;  // the first set is a box around the peak, not a cut
+    moments(c, keep, mean, cov, kept);
+    if (it > 0) cov *= 1.0 / kept_variance;  // the first set is a box around a peak, not a cut
     for (int a = 0; a < 3; ++a) cov(a, a) += kVarianceFloor;
     const cv::Matx33d icov = cov.inv(cv::DECOMP_CHOLESKY);
     bool changed = false;
@@ -117,8 +100,67 @@ std::vector<char> robust_fit(const std::vector<ColourCount>& c, cv::Vec3d& mean,
     }
     if (!changed) break;
   }
+  moments(c, keep, mean, cov, kept);
+  cov *= 1.0 / kept_variance;
+  for (int a = 0; a < 3; ++a) cov(a, a) += kVarianceFloor;
   if (iterations) *iterations = it + 1;
   return keep;
+}
+
+// The main colour: robust fits started at the peaks of a coarse histogram (its local
+// maxima, the 6 largest); the fit that keeps the most pixels wins among those no wider
+// than kWideSpreadSd (a fit that grew over two surfaces is not a colour), else among all.
+// (The densest bin alone can be a small, uniform object while a lit sheet spreads over
+// many bins.)
+std::vector<char> robust_fit(const std::vector<ColourCount>& c, cv::Vec3d& mean, cv::Matx33d& cov, int* iterations) {
+  constexpr int kModeBin = 16, kN = 256 / kModeBin;  // [grey level] coarse bins
+  constexpr std::size_t kStarts = 6;
+  std::vector<long long> hist(kN * kN * kN, 0);
+  auto bin_of = [&](const cv::Vec3d& v) {
+    return std::array<int, 3>{static_cast<int>(v[0]) / kModeBin, static_cast<int>(v[1]) / kModeBin,
+                              static_cast<int>(v[2]) / kModeBin};
+  };
+  auto at = [&](int b, int g, int r) { return hist[static_cast<std::size_t>((b * kN + g) * kN + r)]; };
+  for (const auto& x : c) {
+    const auto b = bin_of(x.bgr);
+    hist[static_cast<std::size_t>((b[0] * kN + b[1]) * kN + b[2])] += x.n;
+  }
+  std::vector<std::pair<long long, std::array<int, 3>>> peaks;
+  for (int b = 0; b < kN; ++b)
+    for (int g = 0; g < kN; ++g)
+      for (int r = 0; r < kN; ++r) {
+        const long long h = at(b, g, r);
+        if (h == 0) continue;
+        bool peak = true;
+        for (int db = -1; db <= 1 && peak; ++db)
+          for (int dg = -1; dg <= 1 && peak; ++dg)
+            for (int dr = -1; dr <= 1 && peak; ++dr) {
+              const int B = b + db, G = g + dg, R = r + dr;
+              if ((db || dg || dr) && B >= 0 && G >= 0 && R >= 0 && B < kN && G < kN && R < kN && at(B, G, R) > h) peak = false;
+            }
+        if (peak) peaks.push_back({h, {b, g, r}});
+      }
+  std::sort(peaks.begin(), peaks.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  if (peaks.size() > kStarts) peaks.resize(kStarts);
+  std::vector<char> best;
+  long long best_kept = -1;
+  bool best_narrow = false;
+  for (const auto& [h, pb] : peaks) {
+    std::vector<char> keep(c.size(), 0);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const auto b = bin_of(c[i].bgr);
+      keep[i] = std::abs(b[0] - pb[0]) <= 1 && std::abs(b[1] - pb[1]) <= 1 && std::abs(b[2] - pb[2]) <= 1;
+    }
+    cv::Vec3d m;
+    cv::Matx33d s;
+    long long kept = 0;
+    int it = 0;
+    keep = robust_from(c, std::move(keep), m, s, kept, &it);
+    const bool narrow = std::max({s(0, 0), s(1, 1), s(2, 2)}) <= kWideSpreadSd * kWideSpreadSd;
+    if ((narrow && !best_narrow) || (narrow == best_narrow && kept > best_kept))
+      best_kept = kept, best_narrow = narrow, best = std::move(keep), mean = m, cov = s, *iterations = it;
+  }
+  return best;
 }
 
 // Sarle's bimodality coefficient of the colours projected on the covariance's main axis.
@@ -221,6 +263,11 @@ BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const
     for (int a = 0; a < 3; ++a) m.cov_(a, a) += kVarianceFloor;
   }
   m.count_ = n;
+  if (options.robust && n < all / 2)
+    m.warnings_.push_back(fmt::format(
+        "robust learning: the main colour, mean BGR ({:.0f}, {:.0f}, {:.0f}), covers only {:.0f}% of the learning pixels: "
+        "is it the background? (--mask the sheet)",
+        m.mean_[0], m.mean_[1], m.mean_[2], 100.0 * static_cast<double>(n) / static_cast<double>(all)));
   // Diagnostics, on every learning pixel.
   {
     const cv::Matx33d ricov = rcov.inv(cv::DECOMP_CHOLESKY);

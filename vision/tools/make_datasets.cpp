@@ -1,10 +1,12 @@
-// jig_vision_datasets [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real]: writes the
+// jig_vision_datasets [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real] [table]: writes the
 // project's own vision data under DIR (default: the source tree's datasets/); no part named: all.
 //   demo/              the demo image rendered from datasets/demo/scene.json (bar, cap,
 //                      pen on a green sheet), two background images, calibration
 //                      points, GOAL.json and the true polygons (seeded: reproducible);
 //   vision/synthetic/  overlays + metrics (IoU, Hausdorff) of the synthetic test cases;
-//   vision/real/       overlays of the real images of issue 7 (read in place, not copied).
+//   vision/real/       overlays of the real images of issue 7 (read in place, not copied);
+//   vision/table/      a real table (issue 17): desk around the sheet, shadows darkening
+//                      20/40/60%, hard and soft; overlays naming the bodies and IoU per body.
 #include <fmt/core.h>
 
 #include <filesystem>
@@ -22,6 +24,8 @@
 #include "jig/vision/scene_from_image.hpp"
 #include "real_cases.hpp"
 #include "synthetic_cases.hpp"
+#include "table_case.hpp"
+#include "jig/vision/metrics.hpp"
 
 namespace fs = std::filesystem;
 using namespace jig;
@@ -122,6 +126,36 @@ void make_real(const fs::path& dir) {
   }
 }
 
+// The table renders through the chain `jig scene` runs (learn with the sheet's mask,
+// calibration from the marks, detection with its defaults, the clicks of GOAL.json).
+void make_table(const fs::path& scene_path, const fs::path& dir) {
+  fs::create_directories(dir);
+  const Scene truth = read_scene(scene_path);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double blur : {0.0, 3.0})
+    for (double strength : {0.2, 0.4, 0.6}) {
+      const table::TableCase t = table::make_table(truth, strength, blur);
+      const std::string name = fmt::format("dark{:.0f}_{}", strength * 100, blur > 0 ? "soft" : "hard");
+      RenderParams p = t.d.params;
+      p.seed = 11 + static_cast<std::uint64_t>(strength * 100 + blur);
+      const cv::Mat img = render(t.d.objects, p);
+      p.seed += 1;
+      const BackgroundModel model = BackgroundModel::learn({render({}, p)}, {table::sheet_mask(t)});
+      const auto cal = calib::Calibration::fit(calibration_pairs(p.camera, t.d.grid, t.d.x0, t.d.x1, t.d.y0, t.d.y1));
+      const Detection det = detect(img, model, &cal);
+      const ImageScene built = build_image_scene(det, cal, table::clicks(t), name);
+      write_image(dir / (name + ".png"), draw_overlay(img, det, &cal, 0.5, &built.marks));
+      nlohmann::json iou = nlohmann::json::object();
+      const std::map<std::string, std::string> want{{"support", *truth.support}, {"a", truth.goal.a}, {"b", truth.goal.b}};
+      for (const auto& [id, truth_id] : want)
+        iou[id] = std::round(polygon_iou(built.scene.find(id)->polygon, truth.find(truth_id)->polygon) * 1e4) / 1e4;
+      rows.push_back({{"case", name}, {"darkening", strength}, {"shadow_blur_mm", blur}, {"iou", iou},
+                      {"other_components", det.objects.size() - 3}, {"dropped", det.dropped.size()}});
+      fmt::print(stderr, "table {}: IoU {}\n", name, iou.dump());
+    }
+  write_json(dir / "table.json", {{"made_by", "jig_vision_datasets table"}, {"cases", rows}});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,16 +170,17 @@ int main(int argc, char** argv) {
       if (a == "--out" && i + 1 < argc) out = argv[++i];
       else if (a == "--scene" && i + 1 < argc) scene = argv[++i];
       else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
-      else if (a == "demo" || a == "synthetic" || a == "real") parts.insert(a);
+      else if (a == "demo" || a == "synthetic" || a == "real" || a == "table") parts.insert(a);
       else {
-        fmt::print(stderr, "usage: jig_vision_datasets [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real]\n");
+        fmt::print(stderr, "usage: jig_vision_datasets [--out DIR] [--scene FILE] [--seed N] [demo] [synthetic] [real] [table]\n");
         return 2;
       }
     }
-    if (parts.empty()) parts = {"demo", "synthetic", "real"};
+    if (parts.empty()) parts = {"demo", "synthetic", "real", "table"};
     if (parts.count("demo")) make_demo(scene, out / "demo", seed);
     if (parts.count("synthetic")) make_synthetic(out / "vision" / "synthetic");
     if (parts.count("real")) make_real(out / "vision" / "real");
+    if (parts.count("table")) make_table(fs::path(JIG_DATASETS) / "demo" / "scene.json", out / "vision" / "table");
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "jig_vision_datasets: {}\n", e.what());

@@ -30,6 +30,7 @@ struct RealCase {
   int close_radius = 1;
   bool fill_holes = false;
   double shadow_floor = -1;  // DetectParams::shadow_floor (negative: the model's default)
+  bool robust = false;       // robust learning (LearnOptions::robust): the image itself, objects and all
   // Verified by looking at the image (objects touching the image border or the
   // region's edge are dropped: only whole objects count):
   int count = 0;                 // objects found
@@ -132,12 +133,36 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
     c.merged_warning = true;  // the two close coins at the bottom are reported as merged
     out.push_back(c);
   }
+  // As a user without an empty-table shot runs them (issue 17): robust learning from the
+  // photo itself, default threshold; the model's mask where the user painted the sheet.
+  {
+    RealCase c;
+    c.name = "pca_test1_robust";
+    c.image = opencv / "pca_test1.jpg";
+    c.background = {{{118, 24}, {640, 12}, {660, 532}, {112, 538}}};  // the panel, painted roughly
+    c.region = c.background;
+    c.robust = true;
+    c.count = 6;  // the 6 blades; 3 specks in the panel's corners touch the mask's edge (dropped)
+    c.min_area = 12000, c.max_area = 19000;
+    out.push_back(c);
+  }
+  {
+    RealCase c;
+    c.name = "cornell_pcd0100_robust";
+    c.image = shared / "cornell" / "pcd0100r.png";
+    c.robust = true;  // the whole photo: board, the box behind it, the carpet around
+    c.count = 1;      // the object; the box and the carpet touch the image border (dropped)
+    c.grasps = shared / "cornell" / "pcd0100cpos.txt";
+    c.min_fraction = 0.85, c.max_fraction = 1.3;
+    out.push_back(c);
+  }
   return out;
 }
 
 // The cache key of a case's background model: cases learning from the same images share one.
 inline std::string model_key(const RealCase& c) {
-  return c.learn.empty() ? c.image.string() : c.learn.front().string() + "+" + std::to_string(c.learn.size());
+  return (c.learn.empty() ? c.image.string() : c.learn.front().string() + "+" + std::to_string(c.learn.size())) +
+         (c.robust ? "+robust" : "");
 }
 
 // The case's background model: learnt from its background images (none: from img itself)
@@ -146,7 +171,10 @@ inline BackgroundModel learn_model(const RealCase& c, const cv::Mat& img) {
   std::vector<cv::Mat> bgs;
   for (const auto& p : c.learn) bgs.push_back(read_image(p));
   if (bgs.empty()) bgs.push_back(img);
-  return BackgroundModel::learn(bgs, {poly_mask(img.size(), c.background)});
+  LearnOptions o;
+  o.robust = c.robust;
+  if (c.background.empty()) return BackgroundModel::learn(bgs, {}, o);
+  return BackgroundModel::learn(bgs, {poly_mask(img.size(), c.background)}, o);
 }
 
 // The detector's parameters for the case on an image of the given size.
