@@ -70,6 +70,17 @@ foreach(module ${JIG_MODULES} app)
   endif()
 endforeach()
 
+# ROS 1 (optional): ros/ (the jig_ros node) only when Debian's roscpp, the message packages and
+# gencpp/genpy are found (cmake/JigRos.cmake); nothing else needs ROS. Not in the sanitizer and
+# fuzz builds: CI runs the node once, in scripts/ros-test, on the Release build.
+option(JIG_ROS "Build ros/ (jig_ros) when ROS 1 is found" ON)
+if(JIG_ROS AND NOT JIG_SANITIZE AND NOT JIG_TSAN AND NOT JIG_FUZZ)
+  include(JigRos)
+  if(JIG_ROS_FOUND)
+    add_subdirectory(ros)
+  endif()
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 if(JIG_BUILD_BENCH)

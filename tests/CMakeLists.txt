@@ -28,5 +28,10 @@ if("grasp" IN_LIST JIG_MODULES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMak
   add_subdirectory(bench)
 endif()
 
+# ros/ (jig::ros), only when ROS 1 was found (cmake/JigRos.cmake).
+if(TARGET jig::ros)
+  add_subdirectory(ros)
+endif()
+
 # The CI gate on skipped tests (scripts/check-skips, run by .ci/run) on made-up reports.
 add_test(NAME CheckSkips.SelfTest COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-skips --self-test)
