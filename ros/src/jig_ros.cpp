@@ -27,6 +27,7 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include <cstdio>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -146,8 +147,9 @@ int main(int argc, char** argv) {
     Node node;
     ::ros::spin();
   } catch (const std::exception& e) {
-    // A bad parameter or file at start (jig's InputError names it): one line, exit 2.
-    ROS_FATAL("jig_ros: %s", e.what());
+    // A bad parameter or file at start (jig's InputError names it): one line, exit 2. Not
+    // ROS_FATAL: the node's last NodeHandle is gone by now, and with it ROS's logging.
+    std::fprintf(stderr, "jig_ros: %s\n", e.what());
     return 2;
   }
   return 0;

@@ -16,6 +16,7 @@ module genpy made at build time (build/<preset>/ros/gen/python on PYTHONPATH).
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 import threading
@@ -31,6 +32,17 @@ from jig_ros.srv import Plan, PlanRequest
 
 TIMEOUT = 90.0  # [s] for every wait: generous, a loaded CI machine is slow
 failures = []
+node_pid = None  # the node's process: every wait gives up at once when it is gone
+
+
+def node_alive():
+    if node_pid is None:
+        return True
+    try:
+        os.kill(node_pid, 0)
+        return True
+    except OSError:
+        return False
 
 
 def check(cond, what):
@@ -69,6 +81,8 @@ class Topic:
                     if pred(m):
                         return m
                 left = end - time.monotonic()
+                if not node_alive():
+                    raise SystemExit(f"ros-test: jig_ros died while waiting for {self.name} ({what})")
                 if left <= 0:
                     raise SystemExit(f"ros-test: no message on {self.name} ({what}) within {TIMEOUT:.0f} s")
                 self.cv.wait(min(left, 0.5))
@@ -210,7 +224,7 @@ def image_checks(args, topics):
     pub = rospy.Publisher("/jig_ros/image", Image, queue_size=1)
     end = time.monotonic() + TIMEOUT
     while pub.get_num_connections() == 0:
-        if time.monotonic() > end:
+        if time.monotonic() > end or not node_alive():
             raise SystemExit("ros-test: the node never subscribed to /jig_ros/image")
         time.sleep(0.05)
     from_image = lambda m: json.loads(m.data)["source"] == "image"
@@ -258,6 +272,7 @@ def main():
     ap.add_argument("--arm", required=True)
     ap.add_argument("--image", required=True)
     ap.add_argument("--truth", required=True)
+    ap.add_argument("--node-pid", type=int, help="the node's pid: waits give up when it is gone")
     args = ap.parse_args()
     rospy.init_node("jig_ros_test", anonymous=True, disable_signals=True)
     topics = {"scene_markers": Topic("/jig_ros/scene_markers", MarkerArray),
@@ -266,7 +281,18 @@ def main():
               "plan_json": Topic("/jig_ros/plan_json", String),
               "scene": Topic("/jig_ros/scene", String),
               "status": Topic("/jig_ros/status", String)}
-    rospy.wait_for_service("/jig_ros/plan", timeout=TIMEOUT)
+    global node_pid
+    node_pid = args.node_pid
+    end = time.monotonic() + TIMEOUT
+    while True:  # rospy.wait_for_service, but giving up as soon as the node is gone
+        try:
+            rospy.wait_for_service("/jig_ros/plan", timeout=0.5)
+            break
+        except rospy.ROSException:
+            if not node_alive():
+                raise SystemExit("ros-test: jig_ros exited before its service came up (see its log)")
+            if time.monotonic() > end:
+                raise SystemExit(f"ros-test: no /jig_ros/plan service within {TIMEOUT:.0f} s")
     call = rospy.ServiceProxy("/jig_ros/plan", Plan)
     scene_text = open(args.scene).read()
     scene = json.loads(scene_text)
