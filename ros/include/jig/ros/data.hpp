@@ -7,6 +7,7 @@
 //
 // Units and frame: metres (REP 103: jig's millimetres * kMetresPerMm), in the
 // frame "table" (jig's table frame: x, y on the table, z up, angles CCW).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
