@@ -128,7 +128,7 @@ def plan_checks(args, call, scene_text, scene, arm, topics):
     req = PlanRequest(scene_json=scene_text, arm_json=open(args.arm).read(), time_limit=60.0)
     t0 = time.monotonic()
     res = call(req)
-    print(f"      service call: {time.monotonic() - t0:.2f} s: {res.status}: {res.message}", flush=True)
+    print(f"      service call: {time.monotonic() - t0:.2f} s: {res.message}", flush=True)
     check(res.success and res.status == "solved", f"plan service solved the demo scene ({res.message})")
     plan_path = f"{args.work}/plan.json"
     with open(plan_path, "w") as f:
