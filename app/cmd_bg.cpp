@@ -11,6 +11,7 @@
 #include "jig/core/file_io.hpp"
 #include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
+#include "jig/vision/capture.hpp"
 #include "jig/vision/image_io.hpp"
 
 namespace {
@@ -19,6 +20,8 @@ struct BgOptions {
   std::string out;
   int bins = 32;
   bool json = false;
+  std::string camera;  // --camera N|VIDEO --frames K: K frames instead of IMAGEs
+  int frames = 10;
 };
 
 const bool registered = jig::app::add_command(
@@ -27,7 +30,10 @@ const bool registered = jig::app::add_command(
       auto o = std::make_shared<BgOptions>();
       sub.require_subcommand(1);
       CLI::App* learn = sub.add_subcommand("learn", "Learn the background colour model from background images");
-      learn->add_option("images", o->images, "Background images (objects absent)")->required();
+      learn->add_option("images", o->images, "Background images (objects absent), or --camera");
+      learn->add_option("--camera", o->camera, "Learn from camera N (/dev/videoN) or a video file/URL instead of IMAGEs");
+      learn->add_option("--frames", o->frames, "With --camera: frames to learn from")
+          ->check(CLI::Range(1, jig::vision::kMaxCaptureFrames));
       learn->add_option("--mask", o->masks,
                         "Where the background is (8-bit image, non-zero = background); one for all images or one per image");
       learn->add_option("-o,--out", o->out, "Output model file (.yml, .xml, .yml.gz)")->required();
@@ -37,7 +43,13 @@ const bool registered = jig::app::add_command(
         if (!learn->parsed()) return 2;
         jig::check_writable(o->out);  // before reading the images
         std::vector<cv::Mat> imgs, masks;
-        for (const auto& p : o->images) imgs.push_back(jig::vision::read_image(p));
+        if (o->images.empty() == o->camera.empty()) throw jig::InputError("bg learn: give IMAGE... or --camera N, one of them");
+        if (!o->camera.empty()) {
+          imgs = jig::vision::grab_frames(o->camera, o->frames);
+          o->images.assign(imgs.size(), jig::vision::capture_name(o->camera));  // how messages name them
+        }
+        for (const auto& p : o->camera.empty() ? o->images : std::vector<std::string>{})
+          imgs.push_back(jig::vision::read_image(p));
         if (!o->masks.empty() && o->masks.size() != 1 && o->masks.size() != o->images.size())
           throw jig::InputError(fmt::format("--mask given {} times for {} images: give one mask, or one per image",
                                             o->masks.size(), o->images.size()));

@@ -1,6 +1,8 @@
 // `jig calib fit POINTS.json -o CALIB [--model homography|bilinear]`,
 // `jig calib map CALIB U V` (calib/calibration.hpp) and
-// `jig calib arm POINTS.json -o ARM.json` (arm/base_calibration.hpp).
+// `jig calib arm POINTS.json -o ARM.json` (arm/base_calibration.hpp),
+// `jig calib board IMAGE... --squares WxH --size MM -o CALIB` (calib/board.hpp) and
+// `jig calib pick IMAGE --table X,Y... -o CALIB` (vision/mark_picker.hpp).
 #include <fmt/core.h>
 
 #include <charconv>
@@ -15,8 +17,12 @@
 #include "jig/arm/base_calibration.hpp"
 #include "jig/arm/config.hpp"
 #include "jig/core/file_io.hpp"
+#include "jig/calib/board.hpp"
 #include "jig/calib/calibration.hpp"
 #include "jig/core/error.hpp"
+#include "jig/core/json_fields.hpp"
+#include "jig/vision/image_io.hpp"
+#include "jig/vision/mark_picker.hpp"
 
 namespace {
 // A pixel coordinate of `calib map` (finite, within +-kMaxPixelCoordinate), else an InputError quoting it.
@@ -31,6 +37,46 @@ double pixel_coordinate(const char* name, const std::string& text) {
                                       name, text.substr(0, 40), jig::calib::kMaxPixelCoordinate));
   return x;
 }
+// "X,Y" [mm] of `flag`: two finite numbers within +-1e6, else an InputError quoting the text.
+jig::Vec2d table_point(const char* flag, const std::string& text) {
+  const auto comma = text.find(',');
+  double v[2] = {0, 0};
+  bool ok = comma != std::string::npos;
+  for (int i = 0; i < 2 && ok; ++i) {
+    const char* b = text.data() + (i == 0 ? 0 : comma + 1);
+    const char* e = i == 0 ? text.data() + comma : text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(b, e, v[i]);
+    ok = b != e && ec == std::errc() && ptr == e && std::isfinite(v[i]) && std::abs(v[i]) <= 1e6;
+  }
+  if (!ok)
+    throw jig::InputError(fmt::format("{} '{}': expected X,Y in mm (two finite numbers within +-1e6, e.g. 20,45)", flag,
+                                      text.substr(0, 40)));
+  return {v[0], v[1]};
+}
+
+// Table points of marks: `{"marks": [[x, y], ...]}`.
+std::vector<jig::Vec2d> read_marks(const std::string& path) {
+  const jig::json::Json doc = jig::json::parse(jig::read_file(path), path);
+  const jig::json::Field root(doc, path);
+  root.require_object();
+  const jig::json::Field arr = root["marks"];
+  if (arr.array_size() > jig::calib::kMaxCalibrationPairs)
+    arr.fail(fmt::format("{} marks, more than the {} jig fits", arr.array_size(), jig::calib::kMaxCalibrationPairs));
+  std::vector<jig::Vec2d> out;
+  for (std::size_t i = 0; i < arr.array_size(); ++i) out.push_back(arr[i].vec2());
+  return out;
+}
+
+// Per-pair residual lines and the summary of a fit, as `calib fit` prints them.
+void print_fit(const jig::calib::FitReport& r, const std::vector<jig::calib::PointPair>& pairs, const std::string& what,
+               const std::string& out) {
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    fmt::print(stderr, "pair {}: pixel ({:.2f}, {:.2f}) -> residual {:.4f} mm{}\n", i, pairs[i].pixel.x, pairs[i].pixel.y,
+               r.residual_mm[i], r.loo_mm.empty() ? std::string() : fmt::format(", leave-one-out {:.4f} mm", r.loo_mm[i]));
+  fmt::print(stderr, "{} from {} pairs: rms {:.4f} mm, max {:.4f} mm, leave-one-out rms {} -> {}\n", what, pairs.size(),
+             r.rms_mm, r.max_mm, r.loo_rms_mm ? fmt::format("{:.4f} mm", *r.loo_rms_mm) : std::string("n/a"), out);
+}
+
 struct CalibOptions {
   std::string points, out, model = "homography", calib;
   std::vector<std::string> boards;
@@ -39,7 +85,83 @@ struct CalibOptions {
   std::string u, v;  // parsed here, so that a message quotes the value as typed
   bool json = false;
   std::string arm;   // calib arm: the arm file whose base_pose is fitted
+  // calib board
+  std::string squares, origin = "0,0", points_out, marks;
+  double size = 0, angle_deg = 0, scale = 1.0;
+  bool distortion = false;
+  std::vector<std::string> table;  // calib pick: X,Y per mark
 };
+
+int calib_board(const CalibOptions& o) {
+  using namespace jig::calib;
+  Board b;
+  std::tie(b.squares_w, b.squares_h) = parse_squares(o.squares);
+  b.square_mm = o.size;
+  b.origin_W = table_point("--origin", o.origin);
+  b.angle_rad = o.angle_deg * std::numbers::pi / 180;
+  check_board(b);
+  std::vector<std::filesystem::path> files(o.boards.begin(), o.boards.end());
+  if (files.size() > 1 && !o.distortion)
+    fmt::print(stderr, "warning: {} images without --distortion: only the first ({}) is used, the table pose\n",
+               files.size(), o.boards[0]);
+  const BoardCalibration bc = calibrate_from_board(o.distortion ? files : std::vector{files[0]}, b, o.distortion);
+  save(o.out, bc.calib);
+  if (bc.lens) {
+    const auto& l = *bc.lens;
+    fmt::print(stderr, "lens from {} views: reprojection rms {:.3f} px, f ({:.1f}, {:.1f}) px, centre ({:.1f}, {:.1f}) px, k1 {:.4f}, k2 {:.4f}\n",
+               bc.views.size(), l.rms_px, l.camera_matrix[0], l.camera_matrix[4], l.camera_matrix[2], l.camera_matrix[5],
+               l.coefficients.at(0), l.coefficients.at(1));
+  }
+  const double scale = bc.calib.mm_per_px(bc.views[0].pixel[bc.views[0].pixel.size() / 2]);
+  fmt::print(stderr,
+             "board {} of {:g} mm in {}: {} corners, homography{} rms {:.4f} mm, max {:.4f} mm ({:.2f} px/mm) -> {}\n",
+             describe(b), b.square_mm, o.boards[0], bc.views[0].pixel.size(), bc.lens ? " on undistorted pixels" : "",
+             bc.fit.rms_mm, bc.fit.max_mm, 1.0 / scale, o.out);
+  if (o.json) {
+    nlohmann::json j{{"board", {b.squares_w, b.squares_h}}, {"square_mm", b.square_mm}, {"views", bc.views.size()},
+                     {"corners", bc.views[0].pixel.size()}, {"rms_mm", bc.fit.rms_mm}, {"max_mm", bc.fit.max_mm}};
+    if (bc.lens) j["lens"] = {{"rms_px", bc.lens->rms_px}, {"coefficients", bc.lens->coefficients}, {"camera_matrix", bc.lens->camera_matrix}};
+    fmt::print("{}\n", j.dump());
+  }
+  return 0;
+}
+
+int calib_pick(const CalibOptions& o) {
+  using namespace jig::calib;
+  if (o.out.empty() && o.points_out.empty()) throw jig::InputError("calib pick: give -o CALIB, --points POINTS.json or both");
+  if (!o.table.empty() && !o.marks.empty()) throw jig::InputError("calib pick: give --table X,Y... or --marks MARKS.json, not both");
+  std::vector<jig::Vec2d> marks;
+  for (const auto& t : o.table) marks.push_back(table_point("--table", t));
+  if (!o.marks.empty()) marks = read_marks(o.marks);
+  if (marks.empty()) throw jig::InputError("calib pick: no marks (give their table points: --table X,Y per mark, in click order)");
+  const Model model = model_from_string(o.model);
+  if (marks.size() < 4 || (model == Model::bilinear && marks.size() != 4))
+    throw jig::InputError(fmt::format("calib pick: {} marks, {} needs {}4", marks.size(), o.model,
+                                      model == Model::bilinear ? "exactly " : "at least "));
+  for (const std::string* p : {&o.out, &o.points_out})
+    if (!p->empty()) jig::check_writable(*p);
+  const cv::Mat img = jig::vision::read_image(o.points);
+  const auto pairs = jig::vision::pick_marks_interactively(img, marks, o.scale);
+  if (!pairs) throw jig::InputError("calib pick: cancelled (Esc); nothing written");
+  std::optional<Calibration> c;
+  if (!o.out.empty()) {
+    try {
+      c = Calibration::fit(*pairs, model);
+    } catch (const jig::InputError& e) {
+      throw jig::InputError(fmt::format("the marks clicked: {}", e.what()));
+    }
+  }
+  // All outputs or none: the fit above threw before anything was written.
+  if (!o.points_out.empty()) jig::write_file_atomic(o.points_out, point_pairs_to_json(*pairs));
+  if (c) {
+    save(o.out, *c);
+    print_fit(evaluate(*c, *pairs), *pairs, o.model, o.out);
+  } else {
+    fmt::print(stderr, "{} marks -> {}\n", pairs->size(), o.points_out);
+  }
+  if (o.json) fmt::print("{}\n", point_pairs_to_json(*pairs));
+  return 0;
+}
 
 int calib_arm(const CalibOptions& o) {
   namespace ja = jig::arm;
@@ -77,7 +199,9 @@ int calib_arm(const CalibOptions& o) {
 }
 
 const bool registered = jig::app::add_command(
-    "calib", "Calibration: `jig calib fit POINTS.json -o CALIB`, `jig calib map CALIB U V`, `jig calib arm POINTS.json -o ARM.json`",
+    "calib",
+    "Calibration: `jig calib fit POINTS.json -o CALIB`, `jig calib board IMAGE... --squares WxH --size MM -o CALIB`, "
+    "`jig calib pick IMAGE --table X,Y... -o CALIB`, `jig calib map CALIB U V`, `jig calib arm POINTS.json -o ARM.json`",
     [](CLI::App& sub) -> jig::app::Runner {
       auto o = std::make_shared<CalibOptions>();
       sub.require_subcommand(1);
@@ -104,10 +228,41 @@ const bool registered = jig::app::add_command(
       arm->add_option("--arm", o->arm, "Arm description to start from (default datasets/arm/arm.json)");
       arm->add_option("--calib", o->calib, "Camera calibration, for touch points given in pixels");
       arm->add_flag("--json", o->json, "Print the fit as one JSON object on stdout");
-      return [o, fit, map, arm]() {
+      CLI::App* board = sub.add_subcommand(
+          "board",
+          "Fit the mapping from a printed chessboard lying on the table (first IMAGE); with --distortion also the lens from "
+          "all IMAGEs");
+      board->add_option("images", o->boards, "IMAGE...: the board on the table first, then (--distortion) other views")
+          ->required();
+      board->add_option("--squares", o->squares,
+                        "WxH: squares along the board's sides (not inner corners), one odd and one even, e.g. 10x7")
+          ->required();
+      board->add_option("--size", o->size, "Side of a square [mm]")->required();
+      board->add_option("--origin", o->origin,
+                        "X,Y: table point [mm] of the board's origin (the inner corner of the black corner square on the "
+                        "left of the odd side with black ends, seen from that side); default 0,0");
+      board->add_option("--angle", o->angle_deg, "Direction of the board's x axis in the table frame [deg]; default 0");
+      board->add_flag("--distortion", o->distortion,
+                      "Also fit the lens (cv::calibrateCamera, k1 k2) from all the images; pixels are undistorted first");
+      board->add_option("-o,--out", o->out, "Output CALIB file")->required();
+      board->add_flag("--json", o->json, "Print the fit as one JSON object on stdout");
+      CLI::App* pick = sub.add_subcommand("pick", "Click the calibration marks in IMAGE (HighGUI window), in the order of their table points");
+      pick->add_option("image", o->points, "IMAGE of the table with the marks")->required();
+      pick->add_option("--table", o->table, "X,Y [mm]: a mark's table point; once per mark, in click order");
+      pick->add_option("--marks", o->marks, "MARKS.json {\"marks\": [[x, y], ...]} instead of --table");
+      pick->add_option("-o,--out", o->out, "Output CALIB file (fitted to the clicks)");
+      pick->add_option("--points", o->points_out, "Output POINTS.json of the clicks, for `jig calib fit`");
+      pick->add_option("--model", o->model, "homography (>= 4 marks, default) or bilinear (exactly 4)")
+          ->check(CLI::IsMember({"homography", "bilinear"}));
+      pick->add_option("--scale", o->scale, "Window scale of the image (clicks are mapped back)")
+          ->check(CLI::Range(0.1, 4.0));
+      pick->add_flag("--json", o->json, "Print the clicked pairs as JSON on stdout");
+      return [o, fit, map, arm, board, pick]() {
         using namespace jig::calib;
-        if (fit->parsed() || arm->parsed()) jig::check_writable(o->out);  // before the fit
+        if (fit->parsed() || arm->parsed() || board->parsed()) jig::check_writable(o->out);  // before the fit
         if (arm->parsed()) return calib_arm(*o);
+        if (board->parsed()) return calib_board(*o);
+        if (pick->parsed()) return calib_pick(*o);
         if (map->parsed()) {
           const double u = pixel_coordinate("U", o->u), v = pixel_coordinate("V", o->v);
           const Calibration c = load(o->calib);

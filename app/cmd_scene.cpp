@@ -14,6 +14,7 @@
 #include "jig/core/scene.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/core/file_io.hpp"
+#include "jig/vision/capture.hpp"
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/interactive.hpp"
 #include "jig/vision/scene_from_image.hpp"
@@ -24,13 +25,16 @@ struct SceneOptions {
   double threshold = 4.0, min_area = 150, max_area = 0, simplify = 0.1, overlay_scale = 1.0;
   int open = 1, close = 1;
   bool json = false, whole_pixel = false, fill_holes = false, interactive = false, auto_pair = false;
+  std::string camera;  // --camera N|VIDEO: one frame instead of IMAGE
 };
 
 const bool registered = jig::app::add_command(
     "scene", "Image -> objects -> jig-scene/1 (with --goal GOAL.json); without --goal, lists the objects found",
     [](CLI::App& sub) -> jig::app::Runner {
       auto o = std::make_shared<SceneOptions>();
-      sub.add_option("image", o->image, "Top-down camera image")->required();
+      sub.add_option("image", o->image, "Top-down camera image (or --camera)");
+      sub.add_option("--camera", o->camera,
+                     "Take the image from camera N (/dev/videoN) or a video file/URL (its first frame), instead of IMAGE");
       sub.add_option("--background", o->background, "Background model from `jig bg learn`")->required();
       sub.add_option("--calib", o->calib, "CALIB file from `jig calib fit`")->required();
       sub.add_option("--goal", o->goal, "GOAL.json: support, a, b and two point pairs (px or mm)");
@@ -62,6 +66,8 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--json", o->json, "Print the objects found as one JSON object on stdout");
       return [o]() {
         using namespace jig::vision;
+        if (o->image.empty() == o->camera.empty()) throw jig::InputError("give IMAGE or --camera N, one of them");
+        if (!o->camera.empty()) o->image = capture_name(o->camera);  // how messages name it
         if (static_cast<int>(o->interactive) + static_cast<int>(!o->goal.empty()) + static_cast<int>(o->auto_pair) > 1)
           throw jig::InputError("give one of --goal, --interactive and --auto-pair");
         if (o->auto_pair && o->out.empty()) throw jig::InputError("--auto-pair needs -o SCENE");
@@ -76,7 +82,7 @@ const bool registered = jig::app::add_command(
         GoalSpec goal;
         std::vector<std::string> goal_warnings;
         if (!o->goal.empty()) goal = read_goal(o->goal, &goal_warnings);
-        const cv::Mat img = read_image(o->image);
+        const cv::Mat img = o->camera.empty() ? read_image(o->image) : grab_frames(o->camera, 1).front();
         const BackgroundModel model = BackgroundModel::load(o->background);
         const jig::calib::Calibration calib = jig::calib::load(o->calib);
         DetectParams p;

@@ -21,3 +21,10 @@ if(JIG_FUZZ)
     INCLUDES ${PROJECT_SOURCE_DIR}/vision/include ${PROJECT_SOURCE_DIR}/tests/core/fuzz
     LIBS jig_fuzz_core fmt::fmt)
 endif()
+
+# Frames through cv::VideoCapture (`--camera`), with a video file written by cv::VideoWriter as the source.
+jig_test(test_capture SOURCES test_capture.cpp
+  LIBS jig::vision jig::core opencv_core opencv_imgproc opencv_videoio fmt::fmt nlohmann_json::nlohmann_json)
+if(TARGET jig)
+  target_compile_definitions(test_capture PRIVATE JIG_EXE="$<TARGET_FILE:jig>")
+endif()
