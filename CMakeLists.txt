@@ -38,7 +38,7 @@ set(JIG_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
 
 find_package(CGAL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d highgui video videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d highgui video videoio aruco)
 find_package(Boost REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)

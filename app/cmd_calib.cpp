@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "command.hpp"
 #include "jig/arm/base_calibration.hpp"
@@ -86,25 +87,72 @@ struct CalibOptions {
   bool json = false;
   std::string arm;   // calib arm: the arm file whose base_pose is fitted
   // calib board
-  std::string squares, origin = "0,0", points_out, marks;
-  double size = 0, angle_deg = 0, scale = 1.0;
-  bool distortion = false;
+  std::string squares, origin = "0,0", points_out, marks, overlay;
+  double size = 0, angle_deg = 0, scale = 1.0, marker = 0, px_per_mm = 11.811;
+  bool distortion = false, charuco = false;
+  std::string dictionary = "5X5_100";
   std::vector<std::string> table;  // calib pick: X,Y per mark
 };
 
-int calib_board(const CalibOptions& o) {
+jig::calib::Board board_of(const CalibOptions& o) {
   using namespace jig::calib;
   Board b;
+  b.pattern = o.charuco ? Pattern::charuco : Pattern::chessboard;
   std::tie(b.squares_w, b.squares_h) = parse_squares(o.squares);
   b.square_mm = o.size;
   b.origin_W = table_point("--origin", o.origin);
   b.angle_rad = o.angle_deg * std::numbers::pi / 180;
+  b.marker_mm = o.marker;
+  b.dictionary = o.dictionary;
   check_board(b);
+  return b;
+}
+
+// `jig calib print`: the board as a PNG to print.
+int calib_print(const CalibOptions& o) {
+  const jig::calib::Board b = board_of(o);
+  const jig::calib::GreyImage g = jig::calib::draw_board(b, o.px_per_mm);
+  const cv::Mat img(g.height, g.width, CV_8U, const_cast<std::uint8_t*>(g.pixels.data()));
+  cv::Mat bgr;
+  cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
+  jig::vision::write_image(o.out, bgr);
+  fmt::print(stderr, "{}, squares of {:g} mm: {}x{} px at {:g} px/mm ({:.0f} dpi; print at 100%) -> {}\n",
+             jig::calib::describe(b), b.square_mm, g.width, g.height, o.px_per_mm, o.px_per_mm * 25.4, o.out);
+  return 0;
+}
+
+int calib_board(const CalibOptions& o) {
+  using namespace jig::calib;
+  const Board b = board_of(o);
   std::vector<std::filesystem::path> files(o.boards.begin(), o.boards.end());
   if (files.size() > 1 && !o.distortion)
     fmt::print(stderr, "warning: {} images without --distortion: only the first ({}) is used, the table pose\n",
                files.size(), o.boards[0]);
+  if (o.distortion && files.size() < 3)
+    fmt::print(stderr,
+               "warning: --distortion from {} view{}: the principal point is fixed at the image centre and the fit is poor "
+               "(measured: worse than none without distortion); give 3 or more views at different tilts\n",
+               files.size(), files.size() == 1 ? "" : "s");
   const BoardCalibration bc = calibrate_from_board(o.distortion ? files : std::vector{files[0]}, b, o.distortion);
+  if (!o.overlay.empty()) {
+    // The corners found and the table frame's axes (50 mm) as the fit sees them, on the first image.
+    cv::Mat pic = jig::vision::read_image(o.boards[0]);
+    for (const auto& p : bc.views[0].pixel)
+      cv::circle(pic, cv::Point2d(p.x, p.y), 3, cv::Scalar(0, 200, 255), 1, cv::LINE_AA);
+    const auto at = [&](jig::Vec2d t) {
+      const jig::Vec2d p = bc.calib.to_pixel(t);
+      return cv::Point2d(p.x, p.y);
+    };
+    const double c = std::cos(b.angle_rad), sn = std::sin(b.angle_rad), L = 2 * b.square_mm;
+    const jig::Vec2d o0 = b.origin_W, ox = o0 + jig::Vec2d{c * L, sn * L}, oy = o0 + jig::Vec2d{-sn * L, c * L};
+    cv::arrowedLine(pic, at(o0), at(ox), cv::Scalar(0, 0, 255), 2, cv::LINE_AA, 0, 0.15);
+    cv::arrowedLine(pic, at(o0), at(oy), cv::Scalar(0, 180, 0), 2, cv::LINE_AA, 0, 0.15);
+    cv::putText(pic, "x", at(ox) + cv::Point2d(4, 4), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+    cv::putText(pic, "y", at(oy) + cv::Point2d(4, 4), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 180, 0), 2, cv::LINE_AA);
+    cv::putText(pic, fmt::format("({:g}, {:g}) mm", o0.x, o0.y), at(o0) + cv::Point2d(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(255, 0, 0), 1, cv::LINE_AA);
+    jig::vision::write_image(o.overlay, pic);
+  }
   save(o.out, bc.calib);
   if (bc.lens) {
     const auto& l = *bc.lens;
@@ -114,7 +162,7 @@ int calib_board(const CalibOptions& o) {
   }
   const double scale = bc.calib.mm_per_px(bc.views[0].pixel[bc.views[0].pixel.size() / 2]);
   fmt::print(stderr,
-             "board {} of {:g} mm in {}: {} corners, homography{} rms {:.4f} mm, max {:.4f} mm ({:.2f} px/mm) -> {}\n",
+             "{}, squares of {:g} mm, in {}: {} corners, homography{} rms {:.4f} mm, max {:.4f} mm ({:.2f} px/mm) -> {}\n",
              describe(b), b.square_mm, o.boards[0], bc.views[0].pixel.size(), bc.lens ? " on undistorted pixels" : "",
              bc.fit.rms_mm, bc.fit.max_mm, 1.0 / scale, o.out);
   if (o.json) {
@@ -159,7 +207,7 @@ int calib_pick(const CalibOptions& o) {
   } else {
     fmt::print(stderr, "{} marks -> {}\n", pairs->size(), o.points_out);
   }
-  if (o.json) fmt::print("{}\n", point_pairs_to_json(*pairs));
+  if (o.json) fmt::print("{}\n", nlohmann::json::parse(point_pairs_to_json(*pairs)).dump());
   return 0;
 }
 
@@ -235,7 +283,7 @@ const bool registered = jig::app::add_command(
       board->add_option("images", o->boards, "IMAGE...: the board on the table first, then (--distortion) other views")
           ->required();
       board->add_option("--squares", o->squares,
-                        "WxH: squares along the board's sides (not inner corners), one odd and one even, e.g. 10x7")
+                        "WxH: squares along the board's sides (not inner corners); chessboard: either order, one odd and one even, e.g. 10x7; ChArUco: W along x, H along y")
           ->required();
       board->add_option("--size", o->size, "Side of a square [mm]")->required();
       board->add_option("--origin", o->origin,
@@ -245,6 +293,18 @@ const bool registered = jig::app::add_command(
       board->add_flag("--distortion", o->distortion,
                       "Also fit the lens (cv::calibrateCamera, k1 k2) from all the images; pixels are undistorted first");
       board->add_option("-o,--out", o->out, "Output CALIB file")->required();
+      board->add_option("--overlay", o->overlay, "PNG: the corners found and the table axes on the first image");
+      board->add_flag("--charuco", o->charuco, "A ChArUco board (cv::aruco; partial views work) instead of a chessboard");
+      board->add_option("--marker", o->marker, "ChArUco: side of a marker [mm] (default 0.7 of a square)");
+      board->add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary, e.g. 5X5_100 (default), 4X4_50, 6X6_250");
+      CLI::App* print = sub.add_subcommand("print", "Write a board to print (PNG) for `jig calib board`, with its frame as board.hpp says");
+      print->add_option("--squares", o->squares, "WxH: squares along x and y (chessboard: one odd, one even)")->required();
+      print->add_option("--size", o->size, "Side of a square [mm]")->required();
+      print->add_flag("--charuco", o->charuco, "A ChArUco board instead of a chessboard");
+      print->add_option("--marker", o->marker, "ChArUco: side of a marker [mm] (default 0.7 of a square)");
+      print->add_option("--dictionary", o->dictionary, "ChArUco: ArUco dictionary (default 5X5_100)");
+      print->add_option("--px-per-mm", o->px_per_mm, "Resolution (default 11.811: 300 dpi)");
+      print->add_option("-o,--out", o->out, "Output PNG")->required();
       board->add_flag("--json", o->json, "Print the fit as one JSON object on stdout");
       CLI::App* pick = sub.add_subcommand("pick", "Click the calibration marks in IMAGE (HighGUI window), in the order of their table points");
       pick->add_option("image", o->points, "IMAGE of the table with the marks")->required();
@@ -257,9 +317,14 @@ const bool registered = jig::app::add_command(
       pick->add_option("--scale", o->scale, "Window scale of the image (clicks are mapped back)")
           ->check(CLI::Range(0.1, 4.0));
       pick->add_flag("--json", o->json, "Print the clicked pairs as JSON on stdout");
-      return [o, fit, map, arm, board, pick]() {
+      return [o, fit, map, arm, board, pick, print]() {
         using namespace jig::calib;
-        if (fit->parsed() || arm->parsed() || board->parsed()) jig::check_writable(o->out);  // before the fit
+        if (fit->parsed() || arm->parsed() || board->parsed() || print->parsed()) jig::check_writable(o->out);  // before the fit
+        if (print->parsed()) return calib_print(*o);
+        if (board->parsed() && !o->overlay.empty()) {
+          if (jig::is_stdio(o->boards[0])) throw jig::InputError("--overlay draws on the first IMAGE: give it as a file, not -");
+          jig::check_writable(o->overlay);
+        }
         if (arm->parsed()) return calib_arm(*o);
         if (board->parsed()) return calib_board(*o);
         if (pick->parsed()) return calib_pick(*o);

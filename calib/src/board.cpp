@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -12,6 +13,7 @@
 
 #include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
+#include "jig/core/file_io.hpp"
 #include "jig/core/image_file.hpp"
 
 namespace jig::calib {
@@ -61,10 +63,87 @@ cv::Mat decode_grey(const std::filesystem::path& path) {
     img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
                        cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("{}: cannot decode board image ({})", path.string(), e.err));
+    throw InputError(fmt::format("{}: cannot decode board image ({})", display_name(path), e.err));
   }
-  if (img.empty()) throw InputError(fmt::format("{}: cannot decode board image (corrupt or not an image)", path.string()));
+  if (img.empty()) throw InputError(fmt::format("{}: cannot decode board image (corrupt or not an image)", display_name(path)));
   return img;
+}
+
+// cv::aruco's predefined dictionaries by the name after DICT_.
+struct DictName {
+  const char* name;
+  cv::aruco::PREDEFINED_DICTIONARY_NAME id;
+  int size;
+};
+constexpr DictName kDictionaries[] = {
+    {"4X4_50", cv::aruco::DICT_4X4_50, 50},       {"4X4_100", cv::aruco::DICT_4X4_100, 100},
+    {"4X4_250", cv::aruco::DICT_4X4_250, 250},    {"4X4_1000", cv::aruco::DICT_4X4_1000, 1000},
+    {"5X5_50", cv::aruco::DICT_5X5_50, 50},       {"5X5_100", cv::aruco::DICT_5X5_100, 100},
+    {"5X5_250", cv::aruco::DICT_5X5_250, 250},    {"5X5_1000", cv::aruco::DICT_5X5_1000, 1000},
+    {"6X6_50", cv::aruco::DICT_6X6_50, 50},       {"6X6_100", cv::aruco::DICT_6X6_100, 100},
+    {"6X6_250", cv::aruco::DICT_6X6_250, 250},    {"6X6_1000", cv::aruco::DICT_6X6_1000, 1000},
+    {"7X7_50", cv::aruco::DICT_7X7_50, 50},       {"7X7_100", cv::aruco::DICT_7X7_100, 100},
+    {"7X7_250", cv::aruco::DICT_7X7_250, 250},    {"7X7_1000", cv::aruco::DICT_7X7_1000, 1000},
+};
+
+const DictName* find_dictionary(const std::string& name) {
+  for (const auto& d : kDictionaries)
+    if (name == d.name) return &d;
+  return nullptr;
+}
+
+double marker_of(const Board& b) { return b.marker_mm > 0 ? b.marker_mm : 0.7 * b.square_mm; }
+
+cv::Ptr<cv::aruco::CharucoBoard> charuco_board(const Board& b) {
+  const auto dict = cv::aruco::getPredefinedDictionary(find_dictionary(b.dictionary)->id);
+  return cv::aruco::CharucoBoard::create(b.squares_w, b.squares_h, static_cast<float>(b.square_mm),
+                                         static_cast<float>(marker_of(b)), dict);
+}
+
+std::optional<BoardCorners> find_charuco(const cv::Mat& img, const Board& b) {
+  const auto board = charuco_board(b);
+  std::vector<int> ids;
+  std::vector<std::vector<cv::Point2f>> markers;
+  cv::aruco::detectMarkers(img, board->dictionary, markers, ids);
+  if (ids.empty()) return std::nullopt;
+  std::vector<cv::Point2f> corners;
+  std::vector<int> corner_ids;
+  // Corners from the local homography of the markers around each, refined by cv::cornerSubPix.
+  cv::aruco::interpolateCornersCharuco(markers, ids, img, board, corners, corner_ids);
+  if (corners.size() < 4) return std::nullopt;
+  // Refined again by cv::cornerSubPix in a window reaching at most 0.7 of the way
+  // to the nearest marker's edge (the gap (s - marker) / 2 at the local scale of
+  // the corners' homography): on rendered boards the interpolated corners were
+  // 0.8-1.1 px off, as they come from the markers' corners.
+  {
+    std::vector<cv::Point2f> B;
+    for (int id : corner_ids) {
+      const cv::Point3f q = board->chessboardCorners[static_cast<std::size_t>(id)];
+      B.emplace_back(q.x, q.y);
+    }
+    const cv::Mat H = cv::findHomography(B, corners, 0);
+    if (!H.empty()) {
+      double scale = 1e300;  // [px/mm], smallest over the corners
+      for (const auto& q : B) {
+        std::vector<cv::Point2f> in{q, q + cv::Point2f(1, 0), q + cv::Point2f(0, 1)}, o;
+        cv::perspectiveTransform(in, o, H);
+        scale = std::min({scale, cv::norm(o[1] - o[0]), cv::norm(o[2] - o[0])});
+      }
+      const double gap_px = 0.5 * (b.square_mm - marker_of(b)) * scale;
+      const int w = std::clamp(static_cast<int>(0.7 * gap_px), 2, 10);
+      cv::cornerSubPix(img, corners, {w, w}, {-1, -1}, cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+    }
+  }
+  BoardCorners out;
+  out.width = img.cols;
+  out.height = img.rows;
+  const double s = b.square_mm;
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const cv::Point3f q = board->chessboardCorners[static_cast<std::size_t>(corner_ids[k])];
+    out.pixel.push_back({corners[k].x, corners[k].y});
+    out.B.push_back({q.x - s, (b.squares_h - 1) * s - q.y});
+  }
+  return out;
 }
 
 }  // namespace
@@ -73,7 +152,7 @@ void check_board(const Board& b) {
   const int lo = 3, hi = kMaxBoardCorners + 1;
   if (b.squares_w < lo || b.squares_h < lo || b.squares_w > hi || b.squares_h > hi)
     throw InputError(fmt::format("board of {}x{} squares: need {} to {} squares per side", b.squares_w, b.squares_h, lo, hi));
-  if ((b.squares_w + b.squares_h) % 2 == 0)
+  if (b.pattern == Pattern::chessboard && (b.squares_w + b.squares_h) % 2 == 0)
     throw InputError(fmt::format(
         "board of {}x{} squares looks the same after a half turn, so its corners cannot be named: use a board with an "
         "odd number of squares on one side and an even number on the other (e.g. 10x7)",
@@ -86,10 +165,28 @@ void check_board(const Board& b) {
                                  b.origin_W.y));
   if (!std::isfinite(b.angle_rad) || std::abs(b.angle_rad) > 1e3)
     throw InputError(fmt::format("board angle {} rad: expected a finite angle", b.angle_rad));
+  if (b.pattern == Pattern::charuco) {
+    if (!std::isfinite(b.marker_mm) || b.marker_mm < 0 || !(marker_of(b) < b.square_mm))
+      throw InputError(fmt::format("ChArUco marker size {} mm: expected a finite size in (0, {}) mm (smaller than a square)",
+                                   b.marker_mm, b.square_mm));
+    const DictName* d = find_dictionary(b.dictionary);
+    if (!d) {
+      std::string names;
+      for (const auto& k : kDictionaries) names += std::string(names.empty() ? "" : ", ") + k.name;
+      throw InputError(fmt::format("ArUco dictionary '{}': expected one of {}", b.dictionary.substr(0, 40), names));
+    }
+    const int markers = b.squares_w * b.squares_h / 2;
+    if (markers > d->size)
+      throw InputError(fmt::format("ChArUco board of {}x{} squares has {} markers, more than the {} of DICT_{}",
+                                   b.squares_w, b.squares_h, markers, d->size, b.dictionary));
+  }
 }
 
 std::string describe(const Board& b) {
-  return fmt::format("{}x{} squares ({}x{} inner corners)", b.squares_w, b.squares_h, b.squares_w - 1, b.squares_h - 1);
+  if (b.pattern == Pattern::charuco)
+    return fmt::format("ChArUco board of {}x{} squares (DICT_{})", b.squares_w, b.squares_h, b.dictionary);
+  return fmt::format("chessboard of {}x{} squares ({}x{} inner corners)", b.squares_w, b.squares_h, b.squares_w - 1,
+                     b.squares_h - 1);
 }
 
 std::pair<int, int> parse_squares(const std::string& text) {
@@ -105,29 +202,28 @@ std::optional<BoardCorners> find_board(const GreyView& view, const Board& b, con
   check_board(b);
   JIG_ASSERT(view.data != nullptr && view.width > 0 && view.height > 0, "find_board: empty image");
   const cv::Mat img(view.height, view.width, CV_8U, const_cast<std::uint8_t*>(view.data), view.step);
+  if (b.pattern == Pattern::charuco) return find_charuco(img, b);
   const int nc = b.squares_w - 1, nr = b.squares_h - 1;  // OpenCV's patternSize
   std::vector<cv::Point2f> found;
-  // The quad-based detector, then cv::cornerSubPix in a window of 0.4 of the
+  // The sector-based detector, then cv::cornerSubPix in a window of 0.4 of the
   // smallest corner spacing (so it never reaches the next corner). On rendered
-  // boards (tests/calib/test_board.cpp) this was both faster (a few ms against
-  // 0.4-2 s) and more accurate (0.03 px rms against 0.05 px) than the
-  // sector-based cv::findChessboardCornersSB, which stays the fallback for
-  // boards the quad detector misses.
+  // boards (tests/calib/test_board.cpp) that gave 0.04 px rms against the
+  // detector's own 0.05-0.07 px (its CALIB_CB_ACCURACY: 0.045 px at 4x the
+  // time). The older quad-based cv::findChessboardCorners is not used: given a
+  // pattern size other than the board's it searched for 12 s on an 800x600
+  // image where this detector gives up in 0.4 s.
   const cv::Size pattern(nc, nr);
-  if (cv::findChessboardCorners(img, pattern, found, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
-    double spacing = 1e300;
-    for (int j = 0; j < nr; ++j)
-      for (int i = 0; i < nc; ++i) {
-        const cv::Point2f p = found[static_cast<std::size_t>(j * nc + i)];
-        if (i + 1 < nc) spacing = std::min(spacing, cv::norm(found[static_cast<std::size_t>(j * nc + i + 1)] - p));
-        if (j + 1 < nr) spacing = std::min(spacing, cv::norm(found[static_cast<std::size_t>((j + 1) * nc + i)] - p));
-      }
-    const int w = std::clamp(static_cast<int>(0.4 * spacing), 2, 15);
-    cv::cornerSubPix(img, found, {w, w}, {-1, -1}, cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-  } else if (!cv::findChessboardCornersSB(img, pattern, found, cv::CALIB_CB_NORMALIZE_IMAGE)) {
-    return std::nullopt;
-  }
-  JIG_ASSERT(static_cast<int>(found.size()) == nc * nr, "findChessboardCorners: corner count");
+  if (!cv::findChessboardCornersSB(img, pattern, found, cv::CALIB_CB_NORMALIZE_IMAGE)) return std::nullopt;
+  JIG_ASSERT(static_cast<int>(found.size()) == nc * nr, "findChessboardCornersSB: corner count");
+  double spacing = 1e300;
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i < nc; ++i) {
+      const cv::Point2f p = found[static_cast<std::size_t>(j * nc + i)];
+      if (i + 1 < nc) spacing = std::min(spacing, cv::norm(found[static_cast<std::size_t>(j * nc + i + 1)] - p));
+      if (j + 1 < nr) spacing = std::min(spacing, cv::norm(found[static_cast<std::size_t>((j + 1) * nc + i)] - p));
+    }
+  const int w = std::clamp(static_cast<int>(0.4 * spacing), 2, 15);
+  cv::cornerSubPix(img, found, {w, w}, {-1, -1}, cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
   auto px = [&](int i, int j) { return Vec2d{found[static_cast<std::size_t>(j * nc + i)].x, found[static_cast<std::size_t>(j * nc + i)].y}; };
   // Colour of the 4 outer corner squares, each against its neighbour along
   // the board's edge (of the other colour): dark when darker than that one.
@@ -156,7 +252,7 @@ std::optional<BoardCorners> find_board(const GreyView& view, const Board& b, con
   }
   if (side < 0)
     throw InputError(fmt::format(
-        "{}: chessboard of {} found, but not which side has the black corner squares (corner squares dark: {} {} {} {}; "
+        "{}: {} found, but not which side has the black corner squares (corner squares dark: {} {} {} {}; "
         "is the whole board, with its outer squares, in the image?)",
         source, describe(b), dark[0], dark[1], dark[2], dark[3]));
   // The symmetry putting the dark side at y_B = 0 with B right-handed seen from
@@ -256,12 +352,49 @@ BoardCalibration calibrate_from_board(const std::vector<std::filesystem::path>& 
     if (size.area() == 0) size = img.size();
     if (img.size() != size)
       throw InputError(fmt::format("{}: image is {}x{}, the first board image is {}x{} (one camera, one size)",
-                                   path.string(), img.cols, img.rows, size.width, size.height));
-    auto found = find_board({img.data, img.cols, img.rows, img.step}, b, path.string());
-    if (!found) throw InputError(fmt::format("{}: chessboard of {} not found", path.string(), describe(b)));
+                                   display_name(path), img.cols, img.rows, size.width, size.height));
+    auto found = find_board({img.data, img.cols, img.rows, img.step}, b, display_name(path));
+    if (!found)
+      throw InputError(fmt::format("{}: {} not found{}", display_name(path), describe(b),
+                                   b.pattern == Pattern::charuco ? " (fewer than 4 corners)" : ""));
     views.push_back(std::move(*found));
   }
   return calibrate_from_views(std::move(views), b, distortion);
+}
+
+GreyImage draw_board(const Board& b, double px_per_mm) {
+  check_board(b);
+  if (!std::isfinite(px_per_mm) || !(px_per_mm > 0) || px_per_mm > 100)
+    throw InputError(fmt::format("board picture at {} px/mm: expected (0, 100] px/mm", px_per_mm));
+  // The chessboard with its odd side along x_B; either board with a margin of one square.
+  const bool charuco = b.pattern == Pattern::charuco;
+  const int nx = charuco || b.squares_w % 2 == 1 ? b.squares_w : b.squares_h;
+  const int ny = charuco || b.squares_w % 2 == 1 ? b.squares_h : b.squares_w;
+  const double w_mm = (nx + 2) * b.square_mm, h_mm = (ny + 2) * b.square_mm;
+  if (w_mm * px_per_mm * h_mm * px_per_mm > static_cast<double>(kMaxImagePixels))
+    throw InputError(fmt::format("board picture of {:.0f}x{:.0f} mm at {} px/mm: more than {} pixels", w_mm, h_mm,
+                                 px_per_mm, kMaxImagePixels));
+  const int W = static_cast<int>(std::lround(w_mm * px_per_mm)), H = static_cast<int>(std::lround(h_mm * px_per_mm));
+  cv::Mat img(H, W, CV_8U, cv::Scalar(255));
+  const int m = static_cast<int>(std::lround(b.square_mm * px_per_mm));  // margin [px]
+  if (charuco) {
+    cv::Mat inner;
+    charuco_board(b)->draw(cv::Size(W - 2 * m, H - 2 * m), inner, 0, 1);
+    inner.copyTo(img(cv::Rect(m, m, inner.cols, inner.rows)));
+  } else {
+    // Square (ix, iy) of B (ix, iy from -1; (-1, -1) at the bottom left, black) is black when ix + iy is even.
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const double xb = (x + 0.5) / px_per_mm - 2 * b.square_mm, yb = (H - y - 0.5) / px_per_mm - 2 * b.square_mm;
+        const int ix = static_cast<int>(std::floor(xb / b.square_mm)), iy = static_cast<int>(std::floor(yb / b.square_mm));
+        if (ix >= -1 && iy >= -1 && ix <= nx - 2 && iy <= ny - 2 && (ix + iy) % 2 == 0) img.at<std::uint8_t>(y, x) = 0;
+      }
+  }
+  GreyImage out;
+  out.width = W;
+  out.height = H;
+  out.pixels.assign(img.datastart, img.dataend);
+  return out;
 }
 
 }  // namespace jig::calib

@@ -21,8 +21,8 @@
 namespace jig::test {
 
 struct SimCamera {
-  int width = 800, height = 600;
-  double f = 760, cx = 400, cy = 300, k1 = 0.0;
+  int width = 640, height = 480;
+  double f = 610, cx = 320, cy = 240, k1 = 0.0;
   std::array<double, 9> R{1, 0, 0, 0, -1, 0, 0, 0, -1};  // camera <- table, row-major
   std::array<double, 3> t{0, 0, 500};                    // [mm]
 
@@ -79,6 +79,10 @@ struct SheetScene {
   calib::Board board;
   int odd() const { return board.squares_w % 2 == 1 ? board.squares_w : board.squares_h; }
   int even() const { return board.squares_w % 2 == 1 ? board.squares_h : board.squares_w; }
+  // Instead of the chessboard drawn here: a picture of the board (calib::draw_board,
+  // its origin 2 squares from the left and the bottom), nearest pixel.
+  const calib::GreyImage* picture = nullptr;
+  double picture_px_per_mm = 0;
   // Grey level at table point p.
   double grey(Vec2d p) const {
     if (p.x < 0 || p.y < 0 || p.x > sheet.x || p.y > sheet.y) return 70.0;
@@ -86,6 +90,12 @@ struct SheetScene {
     const Vec2d d = p - board.origin_W;
     const double xb = c * d.x + s * d.y, yb = -s * d.x + c * d.y;
     const double q = board.square_mm;
+    if (picture) {
+      const int tx = static_cast<int>(std::floor((xb + 2 * q) * picture_px_per_mm));
+      const int ty = picture->height - 1 - static_cast<int>(std::floor((yb + 2 * q) * picture_px_per_mm));
+      if (tx < 0 || ty < 0 || tx >= picture->width || ty >= picture->height) return 225.0;
+      return 25.0 + (215.0 - 25.0) * picture->pixels[static_cast<std::size_t>(ty) * picture->width + tx] / 255.0;
+    }
     const int ix = static_cast<int>(std::floor(xb / q)), iy = static_cast<int>(std::floor(yb / q));
     if (ix < -1 || iy < -1 || ix > odd() - 2 || iy > even() - 2) return 225.0;
     return ((ix + iy) % 2 == 0) ? 25.0 : 215.0;  // square (-1, -1) black
@@ -101,17 +111,17 @@ struct SheetScene {
   }
 };
 
-// Renders the scene: 3x3 samples per pixel (box filter), a lighting gradient,
+// Renders the scene: 2x2 samples per pixel (box filter), a lighting gradient,
 // Gaussian blur (sigma px) and Gaussian noise (sd grey levels), seeded.
 inline cv::Mat render(const SimCamera& cam, const SheetScene& scene, double blur_sigma, double noise_sd, unsigned seed) {
   cv::Mat img(cam.height, cam.width, CV_32F);
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
       double sum = 0;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) sum += scene.grey(cam.back_project({u + (a - 1) / 3.0, v + (b - 1) / 3.0}));
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) sum += scene.grey(cam.back_project({u - 0.25 + 0.5 * a, v - 0.25 + 0.5 * b}));
       const double light = 0.85 + 0.15 * (u + v) / (cam.width + cam.height);
-      img.at<float>(v, u) = static_cast<float>(sum / 9.0 * light);
+      img.at<float>(v, u) = static_cast<float>(sum / 4.0 * light);
     }
   if (blur_sigma > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), blur_sigma);
   std::mt19937 rng(seed);

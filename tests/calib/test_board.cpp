@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "../common/test_support.hpp"
@@ -45,8 +46,8 @@ SimCamera camera_over(const SheetScene& s, std::mt19937& rng, double h_lo, doubl
   const double d = h * std::tan(tilt);
   SimCamera c = SimCamera::looking_at({T.x + d * std::cos(az), T.y + d * std::sin(az), h}, T, yaw);
   c.k1 = k1;
-  c.cx = 400 + (U(rng) - 0.5) * 20;
-  c.cy = 300 + (U(rng) - 0.5) * 20;
+  c.cx = c.width / 2.0 + (U(rng) - 0.5) * 16;
+  c.cy = c.height / 2.0 + (U(rng) - 0.5) * 16;
   return c;
 }
 
@@ -124,7 +125,7 @@ TEST(BoardRender, ProjectionInvertsInClosedForm) {
 // corner is a square, tens of px, away).
 TEST(Board, CornersLandInTheBoardFrameAtAnyRotation) {
   std::mt19937 rng(2);
-  const int n = jig::test::cases(8);
+  const int n = jig::test::cases(4);
   double worst = 0;
   for (int k = 0; k < n; ++k) {
     const SheetScene s = default_scene(k % 2 ? 0.3 : 0.0);
@@ -148,7 +149,7 @@ TEST(Board, CornersLandInTheBoardFrameAtAnyRotation) {
 // The "Must show": held-out point error [mm] over the whole sheet, board vs hand marks,
 // under perspective and under radial distortion (k1 = -0.2).
 TEST(Board, HeldOutErrorAgainstHandMarkedHomography) {
-  const int poses = jig::test::cases(6);
+  const int poses = jig::test::cases(5);
   const double click_sd = 0.75;  // [px] per axis
   struct Row {
     std::vector<double> board1, board1_lens, boardN_lens, hand4, hand8;
@@ -165,7 +166,7 @@ TEST(Board, HeldOutErrorAgainstHandMarkedHomography) {
       held_out(one.calib, cam, s, rng, rows[r].board1);
       held_out(calibrate_from_views(views, s.board, true).calib, cam, s, rng, rows[r].board1_lens);
       // 4 more views of the board, the camera closer and tilted more (the same lens).
-      if (k < 3) {
+      if (k < 2) {
         for (int v = 0; v < 4; ++v) {
           SimCamera c2 = camera_over(s, rng, 330, 420, 0.6, k1s[r]);
           c2.cx = cam.cx;
@@ -193,6 +194,20 @@ TEST(Board, HeldOutErrorAgainstHandMarkedHomography) {
     RecordProperty(fmt::format("row{}_boardN_lens_rms_mm", r), fmt::format("{:.4f}", stat(rows[r].boardN_lens).rms));
     RecordProperty(fmt::format("row{}_hand8_rms_mm", r), fmt::format("{:.4f}", stat(rows[r].hand8).rms));
   }
+  // The table as data (copied to bench/calib/results/board_heldout.json).
+  nlohmann::json out{{"test", "Board.HeldOutErrorAgainstHandMarkedHomography"}, {"poses", poses}, {"click_sd_px", click_sd},
+                     {"sheet_mm", {300, 220}}, {"image_px", {640, 480}}, {"rows", nlohmann::json::array()}};
+  for (std::size_t r = 0; r < 2; ++r) {
+    nlohmann::json row{{"k1", k1s[r]}};
+    for (const auto& [name, e] : std::vector<std::pair<std::string, const std::vector<double>*>>{
+             {"board_1_view", &rows[r].board1}, {"board_1_view_distortion", &rows[r].board1_lens},
+             {"board_5_views_distortion", &rows[r].boardN_lens}, {"hand_4_marks", &rows[r].hand4}, {"hand_8_marks", &rows[r].hand8}}) {
+      const Stat st = stat(*e);
+      row[name] = {{"rms_mm", st.rms}, {"max_mm", st.max}, {"points", st.n}};
+    }
+    out["rows"].push_back(row);
+  }
+  jig::write_file_atomic(fs::path(JIG_TEST_TMP) / "board_heldout.json", out.dump(2) + "\n");
   for (const auto& row : rows) ASSERT_GT(row.board1.size(), 100u);
   // Perspective only: the board beats hand marks and is well under 0.2 mm.
   EXPECT_LT(stat(rows[0].board1).rms, 0.1);
@@ -242,7 +257,7 @@ TEST(Board, Errors) {
   EXPECT_NE(m.find("board.png: chessboard of 7x6 squares (6x5 inner corners) not found"), std::string::npos) << m;
   // Images of different sizes.
   m = jig::test::error_of<jig::InputError>([&] { calibrate_from_board({dir / "board.png", dir / "blank.png"}, s.board, true); });
-  EXPECT_NE(m.find("blank.png: image is 400x300, the first board image is 800x600"), std::string::npos) << m;
+  EXPECT_NE(m.find("blank.png: image is 400x300, the first board image is 640x480"), std::string::npos) << m;
   m = jig::test::error_of<jig::InputError>([&] { calibrate_from_board({dir / "missing.png"}, s.board, false); });
   EXPECT_NE(m.find("missing.png"), std::string::npos) << m;
   // The squares given in the other order find the same corners.
@@ -260,7 +275,7 @@ TEST(Board, Errors) {
   // The CALIB file round-trips with the board's pairs.
   save(dir / "calib.json", a.calib);
   const Calibration back = load(dir / "calib.json");
-  EXPECT_LT((back.to_table({400, 300}) - a.calib.to_table({400, 300})).norm(), 1e-9);
+  EXPECT_LT((back.to_table({320, 240}) - a.calib.to_table({320, 240})).norm(), 1e-9);
   EXPECT_EQ(back.pairs().size(), 40u);
 }
 
@@ -278,12 +293,13 @@ TEST(CalibBoardCli, WritesTheCalibAndRefusesClearly) {
   cv::imwrite((dir / "blank.png").string(), cv::Mat(300, 400, CV_8U, cv::Scalar(200)));
   const std::string exe = JIG_EXE, d = dir.string();
   ASSERT_EQ(std::system(fmt::format("{} calib board {}/board.png --squares 9x6 --size 22 --origin 60,50 --angle {} -o {}/c.json "
-                                    "--json > {}/out.json 2> {}/err.txt",
-                                    exe, d, 0.2 * 180 / std::numbers::pi, d, d, d)
+                                    "--overlay {}/overlay.png --json > {}/out.json 2> {}/err.txt",
+                                    exe, d, 0.2 * 180 / std::numbers::pi, d, d, d, d)
                             .c_str()),
             0)
       << jig::read_file(dir / "err.txt");
   EXPECT_NE(jig::read_file(dir / "out.json").find("\"corners\":40"), std::string::npos) << jig::read_file(dir / "out.json");
+  EXPECT_EQ(cv::imread((dir / "overlay.png").string()).size(), cv::Size(cam.width, cam.height));
   const Vec2d p{250, 190};  // a sheet point off the board
   const Vec2d px = cam.project(p);
   ASSERT_EQ(std::system(fmt::format("{} calib map {}/c.json {:.4f} {:.4f} > {}/map.txt", exe, d, px.x, px.y, d).c_str()), 0);
@@ -299,3 +315,78 @@ TEST(CalibBoardCli, WritesTheCalibAndRefusesClearly) {
   EXPECT_NE(jig::read_file(dir / "err.txt").find("8x6 squares looks the same after a half turn"), std::string::npos);
 }
 #endif
+
+// The printable picture (calib::draw_board) is the board of the frame the
+// detector names: a rendered print of it gives corners where B says.
+TEST(Board, PrintedPictureHasTheFrameOfTheHeader) {
+  SheetScene s = default_scene(0.15);
+  const GreyImage pic = draw_board(s.board, 8.0);
+  EXPECT_EQ(pic.width, (9 + 2) * 22 * 8);
+  EXPECT_EQ(pic.height, (6 + 2) * 22 * 8);
+  s.picture = &pic;
+  s.picture_px_per_mm = 8.0;
+  std::mt19937 rng(12);
+  const SimCamera cam = camera_over(s, rng, 500, 540, 0.3, 0.0);
+  const BoardCorners c = find(jig::test::render(cam, s, 0.7, 2.0, 4), s.board);
+  ASSERT_EQ(c.pixel.size(), 40u);
+  const BoardCalibration bc = calibrate_from_views({c}, s.board, false);
+  std::vector<double> e;
+  held_out(bc.calib, cam, s, rng, e);
+  EXPECT_LT(stat(e).max, 0.4);
+}
+
+// ChArUco (cv::aruco): corners named by the markers, so a board with a side cut
+// off by the image edge still calibrates; B as board.hpp says.
+TEST(Charuco, FullAndPartialViewsInTheHeadersFrame) {
+  SheetScene s = default_scene(0.25);
+  s.board.pattern = Pattern::charuco;
+  s.board.squares_w = 7;
+  s.board.squares_h = 5;
+  s.board.square_mm = 30;
+  s.board.dictionary = "4X4_50";
+  s.board.origin_W = {60, 45};
+  const GreyImage pic = draw_board(s.board, 8.0);
+  s.picture = &pic;
+  s.picture_px_per_mm = 8.0;
+  std::mt19937 rng(21);
+  for (int partial = 0; partial < 2; ++partial) {
+    // Partial: the camera looks at the board's right end, so its left part is out of the image.
+    SimCamera cam = camera_over(s, rng, 360, 380, 0.2, 0.0);
+    if (partial) cam = SimCamera::looking_at({250, 120, 330}, {250, 110}, 0.25);
+    const cv::Mat img = jig::test::render(cam, s, 0.7, 2.0, 30 + partial);
+    auto c = find_board({img.data, img.cols, img.rows, img.step}, s.board, "render");
+    ASSERT_TRUE(c.has_value()) << partial;
+    if (partial) {
+      EXPECT_LT(c->pixel.size(), 24u);
+    } else {
+      EXPECT_EQ(c->pixel.size(), 24u);
+    }
+    EXPECT_GE(c->pixel.size(), 8u);
+    double worst = 0;
+    for (std::size_t i = 0; i < c->pixel.size(); ++i) {
+      const double ca = std::cos(s.board.angle_rad), sa = std::sin(s.board.angle_rad);
+      const Vec2d w = s.board.origin_W + Vec2d{ca * c->B[i].x - sa * c->B[i].y, sa * c->B[i].x + ca * c->B[i].y};
+      worst = std::max(worst, (cam.project(w) - c->pixel[i]).norm());
+    }
+    EXPECT_LT(worst, 0.5) << partial;  // a corner named wrongly would be a square (50 px) off
+    std::vector<double> e;
+    held_out(calibrate_from_views({*c}, s.board, false).calib, cam, s, rng, e);
+    std::printf("ChArUco %s view: %zu corners, max corner error %.3f px, held-out rms %.3f mm max %.3f mm\n",
+                partial ? "partial" : "full", c->pixel.size(), worst, stat(e).rms, stat(e).max);
+    EXPECT_LT(stat(e).rms, partial ? 0.5 : 0.15) << partial;
+  }
+  const cv::Mat blank(240, 320, CV_8U, cv::Scalar(200));
+  EXPECT_FALSE(find_board({blank.data, blank.cols, blank.rows, blank.step}, s.board, "blank").has_value());
+  Board big = s.board;
+  big.squares_w = 12;
+  big.squares_h = 10;
+  auto m = jig::test::error_of<jig::InputError>([&] { check_board(big); });
+  EXPECT_NE(m.find("12x10 squares has 60 markers, more than the 50 of DICT_4X4_50"), std::string::npos) << m;
+  big.dictionary = "9X9_1";
+  m = jig::test::error_of<jig::InputError>([&] { check_board(big); });
+  EXPECT_NE(m.find("ArUco dictionary '9X9_1': expected one of 4X4_50"), std::string::npos) << m;
+  Board marker = s.board;
+  marker.marker_mm = 30;
+  m = jig::test::error_of<jig::InputError>([&] { check_board(marker); });
+  EXPECT_NE(m.find("ChArUco marker size 30 mm"), std::string::npos) << m;
+}

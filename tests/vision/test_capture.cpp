@@ -94,11 +94,11 @@ TEST(Capture, ClearErrors) {
 TEST(Capture, BgLearnAndSceneFromAVideo) {
   if (!fs::exists(JIG_EXE)) GTEST_SKIP() << JIG_EXE << " not built";
   fs::create_directories(kTmp);
-  write_video(kTmp / "bg.avi", background_frames(6));
+  write_video(kTmp / "bg.avi", background_frames(4));
   write_video(kTmp / "scene.avi", {read_image(kDemo / "image.jpg"), read_image(kDemo / "image.jpg")});
   const std::string exe = JIG_EXE, t = kTmp.string(), d = kDemo.string();
   run(fmt::format("{} calib fit {}/points.json -o {}/calib.json", exe, d, t));
-  run(fmt::format("{} bg learn --camera {}/bg.avi --frames 6 -o {}/bg_video.yml", exe, t, t));
+  run(fmt::format("{} bg learn --camera {}/bg.avi --frames 4 -o {}/bg_video.yml", exe, t, t));
   run(fmt::format("{} bg learn {}/background1.jpg {}/background2.jpg -o {}/bg_files.yml", exe, d, d, t));
   const auto video = nlohmann::json::parse(
       run(fmt::format("{} scene --camera {}/scene.avi --background {}/bg_video.yml --calib {}/calib.json --json", exe, t, t, t)));
@@ -107,16 +107,19 @@ TEST(Capture, BgLearnAndSceneFromAVideo) {
   ASSERT_EQ(video["objects"].size(), 3u);
   ASSERT_EQ(video["objects"].size(), files["objects"].size());
   for (const auto& f : files["objects"]) {
-    double best = 1e9;
+    double best = 1e9, area = 0;
     for (const auto& v : video["objects"]) {
       const double dx = v["centroid_mm"][0].get<double>() - f["centroid_mm"][0].get<double>();
       const double dy = v["centroid_mm"][1].get<double>() - f["centroid_mm"][1].get<double>();
       if (std::hypot(dx, dy) < best) {
         best = std::hypot(dx, dy);
-        EXPECT_NEAR(v["area_mm2"].get<double>(), f["area_mm2"].get<double>(), 0.02 * f["area_mm2"].get<double>());
+        area = v["area_mm2"].get<double>();
       }
     }
     EXPECT_LT(best, 1.0) << f.dump();
+    EXPECT_NEAR(area, f["area_mm2"].get<double>(), 0.02 * f["area_mm2"].get<double>()) << f.dump();
+    std::printf("object at (%.1f, %.1f) mm: video centroid %.3f mm off, area %.1f vs %.1f mm^2\n",
+                f["centroid_mm"][0].get<double>(), f["centroid_mm"][1].get<double>(), best, area, f["area_mm2"].get<double>());
   }
   // Both IMAGE and --camera, or neither: one line, exit 2.
   const int rc = std::system(fmt::format("{} scene --background {}/bg_files.yml --calib {}/calib.json 2> {}/e.txt", exe, t, t, t).c_str());

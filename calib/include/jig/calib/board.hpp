@@ -32,18 +32,33 @@
 
 namespace jig::calib {
 
+//
+// ChArUco boards (pattern charuco; cv::aruco, OpenCV's CharucoBoard of
+// W x H squares, ArUco markers in the white squares): each corner is named by
+// the markers around it, so any parity is fine and a partial view is enough
+// (at least 4 corners, not all on one line). B is that board as OpenCV draws
+// it (CharucoBoard::draw, marker 0 at the top left): origin at the bottom-left
+// inner corner, x_B to the right, y_B up, i.e. OpenCV's board frame with y
+// flipped so that B is right-handed seen from above: p_B = (x_cv - s, (H-1) s - y_cv).
+enum class Pattern { chessboard, charuco };
+
 struct Board {
-  int squares_w = 0, squares_h = 0;  // squares along the two sides, in either order; one odd, one even
+  Pattern pattern = Pattern::chessboard;
+  int squares_w = 0, squares_h = 0;  // squares along the two sides (chessboard: either order, one odd, one even;
+                                     // charuco: W along x_B, H along y_B)
   double square_mm = 0.0;            // side of a square [mm]
   Vec2d origin_W{0.0, 0.0};          // table point of B's origin [mm]
   double angle_rad = 0.0;            // direction of x_B in the table frame [rad]
+  double marker_mm = 0.0;            // charuco: side of a marker [mm] (0: 0.7 square_mm)
+  std::string dictionary = "5X5_100";  // charuco: the ArUco dictionary (cv::aruco::DICT_<name>)
 };
 
 // Checks a board description: 3..kMaxBoardCorners+1 squares per side, one side
-// odd and one even, a finite square size in (0, 1000] mm, finite origin and
-// angle. Throws InputError naming the value.
+// odd and one even (chessboard), a finite square size in (0, 1000] mm, finite
+// origin and angle; charuco: a marker in (0, square) and a dictionary of
+// cv::aruco's with a marker for each white square. Throws InputError naming the value.
 void check_board(const Board& b);
-// "10x7 squares (9x6 inner corners)".
+// "chessboard of 10x7 squares (9x6 inner corners)", "ChArUco board of 7x5 squares (DICT_5X5_100)".
 std::string describe(const Board& b);
 // Parses "WxH" (squares); throws InputError quoting the text.
 std::pair<int, int> parse_squares(const std::string& text);
@@ -57,14 +72,15 @@ struct GreyView {
 
 // The board's inner corners found in one image.
 struct BoardCorners {
-  std::vector<Vec2d> pixel;  // [px], sub-pixel (cv::findChessboardCorners + cv::cornerSubPix)
+  std::vector<Vec2d> pixel;  // [px], sub-pixel (cv::findChessboardCornersSB + cv::cornerSubPix)
   std::vector<Vec2d> B;      // the same corners in the board frame [mm]
   int width = 0, height = 0;  // image size [px]
 };
 
-// Finds the board in `image`; nullopt when the pattern is not there. Throws
-// InputError (prefixed with `source`) when it is found but which of its odd
-// sides has the black corner squares cannot be told.
+// Finds the board in `image`; nullopt when the pattern is not there (charuco:
+// fewer than 4 corners). Throws InputError (prefixed with `source`) when a
+// chessboard is found but which of its odd sides has the black corner squares
+// cannot be told.
 std::optional<BoardCorners> find_board(const GreyView& image, const Board& b, const std::string& source);
 
 struct BoardCalibration {
@@ -88,5 +104,16 @@ BoardCalibration calibrate_from_views(std::vector<BoardCorners> views, const Boa
 // than the first image's, or "<file>: chessboard of 10x7 squares (9x6 inner
 // corners) not found".
 BoardCalibration calibrate_from_board(const std::vector<std::filesystem::path>& images, const Board& b, bool distortion);
+
+// The board as an 8-bit grey image at `px_per_mm` (to print at that scale:
+// 11.811 px/mm is 300 dpi), with a white margin of one square; B's origin is
+// then at pixel ((margin + s) px_per_mm, height - (margin + s) px_per_mm).
+// Throws InputError for a bad board, px_per_mm not in (0, 100], or an image
+// over kMaxImagePixels.
+struct GreyImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> pixels;  // row-major, width bytes per row
+};
+GreyImage draw_board(const Board& b, double px_per_mm);
 
 }  // namespace jig::calib
