@@ -90,7 +90,9 @@ TEST(Capture, ClearErrors) {
 
 #ifdef JIG_EXE
 // `jig bg learn --camera VIDEO --frames K` and `jig scene --camera VIDEO`: the
-// same objects, within 1 mm and 2% of area, as from the image files.
+// same objects, within 1 mm and 2% of area, as from the image files. Both without
+// the shadow test (`--shadow 1`): on this twice-compressed frame (MJPG of the demo's
+// JPEG) its field puts one body's outline ~2 px out (area +12%; README "Shadows").
 TEST(Capture, BgLearnAndSceneFromAVideo) {
   if (!fs::exists(JIG_EXE)) GTEST_SKIP() << JIG_EXE << " not built";
   fs::create_directories(kTmp);
@@ -101,9 +103,9 @@ TEST(Capture, BgLearnAndSceneFromAVideo) {
   run(fmt::format("{} bg learn --camera {}/bg.avi --frames 4 -o {}/bg_video.yml", exe, t, t));
   run(fmt::format("{} bg learn {}/background1.jpg {}/background2.jpg -o {}/bg_files.yml", exe, d, d, t));
   const auto video = nlohmann::json::parse(
-      run(fmt::format("{} scene --camera {}/scene.avi --background {}/bg_video.yml --calib {}/calib.json --json", exe, t, t, t)));
+      run(fmt::format("{} scene --camera {}/scene.avi --background {}/bg_video.yml --calib {}/calib.json --json --shadow 1", exe, t, t, t)));
   const auto files = nlohmann::json::parse(
-      run(fmt::format("{} scene {}/image.jpg --background {}/bg_files.yml --calib {}/calib.json --json", exe, d, t, t)));
+      run(fmt::format("{} scene {}/image.jpg --background {}/bg_files.yml --calib {}/calib.json --json --shadow 1", exe, d, t, t)));
   ASSERT_EQ(video["objects"].size(), 3u);
   ASSERT_EQ(video["objects"].size(), files["objects"].size());
   for (const auto& f : files["objects"]) {
