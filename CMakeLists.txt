@@ -75,3 +75,5 @@ add_subdirectory(tests)
 if(JIG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Installation: libraries, headers, `jig`, share/jig, jig:: targets and jig.pc (cmake/JigInstall.cmake).
+include(JigInstall)

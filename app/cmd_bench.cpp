@@ -5,7 +5,7 @@
 // per-dataset and overall table (cli.md).
 // Exit 1 when a plan is invalid or fewer are solved than a dataset's expected.json.
 #ifdef JIG_HAVE_bench_runner
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <stdlib.h>
 #include <unistd.h>
@@ -27,6 +27,7 @@
 #include "jig/bench/paths.hpp"
 #include "jig/bench/recheck.hpp"
 #include "jig/bench/run.hpp"
+#include "jig/bench/shard.hpp"
 #include "jig/core/error.hpp"
 #include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/contacts.hpp"
@@ -51,6 +52,8 @@ struct Options {
   int reference_max_vertices = 200;
   std::string reference_plans;
   std::string plans;                 // where the plans are written; empty: a temporary folder
+  std::string shard;                 // "K/N": only that slice, its records into --json (shard.hpp)
+  std::vector<std::string> merge;    // `jig bench merge SHARD...`
   double recheck_time_limit = 60;    // [s] per `jig check` re-check process
   // --generate
   std::string generate;
@@ -123,7 +126,25 @@ std::string folder_name(const std::string& ranker) {
   return out;
 }
 
+int report(const Options& o, const std::vector<jig::bench::Dataset>& sets, int min_solved,
+           const std::vector<std::pair<std::string, std::vector<jig::bench::InstanceResult>>>& by_ranker,
+           const std::vector<jig::bench::ReferenceRecord>& ref, const std::string& checker);
+
+// The planner options a shard's header records (results do not depend on --jobs).
+nlohmann::json shard_options(const Options& o) {
+  return {{"seed", o.seed}, {"time_limit", o.time_limit}, {"max_grasps", o.max_grasps}, {"spacing", o.spacing},
+          {"recheck_time_limit", o.recheck_time_limit}, {"min_solved", o.min_solved}};
+}
+
 int bench(const Options& o) {
+  std::optional<jig::bench::ShardSpec> shard;
+  if (!o.shard.empty()) {
+    shard = jig::bench::parse_shard(o.shard);
+    if (o.json.empty())
+      throw jig::InputError("--shard: give --json SHARD.json (the shard's records, for `jig bench merge`)");
+    if (o.reference) throw jig::InputError("--shard: --reference runs on whole datasets, not on a shard");
+    if (!o.plots.empty()) throw jig::InputError("--shard: --plots are drawn by `jig bench merge SHARD... --plots DIR`");
+  }
   // Outputs are checked before minutes of planning (a typo costs nothing).
   if (!o.json.empty()) jig::check_writable(o.json);
   // Every solved plan is re-checked from its file by `<this executable> check`.
@@ -131,15 +152,21 @@ int bench(const Options& o) {
   std::optional<TempDir> tmp;
   fs::path plans_root = o.plans;
   if (plans_root.empty()) plans_root = tmp.emplace().path;
-  std::vector<jig::bench::Dataset> sets;
-  if (o.datasets.empty()) sets.push_back(jig::bench::open_dataset(jig::bench::regression_set()));
-  for (const std::string& d : o.datasets) sets.push_back(jig::bench::open_dataset(d));
+  std::vector<jig::bench::Dataset> all_sets;
+  if (o.datasets.empty()) all_sets.push_back(jig::bench::open_dataset(jig::bench::regression_set()));
+  for (const std::string& d : o.datasets) all_sets.push_back(jig::bench::open_dataset(d));
+  // --shard K/N: only instances i with i mod N == K - 1 of the whole list (shard.hpp).
+  const jig::bench::ShardRun shard_run = jig::bench::make_shard_run(all_sets, o.rankers, shard_options(o));
+  std::vector<std::size_t> shard_indices;
+  const std::vector<jig::bench::Dataset> sets = shard ? jig::bench::slice(all_sets, *shard, shard_indices) : all_sets;
   // Every scene is read once before the planning: an unreadable one is one
   // line and exit 2 now, not minutes later among the results.
   for (const auto& d : sets)
     for (const auto& f : d.scenes) (void)jig::read_scene(f);
   std::size_t total = 0;
   for (const auto& d : sets) total += d.scenes.size();
+  if (shard)
+    fmt::print(stderr, "shard {}/{}: {} of {} instances\n", shard->k, shard->n, total, shard_run.total);
   std::vector<std::pair<std::string, std::vector<jig::bench::InstanceResult>>> by_ranker;
   for (const std::string& ranker : o.rankers) {
     jig::bench::RunOptions ro;
@@ -163,6 +190,22 @@ int bench(const Options& o) {
     };
     fmt::print(stderr, "planning {} instances with ranker {}, {} jobs\n", total, ranker, o.jobs);
     by_ranker.emplace_back(ranker, jig::bench::run_bench(sets, ro));
+  }
+  if (shard) {
+    // The shard's own table, then its records for `jig bench merge` (which applies expected.json).
+    std::vector<std::vector<jig::bench::InstanceResult>> results;
+    for (auto& [ranker, rs] : by_ranker) {
+      fmt::print(stderr, "\nranker {} (shard {}/{}):\n{}", ranker, shard->k, shard->n,
+                 jig::bench::format_table({jig::bench::summarise("shard", rs)}));
+      results.push_back(rs);
+    }
+    jig::write_file_atomic(o.json, jig::bench::shard_jsonl(shard_run, *shard, shard_indices, results));
+    if (o.json != "-") fmt::print(stderr, "shard records -> {}\n", o.json);
+    const jig::bench::Summary s = jig::bench::summarise("shard", by_ranker.front().second);
+    for (const auto& r : by_ranker.front().second)
+      if (r.outcome == jig::bench::Outcome::invalid || r.outcome == jig::bench::Outcome::error)
+        fmt::print(stderr, "{}: {}/{}: {}\n", jig::bench::to_string(r.outcome), r.dataset, r.file, r.reason);
+    return s.errors > 0 ? 2 : s.invalid > 0 ? 1 : 0;
   }
   const auto& results = by_ranker.front().second;
   // Completeness reference: the exhaustive search of reference.hpp (shares no
@@ -189,6 +232,27 @@ int bench(const Options& o) {
       fmt::print(stderr, "reference plans -> {}\n", o.reference_plans);
     }
   }
+  return report(o, sets, o.min_solved, by_ranker, ref, exe.filename().string());
+}
+
+// `jig bench merge SHARD...`: the shards' records joined in run order, then the
+// table, JSON and plots exactly as one run reports them.
+int merge(const Options& o) {
+  if (!o.json.empty()) jig::check_writable(o.json);
+  std::vector<std::filesystem::path> files(o.merge.begin(), o.merge.end());
+  const jig::bench::MergedRun m = jig::bench::merge_shards(files);
+  std::vector<jig::bench::Dataset> sets;
+  for (std::size_t d = 0; d < m.run.dataset_names.size(); ++d)
+    sets.push_back({m.run.dataset_names[d], {}, m.run.dataset_expected[d]});
+  const int min_solved = m.run.options.value("min_solved", -1);
+  fmt::print(stderr, "merged {} shards: {} instances, rankers {}\n", files.size(), m.run.total, fmt::join(m.run.rankers, ", "));
+  return report(o, sets, min_solved, m.by_ranker, {}, "jig");
+}
+
+int report(const Options& o, const std::vector<jig::bench::Dataset>& sets, int min_solved,
+           const std::vector<std::pair<std::string, std::vector<jig::bench::InstanceResult>>>& by_ranker,
+           const std::vector<jig::bench::ReferenceRecord>& ref, const std::string& checker) {
+  const auto& results = by_ranker.front().second;
   int code = 0;
   std::vector<jig::bench::Summary> rows;
   for (const auto& d : sets) {
@@ -196,7 +260,7 @@ int bench(const Options& o) {
     for (const auto& r : results)
       if (r.dataset == d.name) mine.push_back(r);
     rows.push_back(jig::bench::summarise(d.name, mine));
-    const int expected = o.min_solved >= 0 && sets.size() == 1 ? o.min_solved : d.expected_solved;
+    const int expected = min_solved >= 0 && sets.size() == 1 ? min_solved : d.expected_solved;
     if (expected >= 0 && rows.back().solved < expected) {
       fmt::print(stderr, "REGRESSION: {}: {} solved, expected at least {}\n", d.name, rows.back().solved, expected);
       code = 1;
@@ -229,7 +293,7 @@ int bench(const Options& o) {
       fmt::print(stderr, "{}: {}/{}: {}\n", jig::bench::to_string(r.outcome), r.dataset, r.file, r.reason);
   fmt::print(stderr, "re-check: {} plans re-checked from their files by separate `{} check` processes: median {:.1f} ms, "
              "max {:.1f} ms, {:.0f} ms in all; {} plans rejected by the planner's own final check (checker_rejections)\n",
-             overall.rechecked, exe.filename().string(), overall.recheck_median, overall.recheck_max, overall.recheck_total,
+             overall.rechecked, checker, overall.recheck_median, overall.recheck_max, overall.recheck_total,
              overall.checker_rejections);
   if (!o.plans.empty()) fmt::print(stderr, "plans -> {}\n", o.plans);
   if (median_exponent != 0)
@@ -367,7 +431,15 @@ const bool registered = jig::app::add_command(
       sub.add_option("--overlap", o->gen.overlap, "--generate: goal.overlap of the scenes")->capture_default_str();
       sub.add_option("--cuts", o->cuts, "--generate: straight,stepped,peg")->delimiter(',')->capture_default_str();
       sub.add_option("--supports", o->supports, "--generate: wall,corner,post")->delimiter(',')->capture_default_str();
-      return [o]() {
+      sub.add_option("--shard", o->shard,
+                     "K/N: plan only instances i with i mod N == K-1 (K in 1..N) and write their records (JSON Lines) to --json");
+      CLI::App* m = sub.add_subcommand("merge", "Joins the shard files of `jig bench --shard K/N` into the table, JSON and plots of one run");
+      m->add_option("SHARD", o->merge, "Shard files (--json of each `jig bench --shard K/N`), all N of them")->required();
+      m->add_option("--json", o->json, "The merged run as `jig bench --json` writes it: to FILE, or stdout without one (or -)")
+          ->expected(0, 1)->default_str("-");
+      m->add_option("--plots", o->plots, "Write SVG plots into this folder");
+      return [o, m]() {
+        if (m->parsed()) return merge(*o);
         if (!o->generate.empty()) {
           o->gen.seed = o->seed;
           return generate(*o);

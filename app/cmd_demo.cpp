@@ -21,6 +21,7 @@
 #include "jig/arm/trajectory.hpp"
 #include "jig/calib/calibration.hpp"
 #include "jig/geometry/check.hpp"
+#include "jig/core/data_dir.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
@@ -240,7 +241,7 @@ const bool registered = jig::app::add_command(
     "The main job on the embedded default: image -> scene -> plan -> check -> pictures -> execution on the simulated arm",
     [](CLI::App& sub) -> jig::app::Runner {
       auto out = std::make_shared<std::string>("out/demo");
-      auto data = std::make_shared<std::string>((fs::path(JIG_DATASETS) / "demo").string());
+      auto data = std::make_shared<std::string>((jig::data_dir() / "demo").string());
       auto time_limit = std::make_shared<double>(jig::grasp::PlannerOptions{}.time_limit_s);
       auto auto_pair = std::make_shared<bool>(false);
       sub.add_option("--out", *out, "Folder for the demo's files")->capture_default_str();

@@ -7,4 +7,3 @@ jig_target(jig_arm)
 target_include_directories(jig_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jig_arm PUBLIC jig::core jig::draw nlohmann_json::nlohmann_json fmt::fmt
                               PRIVATE Boost::boost Eigen3::Eigen Threads::Threads util)
-target_compile_definitions(jig_arm PRIVATE JIG_ARM_DEFAULT_CONFIG="${JIG_DATASETS}/arm/arm.json")

@@ -7,3 +7,6 @@ add_library(jig::core ALIAS jig_core)
 jig_target(jig_core)
 target_include_directories(jig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jig_core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+# The build tree's datasets/, used at run time only when no installed PREFIX/share/jig
+# sits next to the executable (core/include/jig/core/data_dir.hpp).
+set_source_files_properties(src/data_dir.cpp PROPERTIES COMPILE_DEFINITIONS JIG_BUILD_DATASETS="${JIG_DATASETS}")

@@ -8,13 +8,11 @@
 
 #include "jig/arm/control_table.hpp"
 #include "jig/core/assert.hpp"
+#include "jig/core/data_dir.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
 
-#ifndef JIG_ARM_DEFAULT_CONFIG
-#define JIG_ARM_DEFAULT_CONFIG "datasets/arm/arm.json"
-#endif
 
 namespace jig::arm {
 
@@ -232,6 +230,6 @@ ArmConfig read_arm_config(const std::filesystem::path& path, std::vector<std::st
   return parse_arm_config(read_file(path), path.string(), warnings);
 }
 
-std::filesystem::path default_arm_config_path() { return JIG_ARM_DEFAULT_CONFIG; }
+std::filesystem::path default_arm_config_path() { return data_dir() / "arm" / "arm.json"; }
 
 }  // namespace jig::arm

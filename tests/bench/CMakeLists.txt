@@ -1,6 +1,6 @@
 # bench/runner (jig::bench_runner) is added by app/CMakeLists.txt.
 jig_test(cut_tests SOURCES test_cut.cpp LIBS jig::geometry jig::corpus)
-jig_test(bench_tests SOURCES test_bench.cpp test_reference.cpp LIBS jig::bench_runner jig::grasp jig::geometry jig::corpus)
+jig_test(bench_tests SOURCES test_bench.cpp test_reference.cpp test_shard.cpp LIBS jig::bench_runner jig::grasp jig::geometry jig::corpus)
 target_compile_definitions(bench_tests PRIVATE
   JIG_BINARY="$<TARGET_FILE:jig>" JIG_PLANNER_DATA="${CMAKE_SOURCE_DIR}/tests/planner/data"
   JIG_GEOMETRY_DATA="${CMAKE_SOURCE_DIR}/tests/geometry/data")

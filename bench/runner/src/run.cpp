@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "jig/bench/recheck.hpp"
+#include "jig/bench/shard.hpp"
 #include "jig/core/assert.hpp"
 #include "jig/core/plan.hpp"
 #include "jig/geometry/check.hpp"
@@ -282,21 +283,7 @@ std::string results_json(const std::vector<InstanceResult>& results, const std::
   for (const Summary& s : per_dataset) summary["datasets"].push_back(summary_json(s));
   Json list = Json::array();
   for (const InstanceResult& r : results)
-    list.push_back({{"dataset", r.dataset},
-                    {"file", r.file},
-                    {"ranker", r.ranker},
-                    {"vertices", r.vertices},
-                    {"objects", r.objects},
-                    {"status", to_string(r.outcome)},
-                    {"reason", r.reason},
-                    {"moves", r.moves},
-                    {"time_ms", r.time_ms},
-                    {"candidates", r.candidates},
-                    {"ranked", r.ranked},
-                    {"backtracks", r.backtracks},
-                    {"tried", r.tried},
-                    {"checker_rejections", r.checker_rejections},
-                    {"recheck_ms", r.recheck_ms}});
+    list.push_back(record_json(r));
   // File names are bytes: one that is not UTF-8 is written with U+FFFD.
   return Json{{"summary", summary}, {"instances", list}}.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
 }

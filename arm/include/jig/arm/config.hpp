@@ -97,7 +97,7 @@ struct ArmConfig {
 ArmConfig parse_arm_config(const std::string& text, const std::string& source,
                            std::vector<std::string>* warnings = nullptr);
 ArmConfig read_arm_config(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
-// datasets/arm/arm.json (PhantomX Pincher-class arm).
+// data_dir()/arm/arm.json (PhantomX Pincher-class arm): PREFIX/share/jig when installed, else datasets/.
 std::filesystem::path default_arm_config_path();
 
 }  // namespace jig::arm
