@@ -207,7 +207,6 @@ int bench(const Options& o) {
         fmt::print(stderr, "{}: {}/{}: {}\n", jig::bench::to_string(r.outcome), r.dataset, r.file, r.reason);
     return s.errors > 0 ? 2 : s.invalid > 0 ? 1 : 0;
   }
-  const auto& results = by_ranker.front().second;
   // Completeness reference: the exhaustive search of reference.hpp (shares no
   // code with the planner) on the instances of at most --reference-max-vertices.
   std::vector<jig::bench::ReferenceRecord> ref;

@@ -19,6 +19,9 @@ foreach(module ${_jig_installed_modules})
   # The module CMakeLists give their include folder as a plain source path; the
   # export needs it as a build-tree path only, the installed include/ otherwise.
   get_target_property(_dirs ${t} INTERFACE_INCLUDE_DIRECTORIES)
+  if(NOT _dirs)
+    set(_dirs)
+  endif()
   set(_wrapped)
   foreach(d ${_dirs})
     if(d MATCHES "^\\$<")
