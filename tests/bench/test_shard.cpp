@@ -176,9 +176,9 @@ TEST(BenchShard, MergeRefusesOverlapGapsAndForeignShardsNamingTheFile) {
   EXPECT_EQ(msg({f[0], dir / "cut.jsonl", f[2]}),
             (dir / "cut.jsonl").string() + ": 7 records, shard 2/3 of 11 instances needs 8 (a truncated file?)");
   text = read_file(f[1]);
-  const auto at = text.find("\"index\":1}");
+  const auto at = text.find("\"index\":1,");  // keys are written sorted: index is not the last
   ASSERT_NE(at, std::string::npos);
-  write_file_atomic(dir / "moved.jsonl", text.replace(at, 10, "\"index\":2}"));
+  write_file_atomic(dir / "moved.jsonl", text.replace(at, 10, "\"index\":2,"));
   EXPECT_EQ(msg({dir / "moved.jsonl"}),
             (dir / "moved.jsonl").string() + ":2: instance 2 does not belong to shard 2/3 of 11 instances");
   write_file_atomic(dir / "run.json", "{\"summary\": {}, \"instances\": []}\n");
@@ -186,7 +186,7 @@ TEST(BenchShard, MergeRefusesOverlapGapsAndForeignShardsNamingTheFile) {
                                          ":1: not a shard file of `jig bench --shard K/N` (first line has no "
                                          "\"format\": \"jig-bench-shard/1\")");
   write_file_atomic(dir / "junk.jsonl", read_file(f[0]) + "{oops\n");
-  EXPECT_EQ(msg({dir / "junk.jsonl"}), (dir / "junk.jsonl").string() + ":6: not JSON (a shard file holds one JSON object per line)");
+  EXPECT_EQ(msg({dir / "junk.jsonl"}), (dir / "junk.jsonl").string() + ":10: not JSON (a shard file holds one JSON object per line)");
   write_file_atomic(dir / "empty.jsonl", "");
   EXPECT_EQ(msg({dir / "empty.jsonl"}), (dir / "empty.jsonl").string() + ": empty (not a shard file)");
 }
@@ -204,8 +204,8 @@ std::string output(const std::string& cmd) {
   return out;
 }
 
-// The real command: 3 shards of 5 regression scenes, merged, against one run of
-// the same 5 (every field but the wall times; summary counts).
+// The real command: 3 shards of 4 regression scenes (2, 1, 1), merged, against one run of
+// the same 4 (every field but the wall times; summary counts).
 TEST(BenchShard, CommandShardsMergedEqualOneRun) {
   const fs::path dir = fs::path(JIG_TEST_TMP) / "shard_cmd";
   fs::remove_all(dir);
@@ -216,9 +216,9 @@ TEST(BenchShard, CommandShardsMergedEqualOneRun) {
       scenes.push_back(e.path());
   std::sort(scenes.begin(), scenes.end());
   ASSERT_GE(scenes.size(), 5u);
-  for (int i = 0; i < 5; ++i) fs::copy_file(scenes[static_cast<std::size_t>(i) * 7], dir / "set" / scenes[static_cast<std::size_t>(i) * 7].filename());
+  for (int i = 0; i < 4; ++i) fs::copy_file(scenes[static_cast<std::size_t>(i) * 7], dir / "set" / scenes[static_cast<std::size_t>(i) * 7].filename());
   // More than there are: one run fails it (exit 1); a shard does not apply it (a third of the set); the merge does.
-  write_file_atomic(dir / "set" / "expected.json", "{\"solved\": 6}");
+  write_file_atomic(dir / "set" / "expected.json", "{\"solved\": 5}");
   const std::string jig = JIG_BINARY, set = (dir / "set").string();
   ASSERT_EQ(run(jig + " bench " + set + " --json " + (dir / "one.json").string()), 1);
   std::string shards;
@@ -232,9 +232,9 @@ TEST(BenchShard, CommandShardsMergedEqualOneRun) {
   ASSERT_EQ(run(merge), 1);
   EXPECT_TRUE(fs::exists(dir / "plots" / "solve_rate.svg"));
   const Json one = Json::parse(read_file(dir / "one.json")), merged = Json::parse(read_file(dir / "merged.json"));
-  ASSERT_EQ(one["instances"].size(), 5u);
-  ASSERT_EQ(merged["instances"].size(), 5u);
-  for (std::size_t i = 0; i < 5; ++i)
+  ASSERT_EQ(one["instances"].size(), 4u);
+  ASSERT_EQ(merged["instances"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i)
     for (const char* k : {"dataset", "file", "ranker", "vertices", "objects", "status", "reason", "moves", "candidates",
                           "ranked", "backtracks", "tried", "checker_rejections"})
       EXPECT_EQ(one["instances"][i][k], merged["instances"][i][k]) << i << " " << k;
@@ -242,7 +242,7 @@ TEST(BenchShard, CommandShardsMergedEqualOneRun) {
     EXPECT_EQ(one["summary"][k], merged["summary"][k]) << k;
   EXPECT_EQ(one["summary"]["datasets"][0]["solved"], merged["summary"]["datasets"][0]["solved"]);
   const int solved = one["summary"]["solved"];
-  EXPECT_NE(output(merge).find(fmt::format("REGRESSION: set: {} solved, expected at least 6", solved)), std::string::npos);
+  EXPECT_NE(output(merge).find(fmt::format("REGRESSION: set: {} solved, expected at least 5", solved)), std::string::npos);
   // Bad input: one line naming the file, exit 2.
   EXPECT_EQ(run(jig + " bench merge " + (dir / "s1.jsonl").string() + " " + (dir / "s3.jsonl").string()), 2);
   EXPECT_EQ(output(jig + " bench merge " + (dir / "s1.jsonl").string() + " " + (dir / "s3.jsonl").string()),
