@@ -123,9 +123,12 @@ TEST_P(RealTable, CliAsWrittenGivesTheTruth) {
     EXPECT_NE(r.err.find(id), std::string::npos) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(Shadows, RealTable,
-                         ::testing::Values(std::pair{0.2, 0.0}, std::pair{0.4, 0.0}, std::pair{0.6, 0.0},
-                                           std::pair{0.2, 3.0}, std::pair{0.4, 3.0}, std::pair{0.6, 3.0}),
+// Under the sanitizers (kScale > 1) the two extremes only: the jig command is ~5x slower there.
+std::vector<std::pair<double, double>> shadow_cases() {
+  if (jig::test::kScale > 1) return {{0.6, 0.0}, {0.2, 3.0}};
+  return {{0.2, 0.0}, {0.4, 0.0}, {0.6, 0.0}, {0.2, 3.0}, {0.4, 3.0}, {0.6, 3.0}};
+}
+INSTANTIATE_TEST_SUITE_P(Shadows, RealTable, ::testing::ValuesIn(shadow_cases()),
                          [](const auto& info) {
                            return fmt::format("dark{:.0f}_{}", info.param.first * 100, info.param.second > 0 ? "soft" : "hard");
                          });
