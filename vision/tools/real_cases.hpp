@@ -106,8 +106,9 @@ inline std::vector<RealCase> real_cases(const std::filesystem::path& shared) {
     // for a shadow); these candies are all coloured, so it is on here: it separates the
     // candies their shadows joined.
     c.shadow_floor = kDefaultShadowFloor;
-    // 14 candies: 5 touch the image border (dropped, in 4 components); of the 9 left, two
-    // touching ones (red + blue, right) make one component: 8 objects, a merge warning.
+    // 14 candies (looked at, datasets/vision/real/smarties.png): 4 touch the image border
+    // (dropped); of the 10 left, two touching pairs make one component each (red + blue at
+    // the right: warned as merged; red + brown at the left: not warned): 8 objects.
     c.count = 8;
     c.min_area = 1800, c.max_area = 3200;  // single candies (~2300 px); the merged pair is above
     c.merged_warning = true;
