@@ -28,7 +28,10 @@ std::vector<cv::Mat> grab_frames(const std::string& source, int count, int skip)
   cv::VideoCapture cap;
   try {
     if (device) {
-      cap.open(std::stoi(source));
+      // Through V4L2, what a camera on Linux is (/dev/videoN). Left to choose, OpenCV
+      // probes every backend it has for a missing device (GStreamer, FireWire through
+      // libusb, ...): slower, and libusb's device list leaks (LeakSanitizer).
+      cap.open(std::stoi(source), cv::CAP_V4L2);
     } else {
       // A URL (scheme://) goes to the backends as it is; a path must exist.
       if (source.find("://") == std::string::npos) {
@@ -37,7 +40,11 @@ std::vector<cv::Mat> grab_frames(const std::string& source, int count, int skip)
           throw InputError(fmt::format("{}: cannot open (no such file; a device is given by its number, e.g. --camera 0)", name));
         if (std::filesystem::is_directory(source, ec)) throw InputError(fmt::format("{}: cannot open (a folder)", name));
       }
-      cap.open(source);
+      // Files and URLs through FFmpeg, then OpenCV's own MJPEG reader, then GStreamer:
+      // left to choose, OpenCV also tries its camera backends on a file it cannot read
+      // (FireWire's through libusb, whose device list leaks).
+      for (const int api : {cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG, cv::CAP_GSTREAMER})
+        if (cap.open(source, api)) break;
     }
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: cannot open ({})", name, e.err));
