@@ -7,7 +7,6 @@
 // robust learning and the learning warnings.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -30,6 +29,7 @@
 #include "jig/vision/metrics.hpp"
 #include "jig/vision/render.hpp"
 #include "jig/vision/scene_from_image.hpp"
+#include "../common/subprocess.hpp"
 #include "../common/test_support.hpp"
 
 using namespace jig;
@@ -46,10 +46,20 @@ struct CliRun {
   int rc = -1;
   std::string out, err;
 };
-CliRun jig_cli(const std::string& args) {
-  const fs::path o = kTmp / "stdout.txt", e = kTmp / "stderr.txt";
-  const int st = std::system(fmt::format("{} {} > {} 2> {}", JIG_EXE, args, o.string(), e.string()).c_str());
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_file(o), read_file(e)};
+using Args = std::vector<std::string>;
+CliRun jig_cli(Args args) {
+  args.insert(args.begin(), JIG_EXE);
+  const jig::test::RunResult r = jig::test::run_process(args);
+  return {r.exit_code, r.out, r.err};
+}
+std::string q(const fs::path& p) { return p.string(); }
+// A user's first two steps in `dir`: the model from the empty shot and the sheet's mask,
+// the calibration from the marks.
+void learn_and_fit(const fs::path& dir) {
+  const CliRun a = jig_cli({"bg", "learn", q(dir / "empty.png"), "--mask", q(dir / "mask.png"), "-o", q(dir / "bg.yml")});
+  ASSERT_EQ(a.rc, 0) << a.err;
+  const CliRun b = jig_cli({"calib", "fit", q(dir / "points.json"), "-o", q(dir / "calib.json")});
+  ASSERT_EQ(b.rc, 0) << b.err;
 }
 
 using table::TableCase;
@@ -86,8 +96,6 @@ std::map<std::string, double> body_iou(const Scene& got, const Scene& truth) {
   return out;
 }
 
-std::string q(const fs::path& p) { return p.string(); }
-
 class RealTable : public ::testing::TestWithParam<std::pair<double, double>> {
  protected:
   void SetUp() override {
@@ -103,13 +111,13 @@ TEST_P(RealTable, CliAsWrittenGivesTheTruth) {
   const Table t = make_table(strength, blur);
   const fs::path dir = kTmp / fmt::format("s{:.0f}_b{:.0f}", strength * 100, blur);
   write_inputs(t, dir, 11 + static_cast<std::uint64_t>(strength * 100 + blur));
-  CliRun r = jig_cli(fmt::format("bg learn {} --mask {} -o {}", q(dir / "empty.png"), q(dir / "mask.png"), q(dir / "bg.yml")));
+  CliRun r = jig_cli({"bg", "learn", q(dir / "empty.png"), "--mask", q(dir / "mask.png"), "-o", q(dir / "bg.yml")});
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // an empty sheet learns a clean model
-  r = jig_cli(fmt::format("calib fit {} -o {}", q(dir / "points.json"), q(dir / "calib.json")));
+  r = jig_cli({"calib", "fit", q(dir / "points.json"), "-o", q(dir / "calib.json")});
   ASSERT_EQ(r.rc, 0) << r.err;
-  r = jig_cli(fmt::format("scene {} --background {} --calib {} --goal {} -o {}", q(dir / "image.png"), q(dir / "bg.yml"),
-                          q(dir / "calib.json"), q(dir / "goal.json"), q(dir / "scene.json")));
+  r = jig_cli({"scene", q(dir / "image.png"), "--background", q(dir / "bg.yml"), "--calib", q(dir / "calib.json"), "--goal",
+               q(dir / "goal.json"), "-o", q(dir / "scene.json")});
   ASSERT_EQ(r.rc, 0) << r.err;
   const Scene got = read_scene(dir / "scene.json");
   for (const auto& [id, iou] : body_iou(got, t.truth)) {
@@ -139,16 +147,16 @@ TEST(RealTableControls, WithoutTheShadowTestHardShadowsJoinTheBodies) {
   const Table t = make_table(0.6, 0.0);
   const fs::path dir = kTmp / "control_shadow";
   write_inputs(t, dir, 5);
-  ASSERT_EQ(jig_cli(fmt::format("bg learn {} --mask {} -o {}", q(dir / "empty.png"), q(dir / "mask.png"), q(dir / "bg.yml"))).rc, 0);
-  ASSERT_EQ(jig_cli(fmt::format("calib fit {} -o {}", q(dir / "points.json"), q(dir / "calib.json"))).rc, 0);
+  ASSERT_NO_FATAL_FAILURE(learn_and_fit(dir));
   // Each body's pixel count in the rendered truth (coverage summed).
   std::vector<double> truth_px;
   for (const auto& o : t.d.objects) truth_px.push_back(cv::sum(coverage(o.polygon_mm, t.d.params.camera, 4))[0]);
   // The components' pixel areas against the nearest truth area: with the shadow test they
   // are the bodies; without it, a 60% hard shadow beside each body joins its component.
-  auto worst_ratio = [&](const std::string& extra) {
-    const CliRun r = jig_cli(fmt::format("scene {} --background {} --calib {} --json {}", q(dir / "image.png"),
-                                         q(dir / "bg.yml"), q(dir / "calib.json"), extra));
+  auto worst_ratio = [&](Args extra) {
+    Args a{"scene", q(dir / "image.png"), "--background", q(dir / "bg.yml"), "--calib", q(dir / "calib.json"), "--json"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const CliRun r = jig_cli(a);
     EXPECT_EQ(r.rc, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["objects"].size(), 3u) << r.out;
@@ -161,7 +169,7 @@ TEST(RealTableControls, WithoutTheShadowTestHardShadowsJoinTheBodies) {
     }
     return worst;
   };
-  const double with = worst_ratio(""), without = worst_ratio("--shadow 1");
+  const double with = worst_ratio({}), without = worst_ratio({"--shadow", "1"});
   std::printf("component pixel area off the truth by at worst %.3f with the shadow test, %.3f without\n", with, without);
   EXPECT_LT(with, 0.1);  // the blurred rim: a pixel around a 60 px wide pen
   EXPECT_GT(without, 0.25);
@@ -172,11 +180,15 @@ TEST(RealTableControls, TheModelsMaskIsUsedAndTheDeskIsDroppedWithout) {
   const Table t = make_table(0.3, 3.0);
   const fs::path dir = kTmp / "control_mask";
   write_inputs(t, dir, 6);
-  ASSERT_EQ(jig_cli(fmt::format("bg learn {} --mask {} -o {}", q(dir / "empty.png"), q(dir / "mask.png"), q(dir / "bg.yml"))).rc, 0);
-  ASSERT_EQ(jig_cli(fmt::format("calib fit {} -o {}", q(dir / "points.json"), q(dir / "calib.json"))).rc, 0);
-  const std::string common = fmt::format("--background {} --calib {} --json", q(dir / "bg.yml"), q(dir / "calib.json"));
+  ASSERT_NO_FATAL_FAILURE(learn_and_fit(dir));
+  // `jig scene IMAGE --background BG --calib CALIB --json` and more.
+  auto scene = [&](const fs::path& image, Args extra) {
+    Args a{"scene", q(image), "--background", q(dir / "bg.yml"), "--calib", q(dir / "calib.json"), "--json"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return jig_cli(a);
+  };
   // Default: inside the mask the model keeps, exactly the 3 bodies.
-  CliRun r = jig_cli(fmt::format("scene {} {}", q(dir / "image.png"), common));
+  CliRun r = scene(dir / "image.png", {});
   ASSERT_EQ(r.rc, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["objects"].size(), 3u) << r.out;
@@ -192,7 +204,7 @@ TEST(RealTableControls, TheModelsMaskIsUsedAndTheDeskIsDroppedWithout) {
   }
   // The whole image: the desk is one big component touching the border, dropped with why,
   // and the 3 bodies are still the objects.
-  r = jig_cli(fmt::format("scene {} {} --whole-image", q(dir / "image.png"), common));
+  r = scene(dir / "image.png", {"--whole-image"});
   ASSERT_EQ(r.rc, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["objects"].size(), 3u) << r.out;
@@ -201,21 +213,20 @@ TEST(RealTableControls, TheModelsMaskIsUsedAndTheDeskIsDroppedWithout) {
     if (d["reason"].get<std::string>().find("image border") != std::string::npos) desk_px += d["area_px"].get<double>();
   EXPECT_GT(desk_px, 40000) << r.out;
   // The goal's clicks pick the same bodies either way.
-  r = jig_cli(fmt::format("scene {} {} --whole-image --goal {} -o {}", q(dir / "image.png"), common, q(dir / "goal.json"),
-                          q(dir / "scene_whole.json")));
+  r = scene(dir / "image.png", {"--whole-image", "--goal", q(dir / "goal.json"), "-o", q(dir / "scene_whole.json")});
   ASSERT_EQ(r.rc, 0) << r.err;
   for (const auto& [id, iou] : body_iou(read_scene(dir / "scene_whole.json"), t.truth)) EXPECT_GE(iou, 0.99) << id;
   // With --keep-edge the desk is an object and a click anywhere inside its outline can
   // no longer fall to it over the body actually clicked (the smallest enclosing wins).
-  r = jig_cli(fmt::format("scene {} {} --whole-image --keep-edge --max-area 1e9 --goal {} -o {}", q(dir / "image.png"),
-                          common, q(dir / "goal.json"), q(dir / "scene_keep.json")));
+  r = scene(dir / "image.png", {"--whole-image", "--keep-edge", "--max-area", "1e9", "--goal", q(dir / "goal.json"), "-o",
+                               q(dir / "scene_keep.json")});
   ASSERT_EQ(r.rc, 0) << r.err;
   for (const auto& [id, iou] : body_iou(read_scene(dir / "scene_keep.json"), t.truth)) EXPECT_GE(iou, 0.99) << id;
   // An image of another size than the kept mask: one line naming both sizes.
   cv::Mat small;
   cv::resize(read_image(dir / "image.png"), small, {640, 400});
   cv::imwrite(q(dir / "small.png"), small);
-  r = jig_cli(fmt::format("scene {} {}", q(dir / "small.png"), common));
+  r = scene(dir / "small.png", {});
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("the image is 640x400, the background model"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("1280x800 mask"), std::string::npos) << r.err;
@@ -227,11 +238,10 @@ TEST(RealTableControls, OverlayMarksBodiesClicksAndPairs) {
   const Table t = make_table(0.3, 3.0);
   const fs::path dir = kTmp / "overlay";
   write_inputs(t, dir, 9);
-  ASSERT_EQ(jig_cli(fmt::format("bg learn {} --mask {} -o {}", q(dir / "empty.png"), q(dir / "mask.png"), q(dir / "bg.yml"))).rc, 0);
-  ASSERT_EQ(jig_cli(fmt::format("calib fit {} -o {}", q(dir / "points.json"), q(dir / "calib.json"))).rc, 0);
-  const CliRun r = jig_cli(fmt::format("scene {} --background {} --calib {} --goal {} -o {} --overlay {} --json",
-                                    q(dir / "image.png"), q(dir / "bg.yml"), q(dir / "calib.json"), q(dir / "goal.json"),
-                                    q(dir / "scene.json"), q(dir / "overlay.png")));
+  ASSERT_NO_FATAL_FAILURE(learn_and_fit(dir));
+  const CliRun r = jig_cli({"scene", q(dir / "image.png"), "--background", q(dir / "bg.yml"), "--calib",
+                            q(dir / "calib.json"), "--goal", q(dir / "goal.json"), "-o", q(dir / "scene.json"), "--overlay",
+                            q(dir / "overlay.png"), "--json"});
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   std::set<std::string> ids;

@@ -248,7 +248,9 @@ BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const
   if (same_size) m.mask_ = sheet;
   long long n = 0;
   moments(colours, {}, m.mean_, m.cov_, n);
+  const cv::Vec3d plain_mean = m.mean_;
   const cv::Matx33d plain = m.cov_;
+  const long long plain_n = n;
   cv::Vec3d rmean;
   cv::Matx33d rcov;
   int iterations = 0;
@@ -275,11 +277,7 @@ BackgroundModel BackgroundModel::learn(const std::vector<cv::Mat>& images, const
     for (const auto& x : colours)
       if (mahalanobis2(x.bgr, rmean, ricov) > kOutlierSigma * kOutlierSigma) out += x.n;
     m.outlier_fraction_ = static_cast<double>(out) / static_cast<double>(all);
-    cv::Vec3d pm;
-    cv::Matx33d pc;
-    long long pn = 0;
-    moments(colours, {}, pm, pc, pn);
-    m.bimodality_ = bimodality_coefficient(colours, pm, plain, pn);
+    m.bimodality_ = bimodality_coefficient(colours, plain_mean, plain, plain_n);
   }
   const cv::Vec3d sd(std::sqrt(m.cov_(0, 0)), std::sqrt(m.cov_(1, 1)), std::sqrt(m.cov_(2, 2)));
   if (std::max({sd[0], sd[1], sd[2]}) > kWideSpreadSd)

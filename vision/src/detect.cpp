@@ -343,12 +343,9 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
   Detection det;
   det.shadow_floor = shadow_floor;
   if (!p.region.empty()) {
-    det.region = p.region.channels() == 1 ? cv::Mat(p.region != 0) : cv::Mat();
-    if (det.region.empty()) {
-      cv::Mat g;
-      cv::cvtColor(p.region, g, cv::COLOR_BGR2GRAY);
-      det.region = g != 0;
-    }
+    cv::Mat g = p.region;
+    if (g.channels() != 1) cv::cvtColor(p.region, g, cv::COLOR_BGR2GRAY);
+    det.region = g != 0;
   } else if (p.use_model_mask && !model.mask().empty()) {
     if (model.mask().size() != bgr.size())
       throw InputError(fmt::format("the background model's mask is {}x{} (learnt with --mask), the image is {}x{}",
