@@ -405,7 +405,8 @@ const bool registered = jig::app::add_command(
       sub.add_option("--reference-time-limit", o->reference_time_limit, "Reference: time limit per instance [s]")
           ->capture_default_str()->check(jig::app::finite_above(0, 1e7));
       sub.add_option("--reference-max-vertices", o->reference_max_vertices,
-                     "Reference: only instances with at most this many vertices (a + b)")->capture_default_str();
+                     "Reference: only instances with at most this many vertices (a + b)")
+          ->capture_default_str()->check(CLI::Range(0, 1000000));
       sub.add_option("--reference-plans", o->reference_plans, "Reference: write the plans it finds into this folder (DATASET-FILE)");
       sub.add_option("--plans", o->plans,
                      "Write every plan into this folder (DATASET-FILE; a subfolder per ranker with several); "

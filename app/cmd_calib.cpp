@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "arg_checks.hpp"
 #include "command.hpp"
 #include "jig/arm/base_calibration.hpp"
 #include "jig/arm/config.hpp"
@@ -101,6 +102,8 @@ jig::calib::Board board_of(const CalibOptions& o) {
   std::tie(b.squares_w, b.squares_h) = parse_squares(o.squares);
   b.square_mm = o.size;
   b.origin_W = table_point("--origin", o.origin);
+  if (!std::isfinite(o.angle_deg) || std::abs(o.angle_deg) > 360)
+    throw jig::InputError(fmt::format("--angle {}: expected a finite angle in [-360, 360] deg", o.angle_deg));
   b.angle_rad = o.angle_deg * std::numbers::pi / 180;
   b.marker_mm = o.marker;
   b.dictionary = o.dictionary;
@@ -315,7 +318,7 @@ const bool registered = jig::app::add_command(
       pick->add_option("--model", o->model, "homography (>= 4 marks, default) or bilinear (exactly 4)")
           ->check(CLI::IsMember({"homography", "bilinear"}));
       pick->add_option("--scale", o->scale, "Window scale of the image (clicks are mapped back)")
-          ->check(CLI::Range(0.1, 4.0));
+          ->check(jig::app::finite_in(0.1, 4.0));
       pick->add_flag("--json", o->json, "Print the clicked pairs as JSON on stdout");
       return [o, fit, map, arm, board, pick, print]() {
         using namespace jig::calib;

@@ -366,6 +366,11 @@ GreyImage draw_board(const Board& b, double px_per_mm) {
   check_board(b);
   if (!std::isfinite(px_per_mm) || !(px_per_mm > 0) || px_per_mm > 100)
     throw InputError(fmt::format("board picture at {} px/mm: expected (0, 100] px/mm", px_per_mm));
+  // A square under kMinSquarePx pixels prints as mush (and a 0-pixel board is no image at all).
+  constexpr double kMinSquarePx = 4;
+  if (b.square_mm * px_per_mm < kMinSquarePx)
+    throw InputError(fmt::format("board picture at {} px/mm: squares of {} mm would be {:.3g} px; need at least {} px",
+                                 px_per_mm, b.square_mm, b.square_mm * px_per_mm, kMinSquarePx));
   // The chessboard with its odd side along x_B; either board with a margin of one square.
   const bool charuco = b.pattern == Pattern::charuco;
   const int nx = charuco || b.squares_w % 2 == 1 ? b.squares_w : b.squares_h;

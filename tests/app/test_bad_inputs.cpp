@@ -1192,6 +1192,16 @@ std::vector<Case> argument_cases() {
   a("calib_fit_square_negative", {"calib", "fit", "points.json", "-o", "out.json", "--checkerboard", "small.png",
                                   "--square", "-25"}, {"square"});
   a("check_missing_plan", {"check", "scene.json"}, {"PLAN"});
+  // A board too small to draw was an OpenCV assertion (exit 4) before it was checked.
+  a("calib_print_size_tiny", {"calib", "print", "--squares", "9x6", "--size", "1e-300", "-o", "b.png"}, {"px"});
+  a("calib_print_px_per_mm_tiny", {"calib", "print", "--squares", "9x6", "--size", "20", "--px-per-mm", "0.001", "-o",
+                                   "b.png"}, {"0.001", "px"});
+  a("calib_board_angle_inf", {"calib", "board", "small.png", "--squares", "9x6", "--size", "20", "--angle", "inf", "-o",
+                              "out.json"}, {"--angle", "deg"});
+  a("calib_pick_scale_nan", {"calib", "pick", "small.png", "--table", "0,0", "--scale", "nan", "-o", "out.json"},
+    {"--scale"});
+  a("bench_reference_max_vertices_negative", {"bench", "--reference", "--reference-max-vertices", "-5"},
+    {"--reference-max-vertices"});
   return v;
 }
 

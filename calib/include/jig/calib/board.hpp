@@ -108,8 +108,8 @@ BoardCalibration calibrate_from_board(const std::vector<std::filesystem::path>& 
 // The board as an 8-bit grey image at `px_per_mm` (to print at that scale:
 // 11.811 px/mm is 300 dpi), with a white margin of one square; B's origin is
 // then at pixel ((margin + s) px_per_mm, height - (margin + s) px_per_mm).
-// Throws InputError for a bad board, px_per_mm not in (0, 100], or an image
-// over kMaxImagePixels.
+// Throws InputError for a bad board, px_per_mm not in (0, 100], squares under
+// 4 px, or an image over kMaxImagePixels.
 struct GreyImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> pixels;  // row-major, width bytes per row
