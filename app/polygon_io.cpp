@@ -72,7 +72,15 @@ std::vector<NamedPolygon> parse_wkt(const std::string& text, const std::string& 
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {  // read_wkt_exception, and Boost's lexical casts of the numbers
-      throw InputError(fmt::format("{}: not WKT: {}", where, std::string(e.what()).substr(0, 200)));
+      // Boost words a coordinate it cannot read as a double (1e400, 1.2.3) "bad lexical cast: ... at 'TOKEN' in ...".
+      const std::string what = e.what();
+      const std::size_t at = what.find(" at '");
+      if (what.rfind("bad lexical cast", 0) == 0 && at != std::string::npos) {
+        const std::size_t end = what.find('\'', at + 5);
+        throw InputError(fmt::format("{}: not WKT: '{}' is not a finite number", where,
+                                     what.substr(at + 5, std::min<std::size_t>(end - at - 5, 40))));
+      }
+      throw InputError(fmt::format("{}: not WKT: {}", where, what.substr(0, 200)));
     }
   }
   return out;

@@ -28,6 +28,8 @@ TEST(PolygonIo, EachFormatRefusesWithTheReason) {
   EXPECT_EQ(refusal("POLYGON((0 0, 1 0, 0 0))\n", "wkt"), "f:1: a polygon needs at least 3 vertices (got 2)");
   EXPECT_EQ(refusal("POLYGON((0 0, 1e7 0, 0 1, 0 0))\n", "wkt"), "f:1: coordinate (10000000, 0) is not finite or beyond 1e+06 mm");
   EXPECT_EQ(refusal("", "wkt"), "f: no polygon found");
+  EXPECT_EQ(refusal("POLYGON((0 0, 1e400 0, 0 1, 0 0))\n", "wkt"),
+            "f:1: not WKT: '1e400' is not a finite number");
   EXPECT_EQ(refusal(R"({"type": "Polygon", "coordinates": [[[0,0],[9,0],[9,9],[0,0]], [[1,1],[2,1],[2,2],[1,1]]]})", "geojson"),
             "f: a polygon with 1 hole(s): jig bodies are one ring each");
   EXPECT_EQ(refusal(R"({"type": "Point", "coordinates": [0, 0]})", "geojson"),
