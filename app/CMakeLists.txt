@@ -11,7 +11,7 @@ add_dependencies(jig jig_commit)
 jig_target(jig)
 target_compile_definitions(jig PRIVATE JIG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(jig PRIVATE jig::core jig::geometry jig::draw jig::draw_png jig::corpus CLI11::CLI11 fmt::fmt
-  nlohmann_json::nlohmann_json Boost::boost opencv_core opencv_imgproc opencv_imgcodecs)
+  nlohmann_json::nlohmann_json Boost::boost opencv_core opencv_imgproc)
 foreach(module grasp pair physics calib vision arm)
   if(TARGET jig::${module})
     target_link_libraries(jig PRIVATE jig::${module})

@@ -7,7 +7,7 @@ include(CMakePackageConfigHelpers)
 
 # What a planner user links; corpus and bench_runner are the benchmarks' own.
 set(_jig_installed_modules)
-foreach(module core geometry draw draw_png grasp pair physics calib vision arm)
+foreach(module core opencv_io geometry draw draw_png grasp pair physics calib vision arm)
   if(TARGET jig_${module})
     list(APPEND _jig_installed_modules ${module})
   endif()
@@ -33,7 +33,7 @@ foreach(module ${_jig_installed_modules})
   list(APPEND _wrapped "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   set_target_properties(${t} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_wrapped}" EXPORT_NAME ${module})
   list(APPEND _jig_install_targets ${t})
-  # The module's public headers (draw_png has none of its own).
+  # The module's public headers (draw_png and opencv_io have none of their own: draw's, core's).
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/include)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()
@@ -42,6 +42,14 @@ endforeach()
 install(TARGETS ${_jig_install_targets} EXPORT jigTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT jigTargets NAMESPACE jig:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jig)
+# OpenCV's imgcodecs, videoio and highgui for jig::opencv_io, loaded on first use: found from
+# bin/jig as ../LIBDIR/jig, and by programs linking the installed libraries through the
+# RUNPATH jigConfig.cmake and jig.pc add (jig/core/opencv_io.hpp).
+foreach(part imgcodecs videoio highgui)
+  if(TARGET jig_opencv_${part})
+    install(TARGETS jig_opencv_${part} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/jig)
+  endif()
+endforeach()
 if(TARGET jig)
   # bin/ and share/jig side by side: data_dir() looks for EXE_DIR/../share/jig.
   install(TARGETS jig RUNTIME DESTINATION bin)
@@ -59,7 +67,7 @@ install(FILES ${PROJECT_BINARY_DIR}/jigConfig.cmake ${PROJECT_BINARY_DIR}/jigCon
 # jig.pc: relocatable (prefix from the .pc file's own folder), every library in link order.
 file(RELATIVE_PATH JIG_PC_PREFIX_FROM_PCDIR "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 set(JIG_PC_LIBS "")
-foreach(module vision physics pair grasp arm draw_png calib draw geometry core)
+foreach(module vision physics pair grasp arm draw_png calib draw opencv_io geometry core)
   if(module IN_LIST _jig_installed_modules)
     string(APPEND JIG_PC_LIBS " -ljig_${module}")
   endif()

@@ -9,7 +9,7 @@ target_include_directories(jig_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 # itself to reject damage that OpenCV accepts with only a printed warning (src/jpeg_check.hpp).
 find_package(JPEG REQUIRED)
 target_link_libraries(jig_vision PUBLIC jig::calib jig::core jig::geometry opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs opencv_highgui opencv_videoio fmt::fmt nlohmann_json::nlohmann_json JPEG::JPEG)
+  PRIVATE opencv_imgproc jig::opencv_io fmt::fmt nlohmann_json::nlohmann_json JPEG::JPEG)
 
 # Generator of the project's own images (datasets/vision): synthetic scenes and the demo.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_datasets.cpp)

@@ -8,7 +8,7 @@
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "jig/core/assert.hpp"
@@ -60,7 +60,7 @@ cv::Mat decode_grey(const std::filesystem::path& path) {
   const std::string bytes = read_image_file(path, "board image");
   cv::Mat img;
   try {
-    img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+    img = jig::cvio::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
                        cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: cannot decode board image ({})", display_name(path), e.err));

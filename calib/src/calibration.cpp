@@ -7,7 +7,7 @@
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "jig/core/error.hpp"
@@ -419,7 +419,7 @@ LensDistortion calibrate_lens(const std::vector<std::filesystem::path>& images, 
     const std::string bytes = read_image_file(path, "checkerboard image");
     cv::Mat img;
     try {
-      img = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+      img = jig::cvio::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
                          cv::IMREAD_GRAYSCALE);
     } catch (const cv::Exception& e) {
       throw InputError(fmt::format("{}: cannot decode checkerboard image ({})", path.string(), e.err));

@@ -2,7 +2,7 @@
 
 #include <fmt/core.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -160,7 +160,7 @@ std::vector<unsigned char> to_png(const Canvas& canvas, double scale) {
     }
   }
   std::vector<unsigned char> out;
-  if (!cv::imencode(".png", full, out)) throw InputError("picture: PNG encoding failed");
+  if (!jig::cvio::imencode(".png", full, out)) throw InputError("picture: PNG encoding failed");
   return out;
 }
 

@@ -2,7 +2,7 @@
 # consistency of the shipped demo set (datasets/demo) with its scene.
 if(TARGET jig AND TARGET jig::vision AND TARGET jig::calib)
   jig_test(app_demo_tests SOURCES test_demo.cpp test_label_camera.cpp
-    LIBS jig::vision jig::calib jig::grasp jig::geometry jig::corpus jig::draw opencv_core opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+    LIBS jig::vision jig::calib jig::grasp jig::geometry jig::corpus jig::draw opencv_core jig::opencv_io fmt::fmt nlohmann_json::nlohmann_json)
   target_include_directories(app_demo_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common ${PROJECT_SOURCE_DIR}/vision/tools)
   target_compile_definitions(app_demo_tests PRIVATE JIG_BINARY="$<TARGET_FILE:jig>")
   add_dependencies(app_demo_tests jig)
@@ -20,7 +20,7 @@ endif()
 # The bad-input corpus (issue 14): the binary on generated bad inputs, against cli.md's error contract.
 if(TARGET jig)
   jig_test(app_bad_inputs_tests SOURCES test_bad_inputs.cpp
-    LIBS opencv_core opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+    LIBS opencv_core jig::opencv_io fmt::fmt nlohmann_json::nlohmann_json)
   target_compile_definitions(app_bad_inputs_tests PRIVATE JIG_BINARY="$<TARGET_FILE:jig>")
   add_dependencies(app_bad_inputs_tests jig)
 endif()

@@ -37,7 +37,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <random>
 #include <regex>
 #include <set>
@@ -159,7 +159,7 @@ class Base {
                R"( {"table": [100, 90], "servo": [512, 600, 700, 450]}, {"table": [20, 110], "joints_deg": [-60, 20, 80, 80]}]})");
     } else if (name == "small.png" || name == "small.jpg") {
       std::vector<unsigned char> buf;
-      cv::imencode(name == "small.png" ? ".png" : ".jpg", small_image(), buf);
+      jig::cvio::imencode(name == "small.png" ? ".png" : ".jpg", small_image(), buf);
       write(p, std::string(buf.begin(), buf.end()));
     } else {
       throw std::runtime_error("test setup: no base file " + name);
@@ -762,7 +762,7 @@ std::vector<Case> image_cases() {
   img("huge_bmp_header", "a.bmp", file("a.bmp", huge_bmp(60000, 60000)));
   img("tiny_image", "a.png", [](const fs::path& d) {
         std::vector<unsigned char> buf;
-        cv::imencode(".png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(1, 2, 3)), buf);
+        jig::cvio::imencode(".png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(1, 2, 3)), buf);
         write(d / "a.png", std::string(buf.begin(), buf.end()));
       }, {"a.png"});
   // Masks and other arguments of bg learn.
@@ -771,7 +771,7 @@ std::vector<Case> image_cases() {
   v.push_back({"image_learn_mask_wrong_size", {"bg", "learn", "small.png", "--mask", "m.png", "-o", "out.yml"},
                [](const fs::path& d) {
                  std::vector<unsigned char> buf;
-                 cv::imencode(".png", cv::Mat(10, 10, CV_8UC1, cv::Scalar(255)), buf);
+                 jig::cvio::imencode(".png", cv::Mat(10, 10, CV_8UC1, cv::Scalar(255)), buf);
                  write(d / "m.png", std::string(buf.begin(), buf.end()));
                }, {2}, {"m.png"}});
   v.push_back({"image_learn_bins_nan", {"bg", "learn", "small.png", "--bins", "nan", "-o", "out.yml"}, {}, {2}, {"--bins"}});

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include "demo_case.hpp"
 #include "jig/calib/calibration.hpp"
@@ -132,8 +132,8 @@ TEST(DemoData, GoalClicksGiveTheSceneGoal) {
 namespace {
 cv::Mat as_shipped(const cv::Mat& rendered) {
   std::vector<unsigned char> buf;
-  cv::imencode(".jpg", rendered, buf, {cv::IMWRITE_JPEG_QUALITY, 92});
-  return cv::imdecode(buf, cv::IMREAD_COLOR);
+  jig::cvio::imencode(".jpg", rendered, buf, {cv::IMWRITE_JPEG_QUALITY, 92});
+  return jig::cvio::imdecode(buf, cv::IMREAD_COLOR);
 }
 double mean_abs_diff(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat d;
@@ -210,10 +210,10 @@ TEST(Demo, RunsTheWholeChain) {
   const CheckReport rep = check_plan(s, plan);
   EXPECT_TRUE(rep.valid()) << (rep.violations.empty() ? "" : to_string(rep.violations[0], plan));
 
-  const cv::Mat overlay = cv::imread((out / "overlay.png").string());
+  const cv::Mat overlay = jig::cvio::imread((out / "overlay.png").string());
   EXPECT_EQ(overlay.cols, 1280);
   EXPECT_EQ(overlay.rows, 800);
-  EXPECT_FALSE(cv::imread((out / "plan.png").string()).empty());
+  EXPECT_FALSE(jig::cvio::imread((out / "plan.png").string()).empty());
   EXPECT_NE(read_file(out / "plan.svg").find("<svg"), std::string::npos);
   EXPECT_NO_THROW(calib::load(out / "calib.json"));
 }

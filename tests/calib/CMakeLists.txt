@@ -1,6 +1,6 @@
-jig_test(test_calib SOURCES test_calib.cpp LIBS jig::calib jig::geometry jig::core opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs fmt::fmt)
+jig_test(test_calib SOURCES test_calib.cpp LIBS jig::calib jig::geometry jig::core opencv_core opencv_imgproc opencv_calib3d jig::opencv_io fmt::fmt)
 # Calibration from a printed chessboard, on boards rendered through a known camera (board_render.hpp).
-jig_test(test_board SOURCES test_board.cpp LIBS jig::calib jig::core opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json)
+jig_test(test_board SOURCES test_board.cpp LIBS jig::calib jig::core opencv_core opencv_imgproc jig::opencv_io fmt::fmt nlohmann_json::nlohmann_json)
 if(TARGET jig)
   target_compile_definitions(test_board PRIVATE JIG_EXE="$<TARGET_FILE:jig>")
 endif()

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -243,14 +243,14 @@ TEST(Board, Errors) {
   // No board in the image: the file and the pattern named.
   const fs::path dir = fs::path(JIG_TEST_TMP) / "board_errors";
   fs::create_directories(dir);
-  cv::imwrite((dir / "blank.png").string(), cv::Mat(300, 400, CV_8U, cv::Scalar(200)));
+  jig::cvio::imwrite((dir / "blank.png").string(), cv::Mat(300, 400, CV_8U, cv::Scalar(200)));
   const SheetScene s = default_scene();
   m = jig::test::error_of<jig::InputError>([&] { calibrate_from_board({dir / "blank.png"}, s.board, false); });
   EXPECT_EQ(m, (dir / "blank.png").string() + ": chessboard of 9x6 squares (8x5 inner corners) not found");
   // A board of another size than said: not found either.
   std::mt19937 rng(5);
   const SimCamera cam = camera_over(s, rng, 520, 540, 0.1, 0.0);
-  cv::imwrite((dir / "board.png").string(), jig::test::render(cam, s, 0.7, 2.0, 9));
+  jig::cvio::imwrite((dir / "board.png").string(), jig::test::render(cam, s, 0.7, 2.0, 9));
   Board other = s.board;
   other.squares_w = 7;
   m = jig::test::error_of<jig::InputError>([&] { calibrate_from_board({dir / "board.png"}, other, false); });
@@ -289,8 +289,8 @@ TEST(CalibBoardCli, WritesTheCalibAndRefusesClearly) {
   SheetScene s = default_scene(0.2);
   std::mt19937 rng(8);
   const SimCamera cam = camera_over(s, rng, 520, 560, 0.3, 0.0);
-  cv::imwrite((dir / "board.png").string(), jig::test::render(cam, s, 0.7, 2.0, 3));
-  cv::imwrite((dir / "blank.png").string(), cv::Mat(300, 400, CV_8U, cv::Scalar(200)));
+  jig::cvio::imwrite((dir / "board.png").string(), jig::test::render(cam, s, 0.7, 2.0, 3));
+  jig::cvio::imwrite((dir / "blank.png").string(), cv::Mat(300, 400, CV_8U, cv::Scalar(200)));
   const std::string exe = JIG_EXE, d = dir.string();
   ASSERT_EQ(std::system(fmt::format("{} calib board {}/board.png --squares 9x6 --size 22 --origin 60,50 --angle {} -o {}/c.json "
                                     "--overlay {}/overlay.png --json > {}/out.json 2> {}/err.txt",
@@ -299,7 +299,7 @@ TEST(CalibBoardCli, WritesTheCalibAndRefusesClearly) {
             0)
       << jig::read_file(dir / "err.txt");
   EXPECT_NE(jig::read_file(dir / "out.json").find("\"corners\":40"), std::string::npos) << jig::read_file(dir / "out.json");
-  EXPECT_EQ(cv::imread((dir / "overlay.png").string()).size(), cv::Size(cam.width, cam.height));
+  EXPECT_EQ(jig::cvio::imread((dir / "overlay.png").string()).size(), cv::Size(cam.width, cam.height));
   const Vec2d p{250, 190};  // a sheet point off the board
   const Vec2d px = cam.project(p);
   ASSERT_EQ(std::system(fmt::format("{} calib map {}/c.json {:.4f} {:.4f} > {}/map.txt", exe, d, px.x, px.y, d).c_str()), 0);

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -270,7 +270,7 @@ TEST(Lens, CheckerboardRemovesDistortion) {
     cv::Mat img;
     cv::remap(board, img, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 255);
     files.push_back(dir / fmt::format("board{}.png", k));
-    cv::imwrite(files.back().string(), img);
+    jig::cvio::imwrite(files.back().string(), img);
   }
   std::vector<std::string> warnings;
   const LensDistortion lens = calibrate_lens(files, cols, rows, sq, &warnings);

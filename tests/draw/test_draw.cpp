@@ -2,7 +2,7 @@
 // parser, another program) and its PNG (decoded by OpenCV).
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -72,7 +72,7 @@ TEST(Draw, PngDecodedByOpenCvShowsTheShapes) {
   c.rect({10, 10}, 20, 20, Style{"none", "#ff0000"});
   c.line({50, 25}, {95, 25}, Style{"#0000ff", "none", 2.0, true});
   const std::vector<unsigned char> bytes = to_png(c);
-  const cv::Mat img = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  const cv::Mat img = jig::cvio::imdecode(bytes, cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, 100);
   EXPECT_EQ(img.rows, 50);
@@ -88,7 +88,7 @@ TEST(Draw, PngDecodedByOpenCvShowsTheShapes) {
   EXPECT_GT(blue, 15);
   EXPECT_GT(white, 5);
   // Scale 2 doubles the size.
-  const cv::Mat big = cv::imdecode(to_png(c, 2.0), cv::IMREAD_COLOR);
+  const cv::Mat big = jig::cvio::imdecode(to_png(c, 2.0), cv::IMREAD_COLOR);
   EXPECT_EQ(big.cols, 200);
   EXPECT_EQ(big.rows, 100);
 }

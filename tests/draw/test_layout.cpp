@@ -6,7 +6,7 @@
 // (tests/draw/data/regression-plans, written by `jig bench --plans`).
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -46,7 +46,7 @@ TEST(Layout, PanelsClipInSvgAndPng) {
   c.begin_panel({0, 0, 50, 50});
   c.line({10, 25}, {95, 25}, Style{"#0000ff", "none", 4.0});  // runs on into the right half
   c.end_panel();
-  const cv::Mat img = cv::imdecode(to_png(c), cv::IMREAD_COLOR);
+  const cv::Mat img = jig::cvio::imdecode(to_png(c), cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.at<cv::Vec3b>(25, 30), cv::Vec3b(255, 0, 0));      // blue inside the panel
   EXPECT_EQ(img.at<cv::Vec3b>(25, 70), cv::Vec3b(255, 255, 255));  // nothing past its edge
@@ -62,7 +62,7 @@ TEST(Layout, PngTextInkStaysInsideItsBox) {
   const std::string t = "WWWWMMMM wide capitals 1234";
   c.text({200, 35}, t, 14, Anchor::middle);
   const Box b = text_box({200, 35}, t, 14, Anchor::middle);
-  const cv::Mat img = cv::imdecode(to_png(c), cv::IMREAD_COLOR);
+  const cv::Mat img = jig::cvio::imdecode(to_png(c), cv::IMREAD_COLOR);
   int outside = 0, inside = 0;
   for (int y = 0; y < img.rows; ++y)
     for (int x = 0; x < img.cols; ++x) {

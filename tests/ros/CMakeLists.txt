@@ -3,7 +3,7 @@
 # The node itself, with a real roscore, is scripts/ros-test (CI runs it).
 jig_test(ros_tests SOURCES test_convert.cpp test_service.cpp
   LIBS jig::ros jig::arm jig::calib jig::vision jig::core jig::geometry nlohmann_json::nlohmann_json fmt::fmt
-       opencv_core opencv_imgcodecs)
+       opencv_core jig::opencv_io)
 target_include_directories(ros_tests PRIVATE ${PROJECT_SOURCE_DIR}/ros/include)
 
 add_executable(ros_msgs_tests test_messages.cpp ${PROJECT_SOURCE_DIR}/ros/src/messages.cpp)

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "jig/vision/detect.hpp"
@@ -91,7 +91,7 @@ TEST_P(RealImage, CountAndRoughArea) {
                                 "python3-skimage; scripts/install-deps installs them)";
   cv::Mat img;
   const Detection det = run(c, &img);
-  cv::imwrite(std::string(JIG_TEST_TMP) + "/real_" + c.name + ".png", draw_overlay(img, det, nullptr));
+  jig::cvio::imwrite(std::string(JIG_TEST_TMP) + "/real_" + c.name + ".png", draw_overlay(img, det, nullptr));
   std::string areas;
   for (const auto& o : det.objects) areas += fmt::format(" {:.0f}", o.area_px);
   std::printf("%s: %zu objects, areas [px]:%s\n", c.name.c_str(), det.objects.size(), areas.c_str());

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 #include <map>
 #include <random>
@@ -72,10 +72,10 @@ void write_inputs(const Table& t, const fs::path& dir, std::uint64_t seed) {
   fs::create_directories(dir);
   RenderParams p = t.d.params;
   p.seed = seed;
-  cv::imwrite((dir / "image.png").string(), render(t.d.objects, p));
+  jig::cvio::imwrite((dir / "image.png").string(), render(t.d.objects, p));
   p.seed = seed + 1;
-  cv::imwrite((dir / "empty.png").string(), render({}, p));
-  cv::imwrite((dir / "mask.png").string(), table::sheet_mask(t));
+  jig::cvio::imwrite((dir / "empty.png").string(), render({}, p));
+  jig::cvio::imwrite((dir / "mask.png").string(), table::sheet_mask(t));
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& pp : calibration_pairs(p.camera, t.d.grid, t.d.x0, t.d.x1, t.d.y0, t.d.y1))
     pairs.push_back({{pp.pixel.x, pp.pixel.y}, {pp.table.x, pp.table.y}});
@@ -225,7 +225,7 @@ TEST(RealTableControls, TheModelsMaskIsUsedAndTheDeskIsDroppedWithout) {
   // An image of another size than the kept mask: one line naming both sizes.
   cv::Mat small;
   cv::resize(read_image(dir / "image.png"), small, {640, 400});
-  cv::imwrite(q(dir / "small.png"), small);
+  jig::cvio::imwrite(q(dir / "small.png"), small);
   r = scene(dir / "small.png", {});
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("the image is 640x400, the background model"), std::string::npos) << r.err;
@@ -254,7 +254,7 @@ TEST(RealTableControls, OverlayMarksBodiesClicksAndPairs) {
   const Detection det = detect(img, model, &cal);
   const ImageScene built = build_image_scene(det, cal, read_goal(dir / "goal.json"));
   const cv::Mat plain = draw_overlay(img, det, &cal, 1.0, nullptr), marked = draw_overlay(img, det, &cal, 1.0, &built.marks);
-  const cv::Mat file = cv::imread(q(dir / "overlay.png"));
+  const cv::Mat file = jig::cvio::imread(q(dir / "overlay.png"));
   ASSERT_EQ(file.size(), marked.size());
   EXPECT_EQ(cv::norm(file, marked, cv::NORM_INF), 0.0);  // the file is the marked overlay
   cv::Mat diff;

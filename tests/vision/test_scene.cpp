@@ -7,7 +7,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include "demo_case.hpp"
 #include "jig/core/error.hpp"
@@ -152,7 +152,7 @@ TEST_F(Cli, DemoSceneAndOverlay) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["objects"].size(), 3u);
   EXPECT_NO_THROW(read_scene(kTmp / "cli_scene.json"));
-  EXPECT_FALSE(cv::imread(p(kTmp / "cli_overlay.png")).empty());
+  EXPECT_FALSE(jig::cvio::imread(p(kTmp / "cli_overlay.png")).empty());
   const CliRun m = run_jig(fmt::format("calib map {} 640 400", p(kTmp / "calib.json")));
   ASSERT_EQ(m.rc, 0) << m.err;
   double x = 0, y = 0;
@@ -165,7 +165,7 @@ TEST_F(Cli, DemoSceneAndOverlay) {
 
 TEST_F(Cli, BadInputOneLineExit2) {
   std::ofstream(kTmp / "corrupt.png") << "not a png at all";
-  cv::imwrite(p(kTmp / "small_mask.png"), cv::Mat(10, 10, CV_8U, cv::Scalar(255)));
+  jig::cvio::imwrite(p(kTmp / "small_mask.png"), cv::Mat(10, 10, CV_8U, cv::Scalar(255)));
   {
     std::ifstream in(kTmp / "bg.yml");
     std::string text((std::istreambuf_iterator<char>(in)), {});

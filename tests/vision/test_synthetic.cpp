@@ -3,7 +3,7 @@
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include "jig/geometry/polygon.hpp"
 #include "jig/vision/detect.hpp"
@@ -22,7 +22,7 @@ constexpr double kMaxHausdorffMm = 1.0;
 void expect_accurate(const SyntheticCase& c) {
   std::printf("case %s:\n", c.name.c_str());
   const CaseResult s = run_case(c, true);
-  cv::imwrite(std::string(JIG_TEST_TMP) + "/synthetic_" + c.name + ".png", draw_overlay(s.image, s.det, &s.calib));
+  jig::cvio::imwrite(std::string(JIG_TEST_TMP) + "/synthetic_" + c.name + ".png", draw_overlay(s.image, s.det, &s.calib));
   ASSERT_EQ(s.det.objects.size(), c.objects.size());
   for (std::size_t i = 0; i < c.objects.size(); ++i) {
     EXPECT_GE(s.matched[i], 0) << c.objects[i].name;

@@ -3,7 +3,7 @@
 #include <fmt/core.h>
 
 #include <filesystem>
-#include <opencv2/videoio.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include "jig/core/error.hpp"
 #include "jig/core/image_file.hpp"
@@ -25,7 +25,7 @@ std::vector<cv::Mat> grab_frames(const std::string& source, int count, int skip)
   silence_opencv_log();  // backends print their failures; jig says it in one line
   const bool device = is_device(source);
   if (skip < 0) skip = device ? kDeviceWarmupFrames : 0;
-  cv::VideoCapture cap;
+  cvio::VideoCapture cap;
   try {
     if (device) {
       // Through V4L2, what a camera on Linux is (/dev/videoN). Left to choose, OpenCV

@@ -3,7 +3,7 @@
 #include <fmt/core.h>
 
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "jig/core/opencv_io.hpp"
 
 #include <mutex>
 #include <opencv2/imgproc.hpp>
@@ -50,7 +50,7 @@ cv::Mat read_with(const std::filesystem::path& path, int flags, const char* what
   cv::Mat img;
   try {
     const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-    img = cv::imdecode(buf, flags);
+    img = jig::cvio::imdecode(buf, flags);
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: cannot decode {} ({})", s, what, e.err));
   }
@@ -76,7 +76,7 @@ void write_image(const std::filesystem::path& path, const cv::Mat& image) {
   if (ext.empty()) ext = ".png";
   std::vector<unsigned char> buf;
   try {
-    if (!cv::imencode(ext, image, buf)) throw InputError(fmt::format("{}: cannot encode image", path.string()));
+    if (!jig::cvio::imencode(ext, image, buf)) throw InputError(fmt::format("{}: cannot encode image", path.string()));
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("{}: cannot encode image ({})", path.string(), e.err));
   }

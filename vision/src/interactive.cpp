@@ -3,7 +3,7 @@
 #include <fmt/core.h>
 
 #include <cstdlib>
-#include <opencv2/highgui.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "jig/core/error.hpp"
@@ -81,11 +81,11 @@ std::optional<GoalSpec> pick_goal_interactively(const cv::Mat& bgr, const Detect
     std::string* status;
   } ctx{&picker, &status};
   try {
-    cv::namedWindow(win, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);  // no Qt toolbar: window = image pixels
+    jig::cvio::namedWindow(win, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);  // no Qt toolbar: window = image pixels
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("--interactive: cannot open a window ({})", e.msg));
   }
-  cv::setMouseCallback(
+  jig::cvio::setMouseCallback(
       win,
       [](int event, int x, int y, int, void* user) {
         if (event != cv::EVENT_LBUTTONDOWN) return;
@@ -105,10 +105,10 @@ std::optional<GoalSpec> pick_goal_interactively(const cv::Mat& bgr, const Detect
     cv::putText(view, picker.prompt(), {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
     if (!status.empty())
       cv::putText(view, status, {10, 58}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
-    cv::imshow(win, view);
-    const int key = cv::waitKey(30);
+    jig::cvio::imshow(win, view);
+    const int key = jig::cvio::waitKey(30);
     if (key == 27) {
-      cv::destroyWindow(win);
+      jig::cvio::destroyWindow(win);
       return std::nullopt;
     }
     if (key == 's') picker.skip_support();
@@ -118,8 +118,8 @@ std::optional<GoalSpec> pick_goal_interactively(const cv::Mat& bgr, const Detect
       fmt::print(stderr, "interactive: {}\n", last_prompt);
     }
   }
-  cv::destroyWindow(win);
-  cv::waitKey(1);
+  jig::cvio::destroyWindow(win);
+  jig::cvio::waitKey(1);
   return picker.goal();
 }
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <opencv2/highgui.hpp>
+#include "jig/core/opencv_io.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "jig/core/assert.hpp"
@@ -63,11 +63,11 @@ std::optional<std::vector<calib::PointPair>> pick_marks_interactively(const cv::
     int w, h;
   } ctx{&picker, &status, scale, bgr.cols, bgr.rows};
   try {
-    cv::namedWindow(win, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);  // no Qt toolbar: window = image pixels
+    jig::cvio::namedWindow(win, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);  // no Qt toolbar: window = image pixels
   } catch (const cv::Exception& e) {
     throw InputError(fmt::format("calib pick: cannot open a window ({})", e.msg));
   }
-  cv::setMouseCallback(
+  jig::cvio::setMouseCallback(
       win,
       [](int event, int x, int y, int, void* user) {
         if (event != cv::EVENT_LBUTTONDOWN) return;
@@ -97,10 +97,10 @@ std::optional<std::vector<calib::PointPair>> pick_marks_interactively(const cv::
     cv::putText(view, picker.prompt(), {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
     if (!status.empty())
       cv::putText(view, status, {10, 56}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
-    cv::imshow(win, view);
-    const int key = cv::waitKey(30);
+    jig::cvio::imshow(win, view);
+    const int key = jig::cvio::waitKey(30);
     if (key == 27) {
-      cv::destroyWindow(win);
+      jig::cvio::destroyWindow(win);
       return std::nullopt;
     }
     if (key == 'u' || key == 8) {
@@ -108,8 +108,8 @@ std::optional<std::vector<calib::PointPair>> pick_marks_interactively(const cv::
       status.clear();
     }
   }
-  cv::destroyWindow(win);
-  cv::waitKey(1);
+  jig::cvio::destroyWindow(win);
+  jig::cvio::waitKey(1);
   return picker.pairs();
 }
 
