@@ -1,7 +1,8 @@
 // Image-to-polygons on a 1280x800 frame (jig::vision::detect: foreground,
 // morphology, components, sub-pixel contours, polygons in mm) against one
 // cv::BackgroundSubtractorMOG2::apply on the same frame, in one run. The
-// ratio jig / MOG2 is printed at the end (target: <= 1).
+// ratio jig / MOG2 is printed at the end (issue 20's target: <= 0.5), and the
+// contours by marching squares against the raster reference (ContourTracer::raster).
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
@@ -64,6 +65,18 @@ void BM_JigImageToPolygons(benchmark::State& st) {
 }
 BENCHMARK(BM_JigImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same with the brute-force contour tracer (4x raster + findContours + moving the points).
+void BM_JigImageToPolygonsRasterContours(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  DetectParams p;
+  p.tracer = ContourTracer::raster;
+  for (auto _ : st) benchmark::DoNotOptimize(detect(f.frame, f.model, &f.cal, p).objects.size());
+  const Detection d = detect(f.frame, f.model, &f.cal, p);
+  for (const auto& [name, ms] : d.timings_ms) st.counters[name] = ms;
+}
+BENCHMARK(BM_JigImageToPolygonsRasterContours)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_JigImageToPolygonsWholePixel(benchmark::State& st) {
   const auto& f = fixture();
   const Threads t(static_cast<int>(st.range(0)));
@@ -96,10 +109,13 @@ BENCHMARK(BM_Mog2Apply)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealT
 // Records each benchmark's real time per iteration for the ratio line.
 class Recorder : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, double> ms;
+  std::map<std::string, double> ms, cpu_ms;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
-      if (r.aggregate_name.empty() || r.aggregate_name == "median") ms[r.run_name.str()] = r.GetAdjustedRealTime();
+      if (r.aggregate_name.empty() || r.aggregate_name == "median") {
+        ms[r.run_name.str()] = r.GetAdjustedRealTime();
+        cpu_ms[r.run_name.str()] = r.GetAdjustedCPUTime();
+      }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -113,10 +129,16 @@ int main(int argc, char** argv) {
   for (const char* arg : {"0", "1"}) {
     const auto a = rec.ms.find(std::string("BM_JigImageToPolygons/") + arg + "/real_time");
     const auto b = rec.ms.find(std::string("BM_Mog2Apply/") + arg + "/real_time");
+    const auto r = rec.ms.find(std::string("BM_JigImageToPolygonsRasterContours/") + arg + "/real_time");
+    const std::string threads = arg[0] == '1' ? "1 OpenCV thread" : fmt::format("{} OpenCV threads", cv::getNumThreads());
     if (a != rec.ms.end() && b != rec.ms.end())
-      fmt::print("1280x800 frame, {}: jig image-to-polygons {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f}\n",
-                 arg[0] == '1' ? "1 OpenCV thread" : fmt::format("{} OpenCV threads", cv::getNumThreads()), a->second,
-                 b->second, a->second / b->second);
+      fmt::print("1280x800 frame, {}: jig image-to-polygons {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f} "
+                 "(CPU {:.2f} / {:.2f} ms: {:.2f})\n",
+                 threads, a->second, b->second, a->second / b->second, rec.cpu_ms[a->first], rec.cpu_ms[b->first],
+                 rec.cpu_ms[a->first] / rec.cpu_ms[b->first]);
+    if (a != rec.ms.end() && r != rec.ms.end())
+      fmt::print("1280x800 frame, {}: with the raster contour reference {:.2f} ms, marching squares / raster {:.2f}\n",
+                 threads, r->second, a->second / r->second);
   }
   benchmark::Shutdown();
   return 0;

@@ -1,7 +1,7 @@
 jig_test(test_vision
   SOURCES test_synthetic.cpp test_background.cpp test_real.cpp test_scene.cpp test_render_metrics.cpp test_interactive.cpp
-    test_real_table.cpp
-  LIBS jig::vision jig::calib jig::geometry jig::corpus opencv_core opencv_imgproc opencv_imgcodecs opencv_video fmt::fmt nlohmann_json::nlohmann_json)
+    test_real_table.cpp test_iso_contour.cpp
+  LIBS jig::vision jig::calib jig::geometry jig::corpus opencv_core opencv_imgproc jig::opencv_io opencv_video fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(test_vision PRIVATE ${PROJECT_SOURCE_DIR}/vision/tools)
 # The command-line tests run the `jig` binary (bad input: one line, exit 2); they
 # skip when it is not built (no build dependency, so a broken other subcommand

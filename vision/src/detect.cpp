@@ -12,6 +12,7 @@
 #include "jig/core/error.hpp"
 #include "jig/geometry/simplify.hpp"
 #include "jig/vision/image_io.hpp"
+#include "jig/vision/iso_contour.hpp"
 
 namespace jig::vision {
 namespace {
@@ -129,9 +130,9 @@ std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
   return best;
 }
 
-// Sub-pixel contour of component `label` [image px].
+// Sub-pixel contour of component `label` [image px], traced by `tracer`.
 std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, int label, const cv::Rect& roi,
-                                    const BackgroundModel& model, int U, double shadow_floor) {
+                                    const BackgroundModel& model, ContourTracer tracer, int U, double shadow_floor) {
   const cv::Mat lab = labels(roi);
   const cv::Mat comp = lab == label;
   const cv::Mat others = (lab != label) & (lab != 0);
@@ -150,6 +151,21 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
   cv::Mat allowed;
   cv::dilate(comp, allowed, disk(kAllowedDilate));
   allowed &= ~others_grown;
+
+  if (tracer == ContourTracer::marching_squares) {
+    const std::vector<Loop> loops = iso_loops(f, level, allowed);
+    const Loop* best = nullptr;
+    double best_a = 0;
+    for (const Loop& l : loops)
+      if (const double a = loop_area(l); a > best_a) best_a = a, best = &l;  // the largest outer boundary
+    if (!best) return {};
+    const double above = cv::countNonZero(comp & (f > level));
+    if (best_a < kIsoCoverage * above) return {};  // as below
+    // Reversed: the orientation of cv::findContours' outer contours (negative shoelace area, y down), as the raster's.
+    std::vector<Vec2d> out(best->rbegin(), best->rend());
+    for (auto& p : out) p = p + Vec2d{static_cast<double>(roi.x), static_cast<double>(roi.y)};
+    return out;
+  }
 
   // (f > level) on the U-times finer grid of the bilinear f. Only pixels with both
   // states among their 3x3 neighbours can change inside (a bilinear value is a convex
@@ -447,7 +463,7 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
       }
     }
     clock.lap("merge checks");
-    o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.upsample, shadow_floor)
+    o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.tracer, p.upsample, shadow_floor)
                               : pixel_contour(det.labels, l, roi);
     if (o.contour_px.size() < 3) o.contour_px = pixel_contour(det.labels, l, roi);
     // ... or a waist in the outline (shadows excluded: the sub-pixel outline).

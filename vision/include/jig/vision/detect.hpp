@@ -7,8 +7,10 @@
 // each pixel to the background Gaussian is (nearly) linear in the coverage of a
 // pixel by the object, so the edge is its iso-line at the level halfway between
 // the object's level (median inside) and the background's (median of a ring
-// outside). The iso-line of the bilinearly interpolated d is traced on a grid
-// upsampled `upsample` times and each point is then moved onto the iso-line.
+// outside). The iso-line of the bilinearly interpolated d is traced by marching
+// squares (iso_contour.hpp), O(perimeter) once the samples are classified; the
+// brute-force reference (ContourTracer::raster, for tests and the bench) traces
+// it on a grid upsampled `upsample` times and moves each point onto the iso-line.
 #include <array>
 #include <opencv2/core/mat.hpp>
 #include <string>
@@ -31,6 +33,11 @@ inline constexpr int kMaxMorphologyRadius = 100;     // [px] open_radius, close_
 inline constexpr double kMaxSimplifyMm = 100.0;      // [mm] simplify_mm
 inline constexpr double kMaxAreaPx = 1e12;           // [px^2] min_area_px, max_area_px
 
+enum class ContourTracer {
+  marching_squares,  // the bilinear iso-line, one point per crossed pixel edge (iso_loops)
+  raster,            // reference: findContours on an `upsample`-times grid, points moved onto the iso-line
+};
+
 struct DetectParams {
   double threshold_sigma = 4.0;  // foreground when the bin value < exp(-t^2/2) [sigma]
   int open_radius = 1;           // [px] morphological opening, then closing
@@ -39,7 +46,8 @@ struct DetectParams {
   double min_area_px = 150.0;    // components smaller are dropped [px^2]
   double max_area_px = 0.0;      // larger are dropped (warning); 0 = a quarter of the image [px^2]
   bool subpixel = true;          // false: whole-pixel contours of the mask
-  int upsample = 4;              // grid refinement for tracing the iso-line (1..8); points are then moved onto it
+  ContourTracer tracer = ContourTracer::marching_squares;
+  int upsample = 4;              // ContourTracer::raster's grid refinement (1..8); points are then moved onto the iso-line
   double simplify_mm = 0.1;      // polygon simplification tolerance [mm]; 0 = none
   NormalSource normals = NormalSource::mask_gradient;
   cv::Mat region;                // optional CV_8U, image size: where to look (non-zero); empty: the model's mask
