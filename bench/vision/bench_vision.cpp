@@ -11,6 +11,7 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include "jig/vision/detect.hpp"
+#include "jig/vision/iso_contour.hpp"
 #include "jig/vision/render.hpp"
 #include "synthetic_cases.hpp"
 
@@ -77,6 +78,45 @@ void BM_JigImageToPolygonsRasterContours(benchmark::State& st) {
 }
 BENCHMARK(BM_JigImageToPolygonsRasterContours)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The tracers alone on one object's field (its box padded by 7 px, as detect() does; the
+// level half way between the field's median inside the component and 0): marching squares
+// against the raster reference at detect()'s default upsample 4 (without the reference's
+// moving of points onto the iso-line).
+struct Field {
+  cv::Mat f;
+  float level = 0;
+  Field() {
+    const auto& fx = fixture();
+    const Detection d = detect(fx.frame, fx.model, &fx.cal);
+    const auto& o = d.objects.at(0);
+    const cv::Rect roi = cv::Rect(o.box.x - 7, o.box.y - 7, o.box.width + 14, o.box.height + 14) &
+                         cv::Rect(0, 0, fx.frame.cols, fx.frame.rows);
+    f = fx.model.distance(fx.frame, roi, d.shadow_floor);
+    const cv::Mat comp = d.labels(roi) == o.label;
+    level = static_cast<float>(0.5 * cv::mean(f, comp)[0]);
+  }
+};
+const Field& field() {
+  static const Field f;
+  return f;
+}
+void BM_IsoLoopsMarchingSquares(benchmark::State& st) {
+  const auto& f = field();
+  std::size_t n = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(n = iso_loops(f.f, f.level, {}).size());
+  st.counters["loops"] = static_cast<double>(n);
+  st.counters["pixels"] = static_cast<double>(f.f.total());
+}
+BENCHMARK(BM_IsoLoopsMarchingSquares)->Unit(benchmark::kMicrosecond);
+void BM_IsoLoopsRaster4(benchmark::State& st) {
+  const auto& f = field();
+  std::size_t n = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(n = iso_loops_raster(f.f, f.level, {}, 4).size());
+  st.counters["loops"] = static_cast<double>(n);
+  st.counters["pixels"] = static_cast<double>(f.f.total());
+}
+BENCHMARK(BM_IsoLoopsRaster4)->Unit(benchmark::kMicrosecond);
+
 void BM_JigImageToPolygonsWholePixel(benchmark::State& st) {
   const auto& f = fixture();
   const Threads t(static_cast<int>(st.range(0)));
@@ -140,6 +180,10 @@ int main(int argc, char** argv) {
       fmt::print("1280x800 frame, {}: with the raster contour reference {:.2f} ms, marching squares / raster {:.2f}\n",
                  threads, r->second, a->second / r->second);
   }
+  const auto m = rec.ms.find("BM_IsoLoopsMarchingSquares"), q = rec.ms.find("BM_IsoLoopsRaster4");
+  if (m != rec.ms.end() && q != rec.ms.end())
+    fmt::print("one object's field: iso_loops {:.1f} us, iso_loops_raster(4) {:.1f} us, ratio {:.3f}\n", m->second,
+               q->second, m->second / q->second);  // both in kMicrosecond
   benchmark::Shutdown();
   return 0;
 }
