@@ -1,7 +1,8 @@
 // Image-to-polygons on a 1280x800 frame (jig::vision::detect: foreground,
 // morphology, components, sub-pixel contours, polygons in mm) against one
 // cv::BackgroundSubtractorMOG2::apply on the same frame, in one run. The
-// ratio jig / MOG2 is printed at the end (target: <= 1).
+// ratio jig / MOG2 is printed at the end (issue 20's target: <= 0.5), and the
+// contours by marching squares against the raster reference (ContourTracer::raster).
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
@@ -10,6 +11,7 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include "jig/vision/detect.hpp"
+#include "jig/vision/iso_contour.hpp"
 #include "jig/vision/render.hpp"
 #include "synthetic_cases.hpp"
 
@@ -64,6 +66,57 @@ void BM_JigImageToPolygons(benchmark::State& st) {
 }
 BENCHMARK(BM_JigImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same with the brute-force contour tracer (4x raster + findContours + moving the points).
+void BM_JigImageToPolygonsRasterContours(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  DetectParams p;
+  p.tracer = ContourTracer::raster;
+  for (auto _ : st) benchmark::DoNotOptimize(detect(f.frame, f.model, &f.cal, p).objects.size());
+  const Detection d = detect(f.frame, f.model, &f.cal, p);
+  for (const auto& [name, ms] : d.timings_ms) st.counters[name] = ms;
+}
+BENCHMARK(BM_JigImageToPolygonsRasterContours)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The tracers alone on one object's field (its box padded by 7 px, as detect() does; the
+// level half way between the field's median inside the component and 0): marching squares
+// against the raster reference at detect()'s default upsample 4 (without the reference's
+// moving of points onto the iso-line).
+struct Field {
+  cv::Mat f;
+  float level = 0;
+  Field() {
+    const auto& fx = fixture();
+    const Detection d = detect(fx.frame, fx.model, &fx.cal);
+    const auto& o = d.objects.at(0);
+    const cv::Rect roi = cv::Rect(o.box.x - 7, o.box.y - 7, o.box.width + 14, o.box.height + 14) &
+                         cv::Rect(0, 0, fx.frame.cols, fx.frame.rows);
+    f = fx.model.distance(fx.frame, roi, d.shadow_floor);
+    const cv::Mat comp = d.labels(roi) == o.label;
+    level = static_cast<float>(0.5 * cv::mean(f, comp)[0]);
+  }
+};
+const Field& field() {
+  static const Field f;
+  return f;
+}
+void BM_IsoLoopsMarchingSquares(benchmark::State& st) {
+  const auto& f = field();
+  std::size_t n = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(n = iso_loops(f.f, f.level, {}).size());
+  st.counters["loops"] = static_cast<double>(n);
+  st.counters["pixels"] = static_cast<double>(f.f.total());
+}
+BENCHMARK(BM_IsoLoopsMarchingSquares)->Unit(benchmark::kMicrosecond);
+void BM_IsoLoopsRaster4(benchmark::State& st) {
+  const auto& f = field();
+  std::size_t n = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(n = iso_loops_raster(f.f, f.level, {}, 4).size());
+  st.counters["loops"] = static_cast<double>(n);
+  st.counters["pixels"] = static_cast<double>(f.f.total());
+}
+BENCHMARK(BM_IsoLoopsRaster4)->Unit(benchmark::kMicrosecond);
+
 void BM_JigImageToPolygonsWholePixel(benchmark::State& st) {
   const auto& f = fixture();
   const Threads t(static_cast<int>(st.range(0)));
@@ -96,10 +149,13 @@ BENCHMARK(BM_Mog2Apply)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealT
 // Records each benchmark's real time per iteration for the ratio line.
 class Recorder : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, double> ms;
+  std::map<std::string, double> ms, cpu_ms;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
-      if (r.aggregate_name.empty() || r.aggregate_name == "median") ms[r.run_name.str()] = r.GetAdjustedRealTime();
+      if (r.aggregate_name.empty() || r.aggregate_name == "median") {
+        ms[r.run_name.str()] = r.GetAdjustedRealTime();
+        cpu_ms[r.run_name.str()] = r.GetAdjustedCPUTime();
+      }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -113,11 +169,21 @@ int main(int argc, char** argv) {
   for (const char* arg : {"0", "1"}) {
     const auto a = rec.ms.find(std::string("BM_JigImageToPolygons/") + arg + "/real_time");
     const auto b = rec.ms.find(std::string("BM_Mog2Apply/") + arg + "/real_time");
+    const auto r = rec.ms.find(std::string("BM_JigImageToPolygonsRasterContours/") + arg + "/real_time");
+    const std::string threads = arg[0] == '1' ? "1 OpenCV thread" : fmt::format("{} OpenCV threads", cv::getNumThreads());
     if (a != rec.ms.end() && b != rec.ms.end())
-      fmt::print("1280x800 frame, {}: jig image-to-polygons {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f}\n",
-                 arg[0] == '1' ? "1 OpenCV thread" : fmt::format("{} OpenCV threads", cv::getNumThreads()), a->second,
-                 b->second, a->second / b->second);
+      fmt::print("1280x800 frame, {}: jig image-to-polygons {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f} "
+                 "(CPU {:.2f} / {:.2f} ms: {:.2f})\n",
+                 threads, a->second, b->second, a->second / b->second, rec.cpu_ms[a->first], rec.cpu_ms[b->first],
+                 rec.cpu_ms[a->first] / rec.cpu_ms[b->first]);
+    if (a != rec.ms.end() && r != rec.ms.end())
+      fmt::print("1280x800 frame, {}: with the raster contour reference {:.2f} ms, marching squares / raster {:.2f}\n",
+                 threads, r->second, a->second / r->second);
   }
+  const auto m = rec.ms.find("BM_IsoLoopsMarchingSquares"), q = rec.ms.find("BM_IsoLoopsRaster4");
+  if (m != rec.ms.end() && q != rec.ms.end())
+    fmt::print("one object's field: iso_loops {:.1f} us, iso_loops_raster(4) {:.1f} us, ratio {:.3f}\n", m->second,
+               q->second, m->second / q->second);  // both in kMicrosecond
   benchmark::Shutdown();
   return 0;
 }
