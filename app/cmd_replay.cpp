@@ -26,6 +26,8 @@ struct Options {
   bool noise = false, json = false;
   std::uint64_t seed = 1;
   jig::physics::ReplayOptions replay;
+  jig::physics::NoiseModel noise_model;
+  double noise_deg = 1.0;
 };
 
 const bool registered = jig::app::add_command(
@@ -38,6 +40,14 @@ const bool registered = jig::app::add_command(
           ->capture_default_str()->check(CLI::Range(1, 100000));
       sub.add_flag("--noise", o->noise,
                    "Perturb each trial: start poses (0.5 mm, 1 degree), frictions and grip force (+-30%)");
+      sub.add_option("--noise-mm", o->noise_model.pose_mm, "--noise: start offset per axis, uniform in +-this [mm]")
+          ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+      sub.add_option("--noise-deg", o->noise_deg, "--noise: start turn, uniform in +-this [degrees]")
+          ->capture_default_str()->check(CLI::Range(0.0, 180.0));
+      sub.add_option("--noise-friction", o->noise_model.friction, "--noise: friction factors uniform in 1 +- this")
+          ->capture_default_str()->check(CLI::Range(0.0, 0.99));
+      sub.add_option("--noise-grip", o->noise_model.grip, "--noise: grip force factor uniform in 1 +- this")
+          ->capture_default_str()->check(CLI::Range(0.0, 0.99));
       sub.add_option("--seed", o->seed, "Seed of the noise (trial i uses seed + i)")->capture_default_str();
       sub.add_flag("--json", o->json,
                    "Print {\"success\", \"reason\", \"trials\", \"success_rate\", ...} on stdout");
@@ -72,7 +82,9 @@ const bool registered = jig::app::add_command(
         const double replay_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         jig::physics::TrialsResult t;
         if (o->trials > 1 || o->noise) {
-          t = jig::physics::replay_trials(scene, plan, params, o->trials, o->noise, o->seed, options);
+          jig::physics::NoiseModel model = o->noise_model;
+          model.pose_rad = o->noise_deg * 0.017453292519943295;
+          t = jig::physics::replay_trials(scene, plan, params, o->trials, o->noise, o->seed, options, model);
         } else {
           t.trials = 1;
           t.successes = r.success ? 1 : 0;
@@ -99,6 +111,7 @@ const bool registered = jig::app::add_command(
                            {"failure", jig::physics::key(r.failure)}, {"move", r.move},
                            {"failures", fails},        {"steps", r.steps},
                            {"time_ms", replay_ms}};
+          if (o->trials > 1 || o->noise) j["trial_reasons"] = t.reasons;
           fmt::print("{}\n", j.dump());
         }
         return r.success ? 0 : 1;

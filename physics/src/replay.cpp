@@ -22,6 +22,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kPoseTolMm = 1.0;     // issue: within 1 mm
 constexpr double kPoseTolRad = kDeg;   // and 1 degree
 constexpr double kBystanderMm = 0.5;   // no other body moved more than 0.5 mm
+constexpr double kBackOffForceN = 0.1; // [N] the motor force that backs the open fingers off
 
 double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
@@ -158,12 +159,21 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   std::optional<std::array<std::string, 2>> no_collide;
   if (scene.goal.overlap) no_collide = std::array<std::string, 2>{scene.goal.a, scene.goal.b};
   World world(scene, mat, opt.step, no_collide);
+  // E[id]: the start offset as a placement (the scene's start is the identity).
+  // The plan is open loop: the fingers keep their body-fixed points, so an
+  // object that starts at E ends, if the physics adds nothing, at its planned
+  // pose composed with E. The final verdict measures against that: a start
+  // (perception) error that the plan carries rigidly to the end is not a
+  // physical failure; what the contacts, frictions and forces add to it is.
+  std::map<std::string, Pose2d> E;
   for (const auto& [id, d] : perturbation.start) {
     if (!world.has(id)) continue;
     const Vec2d c = world.centroid(id);
     const Vec2d t = c + Vec2d{d.tx, d.ty} - Pose2d{0, 0, d.theta}.apply(c);
-    world.set_pose(id, {t.x, t.y, d.theta});
+    E[id] = {t.x, t.y, d.theta};
+    world.set_pose(id, E[id]);
   }
+  auto offset = [&](const std::string& id) { const auto it = E.find(id); return it == E.end() ? Pose2d{} : it->second; };
   const auto ids = world.object_ids();
   auto snapshot = [&](const std::string& label) {
     if (!opt.record_frames) return;
@@ -176,6 +186,14 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   auto run = [&](double seconds) {
     const long long n = std::llround(seconds / opt.step);
     for (long long k = 0; k < n; ++k) world.step();
+  };
+  // Motor force limit from f0 to f1 [N] linearly over `seconds`, a step each.
+  auto ramp_grip = [&](double f0, double f1, double seconds) {
+    const long long n = std::max<long long>(1, std::llround(seconds / opt.step));
+    for (long long s = 0; s < n; ++s) {
+      world.set_grip_force(f0 + (f1 - f0) * static_cast<double>(s + 1) / static_cast<double>(n));
+      world.step();
+    }
   };
   auto polygon_of = [&](const std::string& id) -> const std::vector<Vec2d>& { return scene.find(id)->polygon; };
   auto finish = [&](Failure f, int move, std::string reason) {
@@ -207,8 +225,12 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     world.add_gripper(m.fingers[0], m.fingers[1], R.apply(outward_normal(poly, m.from.inverse().apply(m.fingers[0]))),
                       R.apply(outward_normal(poly, m.from.inverse().apply(m.fingers[1]))), scene.gripper.finger_radius,
                       opt.finger_gap);
+    // A quasi-static squeeze: the motor force ramps from 0 to grip_force over
+    // close_time, then holds (a step to full force is an impact that turns the
+    // object by tenths of a degree: the model's, not the grasp's).
     world.set_closing_speed(opt.close_speed);
-    run(opt.close_time);
+    ramp_grip(0.0, mat.grip_force, opt.close_time);
+    run(opt.hold_time);
     snapshot(fmt::format("{} grasp {}", k + 1, O));
     const double weight_n = world.mass(O) * 1e-3 * kGravity;
     const double hold_n = 2.0 * mat.finger_friction * mat.grip_force;
@@ -236,7 +258,10 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
         if (opt.record_frames && s == n / 2) snapshot(fmt::format("{} slide", k + 1));
       }
     }
+    // The arm stops and holds: the fingers' friction stops O (its inertia is
+    // scaled up, world.cpp) before they let go.
     world.set_palm_velocity({0, 0});
+    run(opt.hold_time);
     snapshot(fmt::format("{} to", k + 1));
     const Pose2d at_to = world.pose(O);
     const double progress = (at_to.apply(c_O) - at_pre).dot(dir);
@@ -252,9 +277,17 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
                     fmt::format("move {} ({}): held object slipped in the fingers by {:.2f} mm, {:.2f} degrees", k + 1,
                                 O, slip_mm, slip_rad / kDeg));
 
-    // Release and settle.
-    world.set_closing_speed(-opt.close_speed);
-    run(opt.open_time);
+    // Release as a gripper does it slowly: the grip force ramps down to zero
+    // over open_time, the fingers back off by release_gap at release_speed,
+    // then the gripper lifts away (removed) and everything settles. Opening at
+    // full force in one step let the solver's stored contact impulses (the
+    // squeeze against the support) kick O by up to 3 degrees: a rigid body
+    // keeps no elastic energy, so by statics O must not move on release
+    // (Textbook.ReleasedBlockAgainstWallStays).
+    ramp_grip(mat.grip_force, 0.0, opt.open_time);
+    world.set_grip_force(kBackOffForceN);
+    world.set_closing_speed(-opt.release_speed);
+    run(opt.release_gap / opt.release_speed);
     world.remove_gripper();
     run(opt.settle_time);
     world.set_insertion("", "");
@@ -290,7 +323,8 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
 
   // Final: b relative to a, and the supported object where the plan leaves it.
   const Pose2d Ta = world.pose(scene.goal.a), Tb = world.pose(scene.goal.b);
-  const Pose2d rel = Ta.inverse().compose(Tb), goal = goal_relative(scene);
+  const Pose2d rel = Ta.inverse().compose(Tb);
+  const Pose2d goal = offset(scene.goal.a).inverse().compose(goal_relative(scene)).compose(offset(scene.goal.b));
   const Vec2d cb = world.centroid(scene.goal.b);
   const double e_mm = (rel.apply(cb) - goal.apply(cb)).norm(), e_rad = std::abs(wrap(rel.theta - goal.theta));
   if (e_mm > kPoseTolMm || e_rad > kPoseTolRad)
@@ -301,18 +335,13 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   for (const Move& m : plan.moves)
     if (m.role == MoveRole::insert) sup = m.object == scene.goal.a ? scene.goal.b : scene.goal.a;
   if (!sup.empty() && plan.final_poses.count(sup)) {
-    const Pose2d p = world.pose(sup), q = plan.final_poses.at(sup);
+    const Pose2d p = world.pose(sup), q = plan.final_poses.at(sup).compose(offset(sup));
     const Vec2d c = world.centroid(sup);
     const double d_mm = (p.apply(c) - q.apply(c)).norm(), d_rad = std::abs(wrap(p.theta - q.theta));
-    // Off by the start noise alone is not the support's failure: measured against the plan's pose
-    // moved by the object's own start offset.
-    const auto it = perturbation.start.find(sup);
-    const double noise_mm = it == perturbation.start.end() ? 0.0 : std::hypot(it->second.tx, it->second.ty);
-    const double noise_rad = it == perturbation.start.end() ? 0.0 : std::abs(it->second.theta);
-    if (d_rad > kPoseTolRad + noise_rad)
+    if (d_rad > kPoseTolRad)
       return finish(Failure::supported_rotated_off, -1,
                     fmt::format("supported object {} rotated off its planned pose by {:.2f} degrees", sup, d_rad / kDeg));
-    if (d_mm > kPoseTolMm + noise_mm)
+    if (d_mm > kPoseTolMm)
       return finish(Failure::supported_pushed_off, -1,
                     fmt::format("supported object {} {:.2f} mm off its planned pose", sup, d_mm));
   }
@@ -335,6 +364,7 @@ TrialsResult replay_trials(const Scene& scene, const Plan& plan, const Params& p
       if (!clean) clean = replay(scene, plan, params, o);  // every unperturbed trial is the same
       r = *clean;
     }
+    t.reasons.push_back(r.reason);
     if (r.success)
       ++t.successes;
     else

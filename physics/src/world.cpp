@@ -40,6 +40,8 @@ constexpr double kInertiaScale = 10.0;
 // the cap/pen plan's pen moves 1.7 mm on release (not understood yet), so 64.
 constexpr int kVelocityIterations = 64, kPositionIterations = 6;
 
+constexpr float kSkin = 0.5f * b2_linearSlop;  // polygon skin [units] (see add_pieces)
+
 b2Vec2 to_b2(Vec2d p_mm) { return b2Vec2(static_cast<float>(p_mm.x * kUnitPerMm), static_cast<float>(p_mm.y * kUnitPerMm)); }
 Vec2d to_mm(b2Vec2 p) { return {p.x / kUnitPerMm, p.y / kUnitPerMm}; }
 
@@ -183,6 +185,14 @@ World::World(const Scene& scene, const Material& material, double step_s,
       for (const Vec2d& p : piece) v.push_back(to_b2(p));
       b2PolygonShape shape;
       shape.Set(v.data(), static_cast<int32>(v.size()));
+      // Skin: Box2D rounds every polygon by b2_polygonRadius (2 * linear slop,
+      // 0.1 mm here) and lets contacts rest at a penetration of one slop, so two
+      // polygons stopped 0.15 mm apart: a plan that slides O exactly into
+      // contact (spec section 5) was pushed back 0.15 mm in the fingers and
+      // turned by up to 0.7 degrees. With a skin of half a slop each, two
+      // polygons rest with their outlines touching (separation 0;
+      // Textbook.BlockRestsAgainstWallWithOutlinesTouching).
+      shape.m_radius = kSkin;
       b2FixtureDef fd;
       fd.shape = &shape;
       fd.density = density;
@@ -346,6 +356,12 @@ void World::set_closing_speed(double mm_per_s) {
   const float s = static_cast<float>(mm_per_s * kUnitPerMm);
   w.joints[0]->SetMotorSpeed(s);
   w.joints[1]->SetMotorSpeed(-s);
+}
+
+void World::set_grip_force(double newtons) {
+  Impl& w = *impl_;
+  JIG_ASSERT(w.palm && newtons >= 0, "physics::World: no gripper or force < 0");
+  for (b2PrismaticJoint* j : w.joints) j->SetMaxMotorForce(static_cast<float>(newtons * kUnitPerN));
 }
 
 Pose2d World::palm() const {

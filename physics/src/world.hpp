@@ -60,6 +60,8 @@ class World {
   void remove_gripper();
   // Motor speed [mm/s] of each finger towards the other (negative opens).
   void set_closing_speed(double mm_per_s);
+  // The fingers' motor force limit [N] (add_gripper sets the material's grip_force).
+  void set_grip_force(double newtons);
   Pose2d palm() const;                   // palm pose in the world
   void set_palm_velocity(Vec2d v_mm_s);  // kinematic, no rotation
   // Teleports the palm to `X_W_palm`, carrying the fingers and `held` rigidly.

@@ -60,6 +60,24 @@ TEST(Textbook, BlockPushedSquarelyAgainstWallStays) {
   EXPECT_GT(std::hypot(w2.pose("block").tx, w2.pose("block").ty), 10.0);
 }
 
+// A block pushed against a wall by 5 N, then left: by statics it rests with its
+// outline touching the wall's (gap 0), and stays there when the push ends.
+// (Box2D's default polygon skin left 0.15 mm between them; world.cpp.)
+TEST(Textbook, BlockRestsAgainstWallWithOutlinesTouching) {
+  Scene s = base_scene();
+  s.fixed.push_back({"wall", box(0, 0, 100, 10)});
+  s.objects.push_back({"block", box(40, 11, 60, 31)});  // 1 mm above the wall
+  Material m;
+  World w(s, m, kDt);
+  push(w, "block", {50, 21}, {0, -5.0}, 0.5, kDt);
+  const double pressed = w.pose("block").ty + 1.0;  // its bottom edge's height above the wall's top [mm]
+  for (int k = 0; k < 120; ++k) w.step();
+  const double left = w.pose("block").ty + 1.0;
+  EXPECT_NEAR(pressed, 0.0, 0.03);
+  EXPECT_NEAR(left, 0.0, 0.03);
+  EXPECT_LT(std::abs(w.pose("block").theta), 0.01 * kDeg);
+}
+
 // A bar resting on a frictionless post 4 mm wide, pushed down at offset d from
 // the post's centre, no table friction: the moment F*d about the contact turns
 // it (clockwise for d > 0) exactly when |d| exceeds the half-width of the contact (2 mm).
@@ -236,6 +254,36 @@ TEST(Replay, CapPenPlanEndsAssembled) {
   EXPECT_EQ(r.frames.front().label, "start");
   const draw::Canvas c = replay_strip(s, r);
   EXPECT_NE(c.to_svg().find("replay: assembled"), std::string::npos);
+}
+
+// A block held off-centre is pressed 0.3 mm past contact into the wall (it
+// slips 0.3 mm in the fingers, the wall's reaction against the fingers'
+// friction), then released. A rigid body stores no elastic energy: with the
+// grip gone nothing pushes it, so by statics it stays where the arm left it.
+// (On regression plans wedged against posts and corners, opening the fingers
+// at full force in one step kicked the object by up to 3 degrees, the solver's
+// stored impulses; replay.cpp ramps the grip down. This box is the statics check.)
+TEST(Replay, ReleasedBlockPressedAgainstWallStays) {
+  Scene s = cap_pen_scene();
+  Plan p = cap_pen_plan();
+  p.moves.resize(1);
+  p.moves[0].fingers = {Vec2d{135, 44}, Vec2d{165, 52}};  // below the centre and tilted 15 deg: a moment about the wall
+  p.moves[0].to = {-100, -30.3, 0};
+  p.moves[0].distance = 10.3;
+  p.final_poses["a"] = p.moves[0].to;
+  ReplayOptions o;
+  o.record_frames = true;
+  const ReplayResult r = replay(s, p, Params{}, o);
+  const Frame *at_to = nullptr, *released = nullptr;
+  for (const Frame& f : r.frames) {
+    if (f.label == "1 to") at_to = &f;
+    if (f.label == "1 released") released = &f;
+  }
+  ASSERT_TRUE(at_to && released) << r.reason;
+  const Pose2d q0 = at_to->poses.at("a"), q1 = released->poses.at("a");
+  EXPECT_NEAR(q0.ty, -30.0, 0.2);  // held at the wall (slipped in the fingers)
+  EXPECT_LT(std::hypot(q1.tx - q0.tx, q1.ty - q0.ty), 0.05);
+  EXPECT_LT(std::abs(q1.theta - q0.theta), 0.05 * kDeg);
 }
 
 // The support is necessary: the insertion's drag (insert_friction * grip_force = 1 N)

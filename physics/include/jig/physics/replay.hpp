@@ -39,10 +39,13 @@ Params read_params(const std::filesystem::path& scene_path, std::vector<std::str
 // How the replay is run (not part of the scene).
 struct ReplayOptions {
   double slide_speed = 20.0;    // [mm/s] palm speed along the slide (quasi-static)
-  double close_speed = 20.0;    // [mm/s] finger motor speed when closing and opening
+  double close_speed = 20.0;    // [mm/s] finger motor speed when closing
   double step = 1.0 / 240.0;    // [s] time step
-  double close_time = 0.25;     // [s] fingers closing at pick
-  double open_time = 0.2;       // [s] fingers opening at release
+  double close_time = 0.25;     // [s] at pick the grip force ramps from 0 to grip_force
+  double hold_time = 0.2;       // [s] held still at full force after closing, and at `to` before release
+  double open_time = 0.2;       // [s] at release the grip force ramps down to 0
+  double release_speed = 5.0;   // [mm/s] then the fingers back off
+  double release_gap = 0.5;     // [mm] by this much each, and the gripper lifts away
   double settle_time = 0.5;     // [s] after each release
   double finger_gap = 0.5;      // [mm] each finger's gap to the object before closing
   bool record_frames = false;   // keep snapshots for the picture
@@ -106,6 +109,7 @@ struct TrialsResult {
   int successes = 0;
   double success_rate = 0.0;
   std::map<std::string, int> failures;  // key(Failure) -> count
+  std::vector<std::string> reasons;     // per trial: "assembled" or the failure with its figures
 };
 // `trials` replays; with `noise` trial i uses draw_perturbation(seed + i), else
 // all are the unperturbed replay. Precondition: trials >= 1.
