@@ -3,7 +3,12 @@
 // [--insert-directions N] [--finger-pairs N] [--clear-attempts N]`: plans
 // (spec section 5), writes a jig-plan/1 file; exit 1 when infeasible (the file
 // then says why). The search flags set PlannerOptions / SearchParams
-// (planner.hpp); a bad value is an InputError (exit 2).
+// (planner.hpp); a bad value is an InputError (exit 2). `--physics` replays
+// every plan the checker accepts in the physics world (jig::physics, the
+// scene's "physics" object) and rejects those that fail, so the search
+// backtracks to the next grasp; with `--physics-trials N` a plan must also
+// succeed in at least `--physics-rate` of N noisy replays. The rejections are
+// counted ("physics_rejections" in --json).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -18,6 +23,7 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <atomic>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -33,6 +39,7 @@
 #include "jig/core/file_io.hpp"
 #include "jig/core/limits.hpp"
 #include "jig/grasp/planner.hpp"
+#include "jig/physics/replay.hpp"
 #include "plan_output.hpp"
 #include "ui.hpp"
 
@@ -44,6 +51,10 @@ struct Options {
   double spacing = 2.0;
   std::string arm;
   bool brute = false, json = false;
+  bool physics = false;      // reject plans that fail their physics replay
+  int physics_trials = 0;    // noisy replays a plan must also pass (0: the unperturbed one only)
+  double physics_rate = 0.9; // their least success rate
+  std::uint64_t physics_seed = 1;
   // Search (defaults: PlannerOptions / SearchParams).
   int max_grasps = jig::grasp::PlannerOptions{}.max_grasps_per_role;
   int positions_per_edge = jig::grasp::SearchParams{}.positions_per_edge;
@@ -185,6 +196,15 @@ const bool registered = jig::app::add_command(
           ->capture_default_str();
       sub.add_option("--clear-attempts", o->clear_attempts, "Support-move attempts, each after clearing a blocker [count]")
           ->capture_default_str();
+      sub.add_flag("--physics", o->physics,
+                   "Replay each plan in the physics world (as jig replay) and reject those that fail: the search backtracks");
+      sub.add_option("--physics-trials", o->physics_trials,
+                     "--physics: noisy replays each plan must also pass (jig replay --noise) [count]")
+          ->capture_default_str()->check(CLI::Range(0, 1000));
+      sub.add_option("--physics-rate", o->physics_rate, "--physics: least success rate over the noisy replays")
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 1.0));
+      sub.add_option("--physics-seed", o->physics_seed, "--physics: seed of the noise (trial i uses seed + i)")
+          ->capture_default_str()->check(jig::app::decimal_digits());
       return [o]() {
         // --time-limit bounds the whole command, from the start of the process
         // (loading its shared libraries counts) through reading the scene.
@@ -212,16 +232,32 @@ const bool registered = jig::app::add_command(
         const double reserve = std::min(1.0, 0.05 * o->time_limit);
         const auto end = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                   std::chrono::duration<double>(o->time_limit));
-        const auto read = [o] {
+        // --physics: the replay's parameters come from the same scene text; the
+        // rejections are counted on the planner's thread, read after it is done.
+        auto physics_params = std::make_shared<jig::physics::Params>();
+        auto physics_rejections = std::make_shared<std::atomic<long long>>(0);
+        const auto read = [o, physics_params] {
           std::vector<std::string> warnings;
           jig::InputLimits limits;
           limits.max_vertices = o->max_vertices;
-          jig::Scene scene = jig::read_scene(o->scene, &warnings, limits);
+          const std::string text = jig::read_file(o->scene);
+          jig::Scene scene = jig::parse_scene(text, jig::display_name(o->scene), &warnings, limits);
+          if (o->physics) *physics_params = jig::physics::parse_params(text, jig::display_name(o->scene), &warnings);
           for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
           return scene;
         };
-        const auto plan_it = [po, t0, o, reserve](const jig::Scene& scene) {
+        const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections](const jig::Scene& scene) {
           jig::grasp::PlannerOptions p = po;
+          if (o->physics)
+            p.accept = [&scene, o, physics_params, physics_rejections](const jig::Plan& plan) {
+              const jig::physics::Params& params = *physics_params;
+              bool ok = jig::physics::replay(scene, plan, params).success;
+              if (ok && o->physics_trials > 0)
+                ok = jig::physics::replay_trials(scene, plan, params, o->physics_trials, true, o->physics_seed)
+                         .success_rate >= o->physics_rate;
+              if (!ok) ++*physics_rejections;
+              return ok;
+            };
           const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           // Drawing the pictures takes time in proportion to the vertices.
           std::size_t vertices = 0;
@@ -249,6 +285,8 @@ const bool registered = jig::app::add_command(
           timed_out.stats.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
           result = std::move(timed_out);
         }
+        if (o->physics && !result->solved && *physics_rejections > 0 && !result->detail)
+          result->detail = fmt::format("{} plans failed their physics replay", physics_rejections->load());
         const jig::Plan& plan = *result;
         if (scene) {
           jig::app::write_plan_outputs(*scene, plan, o->out, o->svg, o->png, o->geojson);
@@ -267,6 +305,11 @@ const bool registered = jig::app::add_command(
                          jig::app::paint("infeasible", jig::app::Colour::yellow), *plan.reason,
                          plan.detail ? " (" + *plan.detail + ")" : std::string(), plan.stats.candidates,
                          plan.stats.backtracks, plan.stats.time_ms, jig::display_name(o->out, true));
+        if (o->physics)
+          jig::app::info("physics: {} plans rejected (failed their replay{})\n", physics_rejections->load(),
+                         o->physics_trials > 0 ? fmt::format(" or under {:.0f}% of {} noisy replays", 100 * o->physics_rate,
+                                                             o->physics_trials)
+                                               : std::string());
         jig::app::detail("stats: {} candidates, {} ranked, {} tried, {} backtracks, {} checker rejections, {} arm rejections\n",
                          plan.stats.candidates, plan.stats.ranked, plan.stats.tried, plan.stats.backtracks,
                          plan.stats.checker_rejections, plan.stats.arm_rejections);
@@ -278,6 +321,7 @@ const bool registered = jig::app::add_command(
                            {"backtracks", plan.stats.backtracks},
                            {"checker_rejections", plan.stats.checker_rejections},
                            {"arm_rejections", plan.stats.arm_rejections}};
+          if (o->physics) j["physics_rejections"] = physics_rejections->load();
           if (plan.reason) j["reason"] = *plan.reason;
           if (plan.detail) j["detail"] = *plan.detail;
           fmt::print("{}\n", j.dump());

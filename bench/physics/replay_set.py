@@ -9,6 +9,12 @@ success rate). Writes one JSON with the per-instance records, the summary
 median replay vs planning time) and the command.
 
     replay_set.py JIG OUT.json DIR_OR_SCENE... [--trials N] [--jobs J] [--plans DIR] [--ranker R]
+                  [--physics] [--physics-trials N] [--physics-rate R] [--seed S]
+
+--physics plans with `jig plan --physics` (plans that fail their replay, or
+with --physics-trials N succeed in under R of N noisy replays seeded 1..N, are
+rejected and the search backtracks); the evaluation's noisy replays use seeds
+S.. (default 1001), apart from the ones the planner selected with.
 """
 import argparse
 import concurrent.futures as cf
@@ -22,12 +28,17 @@ import tempfile
 import time
 
 
-def one(jig, scene, plans, trials, seed, ranker):
+def one(jig, scene, plans, trials, seed, ranker, plan_args):
     name = os.path.splitext(os.path.basename(scene))[0]
     plan = os.path.join(plans, name + ".plan.json")
     rec = {"instance": name, "scene": scene}
     t0 = time.monotonic()
-    r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker], capture_output=True, text=True)
+    r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker, "--json"] + plan_args,
+                       capture_output=True, text=True)
+    try:
+        rec["physics_rejections"] = json.loads(r.stdout).get("physics_rejections")
+    except ValueError:
+        pass
     rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000
     if r.returncode != 0 or not os.path.exists(plan):
         rec["solved"] = False
@@ -59,7 +70,10 @@ def main():
     ap.add_argument("out")
     ap.add_argument("inputs", nargs="+")
     ap.add_argument("--trials", type=int, default=10)
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--seed", type=int, default=1001)
+    ap.add_argument("--physics", action="store_true")
+    ap.add_argument("--physics-trials", type=int, default=0)
+    ap.add_argument("--physics-rate", type=float, default=0.9)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--plans", default=None)
     ap.add_argument("--ranker", default="quality")
@@ -73,9 +87,12 @@ def main():
             scenes.append(i)
     plans = a.plans or tempfile.mkdtemp(prefix="replay_set_")
     os.makedirs(plans, exist_ok=True)
+    plan_args = []
+    if a.physics:
+        plan_args = ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
     records = []
     with cf.ThreadPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker) for s in scenes]
+        futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker, plan_args) for s in scenes]
         for k, f in enumerate(cf.as_completed(futs)):
             records.append(f.result())
             if (k + 1) % 10 == 0 or k + 1 == len(scenes):
@@ -104,6 +121,7 @@ def main():
         "noise_failures": noise_fail,
         "median_replay_ms": statistics.median(r["replay_ms"] for r in solved) if solved else None,
         "median_planning_ms": statistics.median(r["planning_ms"] for r in solved) if solved else None,
+        "physics_rejections": sum(r.get("physics_rejections") or 0 for r in records) if a.physics else None,
     }
     out = {"command": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]), "summary": summary, "records": records}
     tmp = a.out + ".tmp"

@@ -800,6 +800,7 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
       for (const BodyState& b : p.bodies)
         if (!b.fixed) candidate.final_poses[b.id] = b.X.to_pose();
       if (check_plan(scene, candidate).valid()) {
+        if (options.accept && !options.accept(candidate)) continue;  // the caller's own test (e.g. physics): try on
         plan = std::move(candidate);
         return finish(plan);
       }

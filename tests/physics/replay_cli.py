@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """`jig replay` as a user's script calls it: plan a regression instance, replay the
 plan (--json, --png), replay a plan corrupted to slide past contact (exit 1, the
-failure named), bad input (exit 2, one line). Usage: replay_cli.py JIG REGRESSION_DIR WORKDIR"""
+failure named), bad input (exit 2, one line); `jig plan --physics` rejecting
+plans that fail their replay. Usage: replay_cli.py JIG REGRESSION_DIR WORKDIR"""
 import json
 import os
 import subprocess
@@ -75,5 +76,22 @@ with open(bad_scene, "w") as f:
     json.dump(s, f)
 r = run("replay", bad_scene, plan)
 check(r.returncode == 2 and "physics.grip_force" in r.stderr, f"bad physics: exit {r.returncode}: {r.stderr!r}")
+
+# jig plan --physics: the plain plan of 0015 fails its replay (held object slips);
+# --physics rejects such plans, counts them, and the plan it keeps replays assembled.
+scene15 = os.path.join(regression, "0015-star7-stepped-post.json")
+plain, phys = os.path.join(work, "plain15.json"), os.path.join(work, "phys15.json")
+r = run("plan", scene15, "-o", plain, "--json")
+check(r.returncode == 0 and "physics_rejections" not in json.loads(r.stdout), f"plain plan: {r.stdout} {r.stderr}")
+r = run("replay", scene15, plain)
+check(r.returncode == 1, f"plain plan of 0015 replays with exit {r.returncode} (the case --physics is for)")
+r = run("plan", scene15, "-o", phys, "--json", "--physics")
+out = json.loads(r.stdout) if r.returncode == 0 else {}
+check(out.get("status") == "solved" and out.get("physics_rejections", 0) >= 1, f"plan --physics: {r.stdout} {r.stderr}")
+check("plans rejected" in r.stderr, f"plan --physics stderr: {r.stderr!r}")
+r = run("replay", scene15, phys)
+check(r.returncode == 0, f"plan --physics replays with exit {r.returncode}: {r.stderr}")
+r = run("plan", scene15, "-o", phys, "--physics", "--physics-rate", "2")
+check(r.returncode == 2 and "--physics-rate" in r.stderr, f"bad --physics-rate: exit {r.returncode}: {r.stderr!r}")
 
 sys.exit(1 if failures else 0)

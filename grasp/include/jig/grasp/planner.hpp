@@ -83,6 +83,10 @@ struct PlannerOptions {
   int max_grasps_per_role = 400;   // [count] ranked candidates tried per role before giving up on it
   SearchParams search;             // the rest of the numbers that steer the search
   std::optional<ArmReach> arm;     // only moves such an arm can execute
+  // Optional: asked about each finished plan the checker accepts; false rejects
+  // it and the search goes on with the next grasp (e.g. jig plan --physics:
+  // the plan failed its physics replay). Called on the planner's thread.
+  std::function<bool(const Plan&)> accept;
 };
 
 // Plans the scene's goal. Always returns a plan: `solved`, or infeasible with
