@@ -23,6 +23,7 @@
 #include "command.hpp"
 #include "ui.hpp"
 #include "jig/grasp/ranker.hpp"
+#include "jig/physics/replay.hpp"
 #include "jig/bench/generate.hpp"
 #include "jig/bench/paths.hpp"
 #include "jig/bench/recheck.hpp"
@@ -55,6 +56,8 @@ struct Options {
   std::string shard;                 // "K/N": only that slice, its records into --json (shard.hpp)
   std::vector<std::string> merge;    // `jig bench merge SHARD...`
   double recheck_time_limit = 60;    // [s] per `jig check` re-check process
+  bool physics = false;              // replay every solved plan (jig::physics)
+  int physics_trials = 0;            // and N noisy replays of it
   // --generate
   std::string generate;
   std::vector<std::string> from{"own"};
@@ -181,6 +184,19 @@ int bench(const Options& o) {
     ro.recheck_exe = exe;
     ro.recheck_time_limit_s = o.recheck_time_limit;
     ro.plans_dir = o.rankers.size() > 1 ? plans_root / folder_name(ranker) : plans_root;
+    if (o.physics)
+      ro.physics = [trials = o.physics_trials](const fs::path& file, const jig::Scene& scene, const jig::Plan& plan) {
+        const jig::physics::Params params = jig::physics::read_params(file);
+        jig::bench::PhysicsVerdict v;
+        const auto t0 = std::chrono::steady_clock::now();
+        const jig::physics::ReplayResult r = jig::physics::replay(scene, plan, params);
+        v.replay_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        v.success = r.success;
+        if (!r.success) v.failure = jig::physics::key(r.failure);
+        // Noise seeds 1001.. (as bench/physics/replay_set.py), apart from jig plan --physics's 1..N.
+        if (trials > 0) v.success_rate = jig::physics::replay_trials(scene, plan, params, trials, true, 1001).success_rate;
+        return v;
+      };
     std::error_code ec;
     fs::create_directories(ro.plans_dir, ec);
     if (ec) throw jig::InputError(fmt::format("{}: cannot create folder ({})", ro.plans_dir.string(), ec.message()));
@@ -389,6 +405,10 @@ const bool registered = jig::app::add_command(
       sub.add_option("--plots", o->plots, "Write SVG plots into this folder");
       sub.add_option("--ranker", o->rankers, "quality | svm:MODEL | random; several (comma-separated) compare them, the first is reported")
           ->delimiter(',')->capture_default_str();
+      sub.add_flag("--physics", o->physics,
+                   "Replay every solved plan in the physics world (as jig replay): physical success per dataset and ranker");
+      sub.add_option("--physics-trials", o->physics_trials, "--physics: also N noisy replays of each (jig replay --noise, seeds 1001..)")
+          ->capture_default_str()->check(CLI::Range(0, 1000));
       sub.add_option("--jobs", o->jobs, "Instances planned in parallel")->capture_default_str()->check(CLI::Range(1, 256));
       sub.add_option("--time-limit", o->time_limit, "Per-instance time limit [s]")->capture_default_str()
           ->check(jig::app::finite_above(0, 1e7));

@@ -2,7 +2,7 @@
 """`jig replay` as a user's script calls it: plan a regression instance, replay the
 plan (--json, --png), replay a plan corrupted to slide past contact (exit 1, the
 failure named), bad input (exit 2, one line); `jig plan --physics` rejecting
-plans that fail their replay. Usage: replay_cli.py JIG REGRESSION_DIR WORKDIR"""
+plans that fail their replay; `jig bench --physics`. Usage: replay_cli.py JIG REGRESSION_DIR WORKDIR"""
 import json
 import os
 import subprocess
@@ -93,5 +93,17 @@ r = run("replay", scene15, phys)
 check(r.returncode == 0, f"plan --physics replays with exit {r.returncode}: {r.stderr}")
 r = run("plan", scene15, "-o", phys, "--physics", "--physics-rate", "2")
 check(r.returncode == 2 and "--physics-rate" in r.stderr, f"bad --physics-rate: exit {r.returncode}: {r.stderr!r}")
+
+# jig bench --physics: the physical success beside solved/invalid, in the table and the JSON,
+# agreeing with jig replay on the same plan.
+bj = os.path.join(work, "bench.json")
+r = run("bench", scene15, "--physics", "--json", bj, "--plans", os.path.join(work, "bench_plans"))
+check(r.returncode == 0, f"bench --physics exit {r.returncode}: {r.stderr}")
+check("physics" in r.stderr and "assembled" in r.stderr, f"bench --physics table: {r.stderr!r}")
+with open(bj) as f:
+    b = json.load(f)
+ph = b["summary"]["physics"]
+check(ph["replayed"] == 1 and ph["assembled"] == 0 and ph["success_rate"] == 0.0, f"bench physics summary {ph}")
+check(b["instances"][0]["physics_failure"] == "slipped_in_fingers", f"bench physics record {b['instances'][0]}")
 
 sys.exit(1 if failures else 0)

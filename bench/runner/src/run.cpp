@@ -100,6 +100,13 @@ InstanceResult run_one(const std::string& dataset, const fs::path& file, const R
       r.outcome = report.valid() ? Outcome::solved : Outcome::invalid;
       if (!report.valid()) r.reason = to_string(report.violations.front(), plan);
     }
+    if (o.physics && plan.solved && r.outcome == Outcome::solved) {
+      const PhysicsVerdict v = o.physics(file, scene, plan);
+      r.physical = v.success ? 1 : 0;
+      r.physics_failure = v.failure;
+      r.physics_rate = v.success_rate;
+      r.replay_ms = v.replay_ms;
+    }
     if (!plan.solved) {
       r.reason = plan.reason.value_or("");
       r.outcome = r.reason == "time limit" ? Outcome::timeout : Outcome::infeasible;
@@ -209,8 +216,9 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
 Summary summarise(const std::string& name, const std::vector<InstanceResult>& results) {
   Summary s;
   s.name = name;
-  std::vector<double> times, cands, xs, rechecks;
-  double bt = 0, tried = 0;
+  std::vector<double> times, cands, xs, rechecks, replays, planned;
+  double bt = 0, tried = 0, rate_sum = 0;
+  int rated = 0;
   int n_solved = 0;
   for (const InstanceResult& r : results) {
     ++s.instances;
@@ -228,7 +236,17 @@ Summary summarise(const std::string& name, const std::vector<InstanceResult>& re
     s.checker_rejections += r.checker_rejections;
     if (r.recheck_ms > 0) rechecks.push_back(r.recheck_ms), s.recheck_total += r.recheck_ms;
     if (r.outcome == Outcome::solved) tried += static_cast<double>(r.tried), ++n_solved;
+    if (r.physical >= 0) {
+      ++s.replayed;
+      s.physical += r.physical;
+      replays.push_back(r.replay_ms);
+      planned.push_back(r.time_ms);
+      if (r.physics_rate >= 0) rate_sum += r.physics_rate, ++rated;
+    }
   }
+  s.physics_rate_mean = rated ? rate_sum / rated : -1;
+  s.replay_median = percentile(replays, 0.5);
+  s.planning_median_replayed = percentile(planned, 0.5);
   s.time_median = percentile(times, 0.5);
   s.time_p95 = percentile(times, 0.95);
   s.time_max = percentile(times, 1.0);
@@ -252,6 +270,16 @@ std::string format_table(const std::vector<Summary>& rows) {
                        s.name, s.instances, s.solved, s.infeasible, s.invalid, s.timeouts, s.errors, s.time_median,
                        s.time_p95, s.time_max, s.candidates_median, s.backtracks_mean, s.tried_mean, s.exponent,
                        s.checker_rejections, s.recheck_median);
+  // jig bench --physics: physical success of the solved plans beside solved/invalid.
+  if (std::any_of(rows.begin(), rows.end(), [](const Summary& s) { return s.replayed > 0; })) {
+    out += fmt::format("{:<22} {:>8} {:>8} {:>7} {:>11} {:>11} {:>11}\n", "physics", "replayed", "assembled", "rate",
+                       "noise rate", "replay med", "plan med");
+    for (const Summary& s : rows)
+      out += fmt::format("{:<22} {:>8} {:>8} {:>6.1f}% {:>10} {:>8.1f} ms {:>8.1f} ms\n", s.name, s.replayed, s.physical,
+                         s.replayed ? 100.0 * s.physical / s.replayed : 0.0,
+                         s.physics_rate_mean >= 0 ? fmt::format("{:.1f}%", 100 * s.physics_rate_mean) : std::string("-"),
+                         s.replay_median, s.planning_median_replayed);
+  }
   return out;
 }
 
@@ -272,7 +300,13 @@ Json summary_json(const Summary& s) {
           {"time_exponent", s.exponent},
           {"checker_rejections", s.checker_rejections},
           {"recheck", {{"instances", s.rechecked},
-                       {"time_ms", {{"median", s.recheck_median}, {"max", s.recheck_max}, {"total", s.recheck_total}}}}}};
+                       {"time_ms", {{"median", s.recheck_median}, {"max", s.recheck_max}, {"total", s.recheck_total}}}}},
+          {"physics", {{"replayed", s.replayed},
+                       {"assembled", s.physical},
+                       {"success_rate", s.replayed ? Json(static_cast<double>(s.physical) / s.replayed) : Json(nullptr)},
+                       {"noise_success_rate", s.physics_rate_mean >= 0 ? Json(s.physics_rate_mean) : Json(nullptr)},
+                       {"replay_ms_median", s.replay_median},
+                       {"planning_ms_median", s.planning_median_replayed}}}};
 }
 }  // namespace
 
@@ -389,6 +423,27 @@ std::vector<fs::path> write_plots(const fs::path& dir, const std::vector<Instanc
     bar_panel(svg, 10, 25, 620, "solve rate per dataset [%]", bars, "{:.1f}%");
     draw::write_svg(dir / "solve_rate.svg", svg.canvas);
     written.push_back(dir / "solve_rate.svg");
+  }
+  if (std::any_of(results.begin(), results.end(), [](const InstanceResult& r) { return r.physical >= 0; })) {
+    // jig bench --physics: physical success of the solved plans per dataset and ranker.
+    std::vector<std::pair<std::string, double>> bars;
+    for (const auto& [ranker, rs] : by_ranker) {
+      std::map<std::string, std::pair<int, int>> per;  // assembled, replayed
+      std::vector<std::string> order;
+      for (const InstanceResult& r : rs) {
+        if (r.physical < 0) continue;
+        if (!per.count(r.dataset)) order.push_back(r.dataset);
+        per[r.dataset].first += r.physical;
+        per[r.dataset].second += 1;
+      }
+      for (const std::string& d : order)
+        bars.emplace_back(fmt::format("{} {} ({}/{})", d, ranker, per[d].first, per[d].second),
+                          100.0 * per[d].first / std::max(1, per[d].second));
+    }
+    Svg svg(640, 60 + 26.0 * static_cast<double>(bars.size()));
+    bar_panel(svg, 10, 25, 620, "physical success of solved plans [%]", bars, "{:.1f}%");
+    draw::write_svg(dir / "physical_success.svg", svg.canvas);
+    written.push_back(dir / "physical_success.svg");
   }
   if (by_ranker.size() > 1) {
     // Ranker comparison on the instances every ranker solved: ranked grasps tried

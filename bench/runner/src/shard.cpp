@@ -87,7 +87,11 @@ Json record_json(const InstanceResult& r) {
           {"backtracks", r.backtracks},
           {"tried", r.tried},
           {"checker_rejections", r.checker_rejections},
-          {"recheck_ms", r.recheck_ms}};
+          {"recheck_ms", r.recheck_ms},
+          {"physical", r.physical},
+          {"physics_failure", r.physics_failure},
+          {"physics_rate", r.physics_rate},
+          {"replay_ms", r.replay_ms}};
 }
 
 namespace {
@@ -143,6 +147,13 @@ InstanceResult record_from_json(const Json& j, const std::string& where) {
   r.tried = field<long long>(j, "tried", where);
   r.checker_rejections = field<long long>(j, "checker_rejections", where);
   r.recheck_ms = field<double>(j, "recheck_ms", where);
+  // Physics (jig bench --physics): optional, shards written without it have none.
+  if (j.contains("physical")) {
+    r.physical = field<int>(j, "physical", where);
+    r.physics_failure = field<std::string>(j, "physics_failure", where);
+    r.physics_rate = field<double>(j, "physics_rate", where);
+    r.replay_ms = field<double>(j, "replay_ms", where);
+  }
   return r;
 }
 

@@ -33,6 +33,19 @@ struct InstanceResult {
   long long tried = 0;   // ranked grasps tried (the successful one included)
   long long checker_rejections = 0;  // plans the planner built and its final check_plan rejected
   double recheck_ms = 0;  // [ms] wall time of the separate `jig check` process (0: none ran)
+  // With RunOptions::physics (jig bench --physics), solved plans only:
+  int physical = -1;            // 1 the replay ends assembled, 0 a physical failure, -1 not replayed
+  std::string physics_failure;  // its key ("slipped_in_fingers", ...), empty on success
+  double physics_rate = -1;     // success rate of the noisy replays (-1: none)
+  double replay_ms = 0;         // [ms] the unperturbed replay
+};
+
+// What a physics replay says of one plan (filled by the caller's RunOptions::physics).
+struct PhysicsVerdict {
+  bool success = false;
+  std::string failure;       // key of the failure, empty on success
+  double success_rate = -1;  // over noisy trials, -1 when none ran
+  double replay_ms = 0;      // [ms]
 };
 
 struct Dataset {
@@ -56,6 +69,9 @@ struct RunOptions {
   double recheck_time_limit_s = 60;  // [s] per re-check process; past it the child is killed (invalid)
   // Called after each finished instance (from worker threads, serialised): done, total.
   std::function<void(std::size_t, std::size_t)> progress;
+  // Optional: replays each solved (and checked) plan of the scene in that file;
+  // called from worker threads.
+  std::function<PhysicsVerdict(const std::filesystem::path&, const Scene&, const Plan&)> physics;
 };
 
 // Plans and checks every scene of every dataset; results in dataset, file order.
@@ -72,6 +88,10 @@ struct Summary {
   double recheck_median = 0, recheck_max = 0, recheck_total = 0;  // [ms] over those
   int vertices_median = 0;
   double exponent = 0;  // least-squares slope of log(time) vs log(vertices), 0 if undefined
+  int replayed = 0, physical = 0;     // solved plans replayed, and those that ended assembled
+  double physics_rate_mean = -1;      // mean noisy success rate over the replayed (-1: none)
+  double replay_median = 0;           // [ms] median unperturbed replay
+  double planning_median_replayed = 0;  // [ms] median planning time of the same instances
 };
 
 // The completeness reference (reference.hpp) over datasets, for instances of at
