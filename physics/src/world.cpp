@@ -36,8 +36,10 @@ constexpr double kInertiaScale = 10.0;
 // lie on one line; Textbook.TiltedAntipodalGraspDoesNotTurnTheObject). With 16
 // iterations the unconverged friction impulses turned a 40 mm square 0.40 deg
 // (axis 14 deg off the normals) and 0.59 deg (22 deg): the model's part of the
-// turn at the pick. 64: 0.07 and 0.13 deg; 128 and 256: 0.0000 deg, but at 128
-// the cap/pen plan's pen moves 1.7 mm on release (not understood yet), so 64.
+// turn at the pick. 64: 0.07 and 0.13 deg; 128 and 256: 0.0000 deg. (At 128 the
+// cap/pen plan's pen moved 1.7 mm on release: the kick of opening the fingers
+// at full force, gone since replay.cpp ramps the grip down; every physics test
+// passes at 128 too.) 64 for the time: a replay costs in proportion.
 constexpr int kVelocityIterations = 64, kPositionIterations = 6;
 
 constexpr float kSkin = 0.5f * b2_linearSlop;  // polygon skin [units] (see add_pieces)
