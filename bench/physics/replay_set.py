@@ -74,6 +74,7 @@ def main():
     ap.add_argument("--physics", action="store_true")
     ap.add_argument("--physics-trials", type=int, default=0)
     ap.add_argument("--physics-rate", type=float, default=0.9)
+    ap.add_argument("--time-limit", type=float, default=None, help="jig plan --time-limit [s]")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--plans", default=None)
     ap.add_argument("--ranker", default="quality")
@@ -88,8 +89,10 @@ def main():
     plans = a.plans or tempfile.mkdtemp(prefix="replay_set_")
     os.makedirs(plans, exist_ok=True)
     plan_args = []
+    if a.time_limit:
+        plan_args += ["--time-limit", str(a.time_limit)]
     if a.physics:
-        plan_args = ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
+        plan_args += ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
     records = []
     with cf.ThreadPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker, plan_args) for s in scenes]
