@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "arg_checks.hpp"
 #include "command.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
@@ -41,22 +42,23 @@ const bool registered = jig::app::add_command(
       sub.add_flag("--noise", o->noise,
                    "Perturb each trial: start poses (0.5 mm, 1 degree), frictions and grip force (+-30%)");
       sub.add_option("--noise-mm", o->noise_model.pose_mm, "--noise: start offset per axis, uniform in +-this [mm]")
-          ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 100.0));
       sub.add_option("--noise-deg", o->noise_deg, "--noise: start turn, uniform in +-this [degrees]")
-          ->capture_default_str()->check(CLI::Range(0.0, 180.0));
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 180.0));
       sub.add_option("--noise-friction", o->noise_model.friction, "--noise: friction factors uniform in 1 +- this")
-          ->capture_default_str()->check(CLI::Range(0.0, 0.99));
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 0.99));
       sub.add_option("--noise-grip", o->noise_model.grip, "--noise: grip force factor uniform in 1 +- this")
-          ->capture_default_str()->check(CLI::Range(0.0, 0.99));
-      sub.add_option("--seed", o->seed, "Seed of the noise (trial i uses seed + i)")->capture_default_str();
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 0.99));
+      sub.add_option("--seed", o->seed, "Seed of the noise (trial i uses seed + i)")
+          ->capture_default_str()->check(jig::app::decimal_digits());
       sub.add_flag("--json", o->json,
                    "Print {\"success\", \"reason\", \"trials\", \"success_rate\", ...} on stdout");
       sub.add_option("--slide-speed", o->replay.slide_speed, "Palm speed along the slide [mm/s]")
-          ->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+          ->capture_default_str()->check(jig::app::finite_in(0.1, 1000.0));
       sub.add_option("--close-speed", o->replay.close_speed, "Finger speed closing and opening [mm/s]")
-          ->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+          ->capture_default_str()->check(jig::app::finite_in(0.1, 1000.0));
       sub.add_option("--finger-gap", o->replay.finger_gap, "Each finger's gap to the object before closing [mm]")
-          ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 10.0));
       sub.add_option("--png", o->png, "Write a strip of the replay's frames as PNG");
       sub.add_option("--svg", o->svg, "Write a strip of the replay's frames as SVG");
       return [o]() {

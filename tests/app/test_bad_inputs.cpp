@@ -1200,6 +1200,12 @@ std::vector<Case> argument_cases() {
                               "out.json"}, {"--angle", "deg"});
   a("calib_pick_scale_nan", {"calib", "pick", "small.png", "--table", "0,0", "--scale", "nan", "-o", "out.json"},
     {"--scale"});
+  // CLI11's Range let NaN through: the replay ran at a NaN speed and reported "jammed".
+  const std::vector<std::string> replay{"replay", "scene.json", "plan.json"};
+  a("replay_slide_speed_nan", with(replay, {"--slide-speed", "nan"}), {"--slide-speed"});
+  a("replay_noise_mm_nan", with(replay, {"--noise", "--noise-mm", "nan"}), {"--noise-mm"});
+  a("replay_finger_gap_inf", with(replay, {"--finger-gap", "inf"}), {"--finger-gap"});
+  a("replay_seed_negative", with(replay, {"--seed", "-1"}), {"--seed"});
   a("bench_reference_max_vertices_negative", {"bench", "--reference", "--reference-max-vertices", "-5"},
     {"--reference-max-vertices"});
   return v;
