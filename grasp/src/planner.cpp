@@ -782,17 +782,17 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
     p.stats.candidates += static_cast<long long>(cands.size());
     if (cands.empty()) continue;
     p.reach(Stage::no_placement);
-    const std::vector<double> scores = ranker->score(gp, role, cands);
-    p.stats.ranked += static_cast<long long>(scores.size());
-    std::vector<std::size_t> order(cands.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return scores[x] > scores[y]; });
+    // Best first, lazily (score descending, candidate index on ties): only
+    // what the grasps tried need is scored, when the ranker can bound its scores.
+    RankedOrder order(*ranker, gp, role, cands);
+    const auto count_ranked = [&] { p.stats.ranked += static_cast<long long>(order.scored()); };
     int tried = 0;
-    for (std::size_t k : order) {
+    while (!order.done()) {
       if (tried++ >= options.max_grasps_per_role || p.expired()) break;
+      const auto next = order.next();
       ++p.stats.tried;
       p.bodies = initial;
-      auto moves = p.try_grasp(role, cands[k], scores[k]);
+      auto moves = p.try_grasp(role, cands[next->index], next->score);
       if (!moves) continue;
       Plan candidate;
       candidate.solved = true;
@@ -801,10 +801,12 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
         if (!b.fixed) candidate.final_poses[b.id] = b.X.to_pose();
       if (check_plan(scene, candidate).valid()) {
         plan = std::move(candidate);
+        count_ranked();
         return finish(plan);
       }
       ++p.stats.checker_rejections;  // rejected by the independent checker (e.g. after rounding): try on
     }
+    count_ranked();
     if (p.timed_out) break;
   }
   plan.solved = false;

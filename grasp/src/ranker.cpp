@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <utility>
 
@@ -355,6 +356,41 @@ class RandomRanker final : public Ranker {
 };
 
 }  // namespace
+
+namespace {
+// "x comes after y" in rank order (a max-heap's comparator): lower score, or
+// an equal score and a larger index.
+bool ranks_after(const RankedOrder::Item& x, const RankedOrder::Item& y) {
+  return x.score != y.score ? x.score < y.score : x.index > y.index;
+}
+}  // namespace
+
+RankedOrder::RankedOrder(const Ranker& ranker, const GraspProblem& problem, Role role, std::span<const Triple> triples) {
+  const std::vector<double> s = ranker.score(problem, role, triples);
+  JIG_ASSERT(s.size() == triples.size(), "ranker: one score per triple (bug)");
+  scored_ = s.size();
+  heap_.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    JIG_ASSERT(!std::isnan(s[i]), "ranker: NaN score (bug)");
+    heap_[i] = Item{i, s[i]};
+  }
+  std::make_heap(heap_.begin(), heap_.end(), ranks_after);
+}
+
+std::optional<RankedOrder::Item> RankedOrder::next() {
+  if (heap_.empty()) return std::nullopt;
+  std::pop_heap(heap_.begin(), heap_.end(), ranks_after);
+  const Item it = heap_.back();
+  heap_.pop_back();
+  return it;
+}
+
+std::vector<std::size_t> rank_order_brute(std::span<const double> scores) {
+  std::vector<std::size_t> order(scores.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return scores[x] > scores[y]; });
+  return order;
+}
 
 namespace detail {
 std::vector<double> fast_path_features(const Grasp3& g, const std::string& set) {

@@ -357,6 +357,71 @@ TEST(GraspRanker, FastSvmRankingEqualsTheModelOnEveryCandidate) {
     }
 }
 
+// ---- best-first ranking (RankedOrder) -----------------------------------------
+// A ranker of given scores (triple.s indexes them).
+class TableRanker final : public Ranker {
+ public:
+  explicit TableRanker(std::vector<double> s) : s_(std::move(s)) {}
+  std::vector<double> score(const GraspProblem&, Role, std::span<const Triple> t) const override {
+    std::vector<double> out;
+    for (const Triple& x : t) out.push_back(s_.at(x.s));
+    return out;
+  }
+  std::string name() const override { return "table"; }
+
+ private:
+  std::vector<double> s_;
+};
+
+// 3,000 seeded cases (sizes 0..2,000; scores with many ties, few ties, none;
+// -0.0 against 0.0): the order taken one at a time is the full stable sort's.
+TEST(RankedOrder, EqualsTheFullStableSortOnRandomCases) {
+  const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json"));
+  std::mt19937_64 rng(20261217);
+  for (int c = 0; c < 3000; ++c) {
+    const std::size_t n = c < 40 ? static_cast<std::size_t>(c) : rng() % 2000;
+    const std::uint64_t levels = c % 3 == 0 ? 3 : c % 3 == 1 ? 50 : std::uint64_t{1} << 40;
+    std::vector<double> s(n);
+    for (double& x : s) {
+      x = static_cast<double>(rng() % levels) / static_cast<double>(levels) - 0.5;
+      if (x == 0 && rng() % 2) x = -0.0;
+    }
+    std::vector<Triple> t(n);
+    for (std::size_t i = 0; i < n; ++i) t[i].s = static_cast<std::uint32_t>(i);
+    const auto ref = rank_order_brute(s);
+    RankedOrder o(TableRanker(s), g, Role::fingers_on_a, t);
+    EXPECT_EQ(o.scored(), n);
+    const std::size_t take = c % 2 ? n : std::min<std::size_t>(n, 5);  // half the cases: the first few only
+    for (std::size_t k = 0; k < take; ++k) {
+      ASSERT_FALSE(o.done());
+      const auto it = o.next();
+      ASSERT_TRUE(it.has_value());
+      ASSERT_EQ(it->index, ref[k]) << "case " << c << " rank " << k;
+      ASSERT_EQ(it->score, s[ref[k]]);
+    }
+    if (take == n) {
+      EXPECT_TRUE(o.done());
+      EXPECT_FALSE(o.next().has_value());
+    }
+  }
+}
+
+// On the real candidates with the svm ranker: the same order as the stable sort of score().
+TEST(RankedOrder, SvmRankerOrderEqualsTheFullSortOnCandidates) {
+  const auto data = scene_labels(100);
+  const auto path = tmp("order_rbf.model");
+  SvmModel::fit(data, "paper9", 10, 2.0, true, "rbf").save(path);
+  const auto ranker = make_ranker("svm:" + path.string());
+  const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json"));
+  for (const Role role : kRoles) {
+    const auto c = g.candidates(role);
+    const auto ref = rank_order_brute(ranker->score(g, role, c));
+    RankedOrder o(*ranker, g, role, c);
+    for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(o.next()->index, ref[k]) << "rank " << k;
+    EXPECT_TRUE(o.done());
+  }
+}
+
 // ---- rankers -----------------------------------------------------------------
 TEST(GraspRanker, QualityRandomAndSvm) {
   Scene s = test::pair_scene(test::rect(0, 0, 60, 10), test::rect(0, 0, 30, 14), {50, -2, 0});
