@@ -387,12 +387,16 @@ bool DiskIndex::overlaps(const Point& c, const FT& r) {
     tick_ = 1;
   }
   const auto& ca = c.approx();
-  // Edges whose boxes meet the square of half-side R around c (one more cell
-  // each way for the rounding of the cell arithmetic): every other edge is
-  // farther than r from c.
+  // Edges whose boxes meet the square of half-side R around c: every other
+  // edge is farther than r from c. The cell of a coordinate is monotone in
+  // it (floor of rounded monotone operations), so an edge box meeting the
+  // square has a cell in the square's cell range; the slack covers the
+  // rounding of the square's own bounds.
   const double R = ri.sup();
-  const long ix0 = std::max(0L, cell_x(ca.x().inf() - R) - 1), ix1 = std::min(nx_ - 1, cell_x(ca.x().sup() + R) + 1);
-  const long iy0 = std::max(0L, cell_y(ca.y().inf() - R) - 1), iy1 = std::min(ny_ - 1, cell_y(ca.y().sup() + R) + 1);
+  const auto slack = [&](double v) { return 1e-12 * (1 + std::abs(v) + R); };
+  const double sx0 = ca.x().inf() - R, sx1 = ca.x().sup() + R, sy0 = ca.y().inf() - R, sy1 = ca.y().sup() + R;
+  const long ix0 = cell_x(sx0 - slack(sx0)), ix1 = cell_x(sx1 + slack(sx1));
+  const long iy0 = cell_y(sy0 - slack(sy0)), iy1 = cell_y(sy1 + slack(sy1));
   near_.clear();
   for (long iy = iy0; iy <= iy1; ++iy)
     for (long ix = ix0; ix <= ix1; ++ix) {
@@ -426,16 +430,20 @@ bool DiskIndex::overlaps(const Point& c, const FT& r) {
   }
   // No edge nearer than r (so c is off the boundary): overlap iff c is
   // inside. Crossings of the ray from c towards +x, counted over the edges
-  // of c's cell row from c's column on (half-open rule on y, exact tests).
+  // of c's cell rows from c's column on (half-open rule on y, exact tests).
+  // A crossing edge spans c's y and reaches right of c, so (cells monotone
+  // in the coordinates, vertex intervals enclosing the vertices) it is
+  // registered in one of rows cell_y(c.y inf)..cell_y(c.y sup), at a column
+  // >= cell_x(c.x inf).
   const long iy = cell_y(ca.y().inf());
   const long iy_hi = cell_y(ca.y().sup());
-  const long ixc = std::max(0L, cell_x(ca.x().inf()) - 1);
+  const long ixc = cell_x(ca.x().inf());
   if (++tick_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     tick_ = 1;
   }
   bool inside = false;
-  for (long row = std::max(0L, iy - 1); row <= std::min(ny_ - 1, iy_hi + 1); ++row)
+  for (long row = iy; row <= iy_hi; ++row)
     for (long ix = ixc; ix < nx_; ++ix) {
       const auto k = static_cast<std::size_t>(row * nx_ + ix);
       for (std::uint32_t q = start_[k]; q < start_[k + 1]; ++q) {

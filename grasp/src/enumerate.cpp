@@ -5,7 +5,9 @@
 
 #include <CGAL/Kd_tree.h>
 #include <CGAL/Search_traits.h>
+#include <CGAL/Convex_hull_traits_adapter_2.h>
 #include <CGAL/convex_hull_2.h>
+#include <CGAL/property_map.h>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <utility>
 
 #include "closure_core.hpp"
 #include "smoothing.hpp"
@@ -50,7 +53,27 @@ void check_sampling(const SamplingOptions& o) {
                                  o.smoothing_radius, kMaxSmoothingRadius));
 }
 
-ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o) {
+// The exact edge vectors of X(src) straight in rationals: X's rotation
+// (c, s) applied to src's edge vectors (the translation cancels). The same
+// rationals as the transformed polygon's lazy edge vectors give, without
+// evaluating its lazy vertices (a once-flag and a futex call per node).
+struct EdgeVectors {
+  const Polygon* src = nullptr;  // nullptr: use the lazy kernel (the code as it was)
+  detail::Q c = 1, s = 0;
+  static detail::Q coord(const FT& v) {
+    const auto a = v.approx();
+    return a.inf() == a.sup() ? detail::Q(a.inf()) : detail::Q(CGAL::exact(v));  // a double: exactly that
+  }
+  std::pair<detail::Q, detail::Q> at(std::size_t e) const {
+    const Point& a = src->vertex(e);
+    const Point& b = src->vertex(e + 1);
+    const detail::Q dx = coord(b.x()) - coord(a.x()), dy = coord(b.y()) - coord(a.y());
+    return {c * dx - s * dy, s * dx + c * dy};
+  }
+};
+
+// `ev`: where the exact edge normals come from (see EdgeVectors).
+ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o, const EdgeVectors& ev = {}) {
   check_sampling(o);
   const std::size_t m = poly.size();
   std::vector<double> len(m), start(m + 1, 0.0);
@@ -102,9 +125,13 @@ ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o) {
       const Vec2d acc = detail::smoothed_normal_sum(start, unit_in, c.arc, o.smoothing_radius);
       c.normal_in = acc.norm() > 0 ? unit(acc) : unit_in[edge];
       out.normals.emplace_back(detail::Q(c.normal_in.x), detail::Q(c.normal_in.y));
-    } else {
+    } else if (!ev.src) {
       c.normal_in = unit_in[edge];
       out.normals.emplace_back(CGAL::exact(-d.y()), CGAL::exact(d.x()));
+    } else {
+      c.normal_in = unit_in[edge];
+      auto [dx, dy] = ev.at(edge);
+      out.normals.emplace_back(-dy, std::move(dx));
     }
     out.samples.push_back(c);
     out.exact_points.push_back(q);
@@ -181,6 +208,8 @@ struct GraspProblem::Impl {
   std::array<std::string, 2> ids;
   std::array<Pose2d, 2> poses;
   std::array<Polygon, 2> polys;
+  std::array<Polygon, 2> src;     // the outlines as read (polys[o] = X[o](src[o]))
+  std::array<Transform, 2> X;     // identity, T_rel
   std::array<ExactSamples, 2> ex;
   std::array<std::vector<detail::XContact>, 2> finger_x, support_x;
   std::array<std::vector<char>, 2> free, reach;
@@ -244,8 +273,10 @@ void assemble_pair(Impl& m, const Scene& scene) {
   if (m.ids[0] == m.ids[1]) throw InputError(fmt::format("goal: a and b are the same object \"{}\"", m.ids[0]));
   const Pose2d rel = goal_relative(scene);
   m.poses = {Pose2d{}, rel};
-  m.polys[0] = Polygon::from_points(bodies[0]->polygon, m.ids[0]);
-  m.polys[1] = Transform::from_pose(rel).apply(Polygon::from_points(bodies[1]->polygon, m.ids[1]));
+  m.src = {Polygon::from_points(bodies[0]->polygon, m.ids[0]), Polygon::from_points(bodies[1]->polygon, m.ids[1])};
+  m.X = {Transform(), Transform::from_pose(rel)};
+  m.polys[0] = m.src[0];
+  m.polys[1] = m.X[1].apply(m.src[1]);
   // The spec (section 5) counts areas within 1e-6 mm^2 as no overlap: a pair
   // written in doubles whose mating edges cross by rounding is still assembled.
   if (!scene.goal.overlap && interiors_overlap(m.polys[0], m.polys[1])) {
@@ -262,6 +293,7 @@ void assemble_pair(Impl& m, const Scene& scene) {
 struct PairHull {
   std::vector<Point> hull;
   std::vector<std::size_t> by_xy;  // hull indices sorted by (x, y)
+  std::vector<std::size_t> from;   // hull point k is vertex from[k] of a, or from[k] - |a| of b
 };
 
 // Step 2: the pair's convex hull, where a flat support face can touch it; its
@@ -271,7 +303,15 @@ PairHull pair_hull(Impl& m) {
   std::vector<Point>& hull = ph.hull;
   std::vector<Point> all(m.polys[0].vertices());
   all.insert(all.end(), m.polys[1].vertices().begin(), m.polys[1].vertices().end());
-  CGAL::convex_hull_2(all.begin(), all.end(), std::back_inserter(hull));
+  // On indices (CGAL's adapter: the same algorithm on the same points), so
+  // that each hull point's polygon vertex is known (PairHull::from).
+  std::vector<std::size_t> idx(all.size()), hull_idx;
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  const auto pmap = CGAL::make_property_map(std::as_const(all));
+  using Adapter = CGAL::Convex_hull_traits_adapter_2<Kernel, std::remove_const_t<decltype(pmap)>>;
+  CGAL::convex_hull_2(idx.begin(), idx.end(), std::back_inserter(hull_idx), Adapter(pmap));
+  for (const std::size_t i : hull_idx) hull.push_back(all[i]);
+  ph.from = std::move(hull_idx);
   // Hull indices sorted by (x, y): which polygon vertices are hull vertices.
   ph.by_xy.resize(hull.size());
   std::iota(ph.by_xy.begin(), ph.by_xy.end(), std::size_t{0});
@@ -329,7 +369,12 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
     for (std::size_t i = 0; i < v.size(); ++i) per += (v[(i + 1) % v.size()] - v[i]).norm();
     so.spacing = per / options.samples_per_object;
   }
-  m.ex[o] = sample_exact(m.polys[o], so);
+  EdgeVectors ev;
+  if (!options.unindexed_free_test) {
+    ev.src = &m.src[o];
+    ev.c = CGAL::exact(m.X[o].cos()), ev.s = CGAL::exact(m.X[o].sin());
+  }
+  m.ex[o] = sample_exact(m.polys[o], so, ev);
   const auto& S = m.ex[o];
   const std::size_t n = S.samples.size();
   m.free[o].assign(n, 0);
@@ -337,19 +382,41 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
   m.hull_edge[o].assign(n, -1);
   m.by_hull_edge[o].assign(hull.size(), {});
   m.centres[o].resize(n);
+  m.finger_x[o].reserve(n + m.polys[o].size());  // + hull vertex supports (no copies of the rationals on growth)
+  m.support_x[o].reserve(n + m.polys[o].size());
   std::vector<Vec2d> hd(hull.size());
   double coord_max = 0;
   for (std::size_t k = 0; k < hull.size(); ++k) {
     hd[k] = to_double(hull[k]);
     coord_max = std::max({coord_max, std::abs(hd[k].x), std::abs(hd[k].y)});
   }
+  // Hull edge of each polygon edge (-2: not yet known, -1: none). A sample q
+  // strictly inside edge (a, b) lies on hull edge [h0, h1] iff a and b both
+  // lie on its line: the pair is on one side of that line, so an edge meeting
+  // it at an interior point lies on it, and the hull's extreme vertices h0,
+  // h1 (no collinear ones) enclose every pair vertex on that line. So the
+  // answer is one per polygon edge, and at most one hull edge has it.
+  std::vector<int> edge_hull(m.polys[o].size(), -2);
+  // Vertex v of this polygon on the line of hull edge k; an end point of the
+  // edge itself needs no arithmetic (exactly collinear: the interval filter
+  // could not say so, the exact evaluation would).
+  const std::size_t base = o == 0 ? 0 : m.polys[0].size();
+  const auto on_line = [&](std::size_t k, std::size_t v) {
+    const std::size_t k1 = (k + 1) % hull.size(), g = base + v % m.polys[o].size();
+    return ph.from[k] == g || ph.from[k1] == g || CGAL::collinear(hull[k], hull[k1], m.polys[o].vertex(v));
+  };
   std::size_t polls = 0;
   for (std::size_t i = 0; i < n; ++i) {
     m.deadline.check_every(polls, 64);
     const ContactSample& c = S.samples[i];
     m.finger_x[o].push_back(detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, g.friction));
-    m.support_x[o].push_back(
-        detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, m.scene.support_friction));
+    if (options.unindexed_free_test) {
+      m.support_x[o].push_back(
+          detail::make_contact(c.point.x, c.point.y, S.normals[i].first, S.normals[i].second, m.scene.support_friction));
+    } else {  // the same contact but for its friction (no second conversion of the rationals)
+      m.support_x[o].push_back(m.finger_x[o].back());
+      m.support_x[o].back().mu = m.scene.support_friction;
+    }
     m.centres[o][i] = c.point - c.normal_in * g.finger_radius;
     const Point centre = to_exact(m.centres[o][i]);
     if (options.unindexed_free_test) {
@@ -363,6 +430,16 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
     }
     const Point& q = S.exact_points[i];
     const Vec2d qd = c.point;
+    const auto on_hull_edge = [&](std::size_t k) {
+      m.reach[o][i] = 1;
+      m.hull_edge[o][i] = static_cast<int>(k);
+      m.by_hull_edge[o][k].push_back(static_cast<std::uint32_t>(i));
+    };
+    if (!options.unindexed_free_test && edge_hull[c.edge] != -2) {
+      if (edge_hull[c.edge] >= 0) on_hull_edge(static_cast<std::size_t>(edge_hull[c.edge]));
+      continue;
+    }
+    if (!options.unindexed_free_test) edge_hull[c.edge] = -1;
     for (std::size_t k = 0; k < hull.size(); ++k) {
       // Double filter: a point clearly off the hull edge's line cannot be on it
       // (the bound exceeds the rounding of the cross product by orders of
@@ -372,10 +449,14 @@ void sample_object(Impl& m, int o, const GraspOptions& options, const PairHull& 
       if (!options.unindexed_free_test && std::abs(u.cross(w)) > 1e-9 * mag * mag) continue;
       const Point& h0 = hull[k];
       const Point& h1 = hull[(k + 1) % hull.size()];
-      if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {
-        m.reach[o][i] = 1;
-        m.hull_edge[o][i] = static_cast<int>(k);
-        m.by_hull_edge[o][k].push_back(static_cast<std::uint32_t>(i));
+      if (options.unindexed_free_test) {  // the test as it was: on the sample point itself
+        if (CGAL::collinear(h0, h1, q) && CGAL::collinear_are_ordered_along_line(h0, q, h1)) {
+          on_hull_edge(k);
+          break;
+        }
+      } else if (on_line(k, c.edge) && on_line(k, c.edge + 1)) {
+        edge_hull[c.edge] = static_cast<int>(k);
+        on_hull_edge(k);
         break;
       }
     }
@@ -400,6 +481,9 @@ void add_hull_vertex_supports(Impl& m, int o, const PairHull& ph) {
   const std::size_t n = X.samples.size();  // the boundary samples
   const std::size_t nv = m.polys[o].size();
   std::vector<char> edge_on_hull(nv, 0);
+  const std::size_t base = o == 0 ? 0 : m.polys[0].size();
+  std::vector<int> hull_of(m.polys[0].size() + m.polys[1].size(), -1);  // vertex (index into a then b) -> hull point
+  for (std::size_t k = 0; k < ph.from.size(); ++k) hull_of[ph.from[k]] = static_cast<int>(k);
   for (std::size_t i = 0; i < n; ++i)
     if (m.reach[o][i]) edge_on_hull[X.samples[i].edge] = 1;
   double arc = 0;
@@ -408,11 +492,16 @@ void add_hull_vertex_supports(Impl& m, int o, const PairHull& ph) {
     const Vector dp = q - m.polys[o].vertex(v + nv - 1), dn = m.polys[o].vertex(v + 1) - q;
     const double arc_v = arc;
     arc += std::sqrt(CGAL::to_double(dn.squared_length()));
-    const auto hv = std::lower_bound(hull_by_xy.begin(), hull_by_xy.end(), q, [&](std::size_t k, const Point& x) {
-      return CGAL::compare_xy(hull[k], x) == CGAL::SMALLER;
-    });
-    if (hv == hull_by_xy.end() || hull[*hv] != q) continue;
-    const std::size_t hk = *hv;
+    std::size_t hk = 0;
+    if (const int known = hull_of[base + v]; known >= 0) {
+      hk = static_cast<std::size_t>(known);  // the hull point made from this vertex: equal, no arithmetic
+    } else {  // a hull point equal to q made from another vertex (coincident vertices)
+      const auto hv = std::lower_bound(hull_by_xy.begin(), hull_by_xy.end(), q, [&](std::size_t k, const Point& x) {
+        return CGAL::compare_xy(hull[k], x) == CGAL::SMALLER;
+      });
+      if (hv == hull_by_xy.end() || hull[*hv] != q) continue;
+      hk = *hv;
+    }
     const Vec2d hin = to_double(hull[hk]) - to_double(hull[(hk + hull.size() - 1) % hull.size()]),
                 hout = to_double(hull[(hk + 1) % hull.size()]) - to_double(hull[hk]);
     const double turn = std::atan2(hin.cross(hout), hin.dot(hout));  // the hull turns by this at q

@@ -175,6 +175,12 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
               continue;
             ++free_compared;
             ASSERT_EQ(g.finger_free(o, i), ref.finger_free(o, i)) << "case " << k << " object " << o << " sample " << i;
+            // Hull reachability (per polygon edge, hull end points by index)
+            // and the closure of pairs (exact normals straight from the
+            // rotation) against the code as it was.
+            ASSERT_EQ(g.support_reachable(o, i), ref.support_reachable(o, i)) << "case " << k << " sample " << i;
+            for (std::size_t j = i + 1; j < std::min(g.samples(o).size(), i + 8); ++j)
+              ASSERT_EQ(g.finger_pair_ok(o, i, j), ref.finger_pair_ok(o, i, j)) << "case " << k << " pair " << i << " " << j;
           }
         }
       }
