@@ -69,8 +69,10 @@ const bool registered = jig::app::add_command(
                      problem.object_id(h), problem.samples(h).size(), problem.object_id(s), problem.samples(s).size(),
                      c.per_role[jig::grasp::role_index(role)], c.closed_per_role[jig::grasp::role_index(role)]);
         }
-        fmt::print(stderr, "  time: {:.1f} ms (sampling {:.1f}, enumeration {:.1f}, closure {:.1f})\n", total_ms, prep_ms,
-                   c.enumerate_ms, c.closure_ms);
+        // prep_ms is all of GraspProblem::from_scene: the assembled pair, its
+        // hull, the samples and each sample's finger-free, contact and hull tests.
+        fmt::print(stderr, "  time: {:.1f} ms (pair and samples with their tests {:.1f}, enumeration {:.1f}, closure {:.1f})\n",
+                   total_ms, prep_ms, c.enumerate_ms, c.closure_ms);
         return 0;
       };
     });

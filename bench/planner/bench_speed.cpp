@@ -8,7 +8,10 @@
 //               (DiskIndex) / every edge (GraspOptions::unindexed_free_test,
 //               the test as it was);
 //   enumerate:  from_scene + candidates() of both roles (grid, kd-tree) /
-//               from_scene (every edge) + candidates_brute() of both roles.
+//               from_scene (every edge) + candidates_brute() of both roles;
+//   rank_rbf:   the best-first order's first grasp of each role with the
+//               rbf model bench/results/svm_own.model / from_scene +
+//               candidates(), on the pen/cap and screwdriver/sheath scenes.
 // Run:
 //   build/release/bench/planner/bench_speed --jig_out=bench/results/speed.json
 #include <benchmark/benchmark.h>
@@ -29,6 +32,7 @@
 #include "jig/geometry/scene_io.hpp"
 #include "jig/grasp/enumerate.hpp"
 #include "jig/grasp/planner.hpp"
+#include "jig/grasp/ranker.hpp"
 
 namespace {
 using namespace jig;
@@ -135,6 +139,40 @@ void BM_Enumerate(benchmark::State& state) {
 }
 BENCHMARK(BM_Enumerate)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// Ranking with the best RBF model the repository holds (bench/results/svm_own.model:
+// rbf, paper9 features, 163 support vectors) against enumerating, on the
+// pen/cap and screwdriver/sheath scenes: enumerate = from_scene + candidates()
+// of both roles; rank = RankedOrder of both roles (it scores every candidate:
+// the rankers have no bound that would skip any) and the first grasp of each
+// (the grasps tried per plan are ~1, bench_rankers.txt).
+void BM_RankRbf(benchmark::State& state) {
+  static const auto ranker =
+      grasp::make_ranker("svm:" + (std::filesystem::path(JIG_SOURCE_DIR) / "bench/results/svm_own.model").string());
+  const char* file = state.range(0) == 0 ? "pen_cap.json" : "screwdriver_sheath.json";
+  const Scene scene = read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / file);
+  Result& e = g_results[std::string("enumerate_") + file];
+  Result& r = g_results[std::string("rank_rbf_first_") + file];
+  for (auto _ : state) {
+    const double t0 = thread_cpu_ms();
+    const grasp::GraspProblem g = grasp::GraspProblem::from_scene(scene);
+    std::array<std::vector<grasp::Triple>, 2> c;
+    for (const grasp::Role role : grasp::kRoles) c[grasp::role_index(role)] = g.candidates(role);
+    const double t1 = thread_cpu_ms();
+    std::size_t scored = 0;
+    for (const grasp::Role role : grasp::kRoles) {
+      grasp::RankedOrder o(*ranker, g, role, c[grasp::role_index(role)]);
+      benchmark::DoNotOptimize(o.next());
+      scored += o.scored();
+    }
+    const double t2 = thread_cpu_ms();
+    e.ms.push_back(t1 - t0);
+    r.ms.push_back(t2 - t1);
+    e.info = {{"candidates", c[0].size() + c[1].size()}};
+    r.info = {{"scored", scored}, {"taken", 2}};
+  }
+}
+BENCHMARK(BM_RankRbf)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,7 +188,10 @@ int main(int argc, char** argv) {
   };
   j["ratios"] = {{"demo_plan_arm_over_no_arm", ratio("demo_plan_arm", "demo_plan_no_arm")},
                  {"from_scene_unindexed_over_grid", ratio("from_scene_unindexed", "from_scene_grid")},
-                 {"enumerate_brute_over_indexed", ratio("enumerate_brute", "enumerate_indexed")}};
+                 {"enumerate_brute_over_indexed", ratio("enumerate_brute", "enumerate_indexed")},
+                 {"rank_rbf_first_over_enumerate_pen_cap", ratio("rank_rbf_first_pen_cap.json", "enumerate_pen_cap.json")},
+                 {"rank_rbf_first_over_enumerate_screwdriver_sheath",
+                  ratio("rank_rbf_first_screwdriver_sheath.json", "enumerate_screwdriver_sheath.json")}};
   fmt::print("{}\n", j["ratios"].dump(2));
   if (!out->empty()) write_file_atomic(*out, j.dump(2) + "\n");
   return 0;
