@@ -567,8 +567,11 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
   m.finger_r = g.finger_radius;
   centroid_and_scale(m);
   // The finger-free test (disk against both outlines) through a grid of the
-  // edges, cell = the finger's diameter (same answers as disk_overlaps).
-  const double cell = std::max(2 * g.finger_radius, kMinSampleSpacing);
+  // edges (same answers as disk_overlaps at any cell size). Cell: a quarter
+  // of the finger's radius, so that a query visits the edges near the disk
+  // rather than those of a few finger-sized cells (DiskIndex coarsens it for
+  // a sparse outline: at most ~4 cells per edge).
+  const double cell = std::max(g.finger_radius / 4, kMinSampleSpacing);
   std::array<DiskIndex, 2> disks{DiskIndex(m.polys[0], cell), DiskIndex(m.polys[1], cell)};
   for (int o = 0; o < 2; ++o) {
     sample_object(m, o, options, ph, r_eff, disks);
