@@ -120,7 +120,7 @@ void BM_FromScene(benchmark::State& state) {
     r.info = {{"samples", g.samples(0).size() + g.samples(1).size()}, {"finger_free", free}};
   }
 }
-BENCHMARK(BM_FromScene)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FromScene)->Arg(0)->Arg(1)->Iterations(7)->Unit(benchmark::kMillisecond);
 
 void BM_Enumerate(benchmark::State& state) {
   const bool brute = state.range(0) != 0;
