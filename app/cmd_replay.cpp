@@ -59,6 +59,8 @@ const bool registered = jig::app::add_command(
           ->capture_default_str()->check(jig::app::finite_in(0.1, 1000.0));
       sub.add_option("--finger-gap", o->replay.finger_gap, "Each finger's gap to the object before closing [mm]")
           ->capture_default_str()->check(jig::app::finite_in(0.0, 10.0));
+      sub.add_flag("--strict", o->replay.strict_final,
+                   "Final checks against the unperturbed goal: a start error the open-loop plan carries is a failure");
       sub.add_option("--png", o->png, "Write a strip of the replay's frames as PNG");
       sub.add_option("--svg", o->svg, "Write a strip of the replay's frames as SVG");
       return [o]() {

@@ -160,11 +160,12 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   if (scene.goal.overlap) no_collide = std::array<std::string, 2>{scene.goal.a, scene.goal.b};
   World world(scene, mat, opt.step, no_collide);
   // E[id]: the start offset as a placement (the scene's start is the identity).
-  // The plan is open loop: the fingers keep their body-fixed points, so an
-  // object that starts at E ends, if the physics adds nothing, at its planned
-  // pose composed with E. The final verdict measures against that: a start
-  // (perception) error that the plan carries rigidly to the end is not a
-  // physical failure; what the contacts, frictions and forces add to it is.
+  // The plan is open loop: the fingers go to the plan's table points, so an
+  // object that starts at E (and that the grip does not move) ends, if the
+  // physics adds nothing, at its planned pose composed with E. The final
+  // verdict measures against that (unless strict_final): a start (perception)
+  // error that the plan carries rigidly to the end is not a physical failure;
+  // what the contacts, frictions and forces add to it is.
   std::map<std::string, Pose2d> E;
   for (const auto& [id, d] : perturbation.start) {
     if (!world.has(id)) continue;
@@ -321,10 +322,12 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     }
   }
 
-  // Final: b relative to a, and the supported object where the plan leaves it.
+  // Final: b relative to a, and the supported object where the plan leaves it
+  // (carried from the perturbed start unless strict_final).
+  const auto carried = [&](const std::string& id) { return opt.strict_final ? Pose2d{} : offset(id); };
   const Pose2d Ta = world.pose(scene.goal.a), Tb = world.pose(scene.goal.b);
   const Pose2d rel = Ta.inverse().compose(Tb);
-  const Pose2d goal = offset(scene.goal.a).inverse().compose(goal_relative(scene)).compose(offset(scene.goal.b));
+  const Pose2d goal = carried(scene.goal.a).inverse().compose(goal_relative(scene)).compose(carried(scene.goal.b));
   const Vec2d cb = world.centroid(scene.goal.b);
   const double e_mm = (rel.apply(cb) - goal.apply(cb)).norm(), e_rad = std::abs(wrap(rel.theta - goal.theta));
   if (e_mm > kPoseTolMm || e_rad > kPoseTolRad)
@@ -335,7 +338,7 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   for (const Move& m : plan.moves)
     if (m.role == MoveRole::insert) sup = m.object == scene.goal.a ? scene.goal.b : scene.goal.a;
   if (!sup.empty() && plan.final_poses.count(sup)) {
-    const Pose2d p = world.pose(sup), q = plan.final_poses.at(sup).compose(offset(sup));
+    const Pose2d p = world.pose(sup), q = plan.final_poses.at(sup).compose(carried(sup));
     const Vec2d c = world.centroid(sup);
     const double d_mm = (p.apply(c) - q.apply(c)).norm(), d_rad = std::abs(wrap(p.theta - q.theta));
     if (d_rad > kPoseTolRad)

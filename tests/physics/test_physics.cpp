@@ -2,6 +2,8 @@
 // on hand-made plans, determinism, the "physics" object, the convex pieces.
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -334,6 +336,29 @@ TEST(Replay, BystanderInTheSlideIsNamed) {
   EXPECT_EQ(r.failure, Failure::bystander_pushed) << r.reason;
   EXPECT_EQ(r.move, 0);
   EXPECT_NE(r.reason.find("move 1 (a): bystander far pushed by"), std::string::npos) << r.reason;
+}
+
+// A start error of b along its own long side, 2 mm (the fingers close on the
+// same two faces, 2 mm nearer b's end), and no other noise: the open-loop plan
+// carries b 2 mm off its goal relative to a (the pen inserted 2 mm less deep).
+// Measured against the plan carried from the start, the physics added nothing
+// (assembled); strict, b is 2 mm off the goal (not assembled).
+TEST(Replay, StrictFinalCountsACarriedStartError) {
+  const Scene s = cap_pen_scene();
+  const Plan p = cap_pen_plan();
+  Perturbation q;
+  q.start["b"] = Pose2d{0.0, 2.0, 0.0};
+  const ReplayResult carried = replay(s, p, Params{}, {}, q);
+  EXPECT_TRUE(carried.success) << carried.reason;
+  ReplayOptions strict;
+  strict.strict_final = true;
+  const ReplayResult r = replay(s, p, Params{}, strict, q);
+  EXPECT_EQ(r.failure, Failure::not_assembled) << r.reason;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.reason, m, std::regex(R"(off by ([0-9.]+) mm)"))) << r.reason;
+  EXPECT_NEAR(std::stod(m[1].str()), 2.0, 0.1) << r.reason;  // the carried 2 mm, less what the insertion slips
+  // Without a start error both verdicts are the plain replay's.
+  EXPECT_TRUE(replay(s, p, Params{}, strict).success);
 }
 
 TEST(Replay, SameSeedSameResult) {

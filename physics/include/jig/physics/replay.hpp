@@ -49,6 +49,11 @@ struct ReplayOptions {
   double settle_time = 0.5;     // [s] after each release
   double finger_gap = 0.5;      // [mm] each finger's gap to the object before closing
   bool record_frames = false;   // keep snapshots for the picture
+  // The final checks (b relative to a, the supported object's pose) against
+  // the unperturbed goal and planned pose: a start (perception) error that the
+  // open-loop plan carries to the end then counts as a failure. Default: they
+  // are measured against where the plan carries each object from its start.
+  bool strict_final = false;
 };
 
 // Physical failures, in the order they are looked for in a move.
