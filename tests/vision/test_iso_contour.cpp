@@ -265,13 +265,7 @@ TEST(IsoContour, HoleIsNegativeAndSaddleFollowsTheBilinearSaddleValue) {
 TEST(IsoContour, DetectAgreesWithTheRasterTracer) {
   using namespace jig::vision::testing;
   const SyntheticCase c{"parts", RenderParams{}, parts()};
-  RenderParams bgp = c.params;
-  std::vector<cv::Mat> bgs;
-  for (int k = 0; k < 2; ++k) {
-    bgp.seed = c.params.seed + 100 + static_cast<std::uint64_t>(k);
-    bgs.push_back(render({}, bgp));
-  }
-  const BackgroundModel model = BackgroundModel::learn(bgs, {});
+  const BackgroundModel model = learn_case_background(c);
   const cv::Mat image = render(c.objects, c.params);
   DetectParams fast, ref;
   ref.tracer = ContourTracer::raster;

@@ -70,25 +70,6 @@ float median_of(const cv::Mat& f, const cv::Mat& mask) {
   return *mid;
 }
 
-// Bilinear sample of a CV_32F image at (x, y) [px, pixel centres at integers], clamped.
-float sample(const cv::Mat& f, double x, double y) {
-  x = std::clamp(x, 0.0, static_cast<double>(f.cols - 1));
-  y = std::clamp(y, 0.0, static_cast<double>(f.rows - 1));
-  const int x0 = std::min(static_cast<int>(x), f.cols - 2 < 0 ? 0 : f.cols - 2);
-  const int y0 = std::min(static_cast<int>(y), f.rows - 2 < 0 ? 0 : f.rows - 2);
-  const int x1 = std::min(x0 + 1, f.cols - 1), y1 = std::min(y0 + 1, f.rows - 1);
-  const double ax = x - x0, ay = y - y0;
-  const float* r0 = f.ptr<float>(y0);
-  const float* r1 = f.ptr<float>(y1);
-  return static_cast<float>((1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x1]));
-}
-
-double signed_area(const std::vector<Vec2d>& p) {
-  double a = 0;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) a += p[i].cross(p[(i + 1) % n]);
-  return 0.5 * a;
-}
-
 Vec2d centroid_of(const std::vector<Vec2d>& p) {
   double a = 0, cx = 0, cy = 0;
   for (std::size_t i = 0, n = p.size(); i < n; ++i) {
@@ -185,7 +166,7 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
         uchar* row = bin.ptr<uchar>(y * U + j);
         const double sy = (y * U + j + 0.5) / U - 0.5;
         for (int i = 0; i < U; ++i)
-          row[x * U + i] = (a[x] && sample(f, (x * U + i + 0.5) / U - 0.5, sy) > level) ? 255 : 0;
+          row[x * U + i] = (a[x] && bilinear_sample(f, (x * U + i + 0.5) / U - 0.5, sy) > level) ? 255 : 0;
       }
     }
   }
@@ -211,10 +192,10 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
     const Vec2d nn{t.y / len, -t.x / len};
     double best = 1e9;
     double prev_s = -kRefineRange;
-    double prev_g = sample(f, pts[i].x + nn.x * prev_s, pts[i].y + nn.y * prev_s) - level;
+    double prev_g = bilinear_sample(f, pts[i].x + nn.x * prev_s, pts[i].y + nn.y * prev_s) - level;
     for (int j = 1; j <= steps; ++j) {
       const double s = -kRefineRange + j * kRefineStep;
-      const double g = sample(f, pts[i].x + nn.x * s, pts[i].y + nn.y * s) - level;
+      const double g = bilinear_sample(f, pts[i].x + nn.x * s, pts[i].y + nn.y * s) - level;
       if ((prev_g <= 0) != (g <= 0)) {
         const double z = prev_s + (s - prev_s) * prev_g / (prev_g - g);
         if (std::abs(z) < std::abs(best)) best = z;
@@ -311,14 +292,14 @@ std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& c, const cv::Mat& m
     cv::Sobel(m, gx, CV_32F, 1, 0, 3);
     cv::Sobel(m, gy, CV_32F, 0, 1, 3);
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec2d g{sample(gx, c[i].x, c[i].y), sample(gy, c[i].x, c[i].y)};
+      const Vec2d g{bilinear_sample(gx, c[i].x, c[i].y), bilinear_sample(gy, c[i].x, c[i].y)};
       const double l = g.norm();
       out[i] = l > 0 ? g * (-1.0 / l) : Vec2d{};  // the mask decreases outwards
     }
     return out;
   }
   // Polygon: outward edge normals averaged at each vertex (orientation from the signed area).
-  const double sgn = signed_area(c) > 0 ? 1.0 : -1.0;
+  const double sgn = loop_area(c) > 0 ? 1.0 : -1.0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2d e0 = c[i] - c[(i + n - 1) % n], e1 = c[(i + 1) % n] - c[i];
     auto outward = [&](Vec2d e) {
@@ -480,7 +461,7 @@ Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const cali
         det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px: contour is not a simple polygon; skipped", l, c.x, c.y));
         continue;
       }
-      o.area_mm2 = std::abs(signed_area(o.polygon_mm));
+      o.area_mm2 = std::abs(loop_area(o.polygon_mm));
       o.centroid_mm = centroid_of(o.polygon_mm);
     }
     clock.lap("polygons");

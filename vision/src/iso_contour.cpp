@@ -16,10 +16,7 @@ double loop_area(const Loop& p) {
   return 0.5 * a;
 }
 
-namespace {
-
-// Bilinear sample of a CV_32F image at (x, y) [px, pixel centres at integers], clamped.
-float sample(const cv::Mat& f, double x, double y) {
+float bilinear_sample(const cv::Mat& f, double x, double y) {
   x = std::clamp(x, 0.0, static_cast<double>(f.cols - 1));
   y = std::clamp(y, 0.0, static_cast<double>(f.rows - 1));
   const int x0 = std::min(static_cast<int>(x), f.cols - 2 < 0 ? 0 : f.cols - 2);
@@ -30,6 +27,8 @@ float sample(const cv::Mat& f, double x, double y) {
   const float* r1 = f.ptr<float>(y1);
   return static_cast<float>((1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x1]));
 }
+
+namespace {
 
 // The samples on a grid with a ring of one outside sample around the field:
 // sample (X, Y), X in [-1, W], Y in [-1, H], at index (Y + 1) * stride + X + 1.
@@ -248,7 +247,7 @@ std::vector<Loop> iso_loops_raster(const cv::Mat& f, float level, const cv::Mat&
     const double sy = (y + 0.5) / U - 0.5;
     const uchar* a = allowed.empty() ? nullptr : allowed.ptr<uchar>(y / U);
     for (int x = 0; x < bin.cols; ++x)
-      row[x] = ((!a || a[x / U]) && sample(f, (x + 0.5) / U - 0.5, sy) > level) ? 255 : 0;
+      row[x] = ((!a || a[x / U]) && bilinear_sample(f, (x + 0.5) / U - 0.5, sy) > level) ? 255 : 0;
   }
   std::vector<std::vector<cv::Point>> cs;
   std::vector<cv::Vec4i> hierarchy;

@@ -65,17 +65,23 @@ struct CaseResult {
   std::vector<int> matched;            // index into det.objects, or -1
 };
 
-// Learns the background from two object-free renders (other noise seeds),
-// calibrates from exact point pairs, detects, and scores each truth object
-// against the detected polygon nearest to its centroid.
-inline CaseResult run_case(const SyntheticCase& c, bool subpixel, bool verbose = true) {
+// The background model of `c`'s camera, learnt from two object-free renders
+// (noise seeds seed + 100 and seed + 101).
+inline BackgroundModel learn_case_background(const SyntheticCase& c) {
   RenderParams bgp = c.params;
   std::vector<cv::Mat> bgs;
   for (int k = 0; k < 2; ++k) {
     bgp.seed = c.params.seed + 100 + static_cast<std::uint64_t>(k);
     bgs.push_back(render({}, bgp));
   }
-  const BackgroundModel model = BackgroundModel::learn(bgs, {});
+  return BackgroundModel::learn(bgs, {});
+}
+
+// Learns the background (learn_case_background), calibrates from exact point
+// pairs, detects, and scores each truth object against the detected polygon
+// nearest to its centroid.
+inline CaseResult run_case(const SyntheticCase& c, bool subpixel, bool verbose = true) {
+  const BackgroundModel model = learn_case_background(c);
   CaseResult r;
   r.calib = calib::Calibration::fit(calibration_pairs(c.params.camera, 3, 0, 500, 0, 320));
   r.image = render(c.objects, c.params);

@@ -32,7 +32,12 @@ std::vector<Loop> iso_loops(const cv::Mat& f, float level, const cv::Mat& allowe
 // points at the fine cell centres [px]. O(area * upsample^2).
 std::vector<Loop> iso_loops_raster(const cv::Mat& f, float level, const cv::Mat& allowed, int upsample);
 
-// Shoelace area: > 0 for an outer boundary, < 0 for a hole [px^2].
+// Shoelace area: > 0 for an outer boundary, < 0 for a hole [px^2, or the
+// square of whatever unit the points are in].
 double loop_area(const Loop& loop);
+
+// Bilinear sample of a CV_32F image at (x, y) [px, pixel centres at integers],
+// clamped to the image. Precondition: f CV_32F, not empty.
+float bilinear_sample(const cv::Mat& f, double x, double y);
 
 }  // namespace jig::vision
