@@ -1,6 +1,8 @@
 // OpenCV's imgcodecs, videoio and highgui through plugins loaded on first use (opencv_io.hpp).
 #include "jig/core/opencv_io.hpp"
 
+#include "jig/core/data_dir.hpp"
+
 #include <dlfcn.h>
 #include <fmt/core.h>
 
@@ -24,10 +26,8 @@ namespace fs = std::filesystem;
 std::vector<std::string> plugin_candidates(const std::string& part) {
   const std::string file = "libjig_opencv_" + part + ".so";
   std::vector<std::string> out;
-  std::error_code ec;
-  // Linux: the executable itself, symlinks resolved (as data_dir() finds share/jig).
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) out.push_back((exe.parent_path() / JIG_PLUGIN_INSTALL_REL / file).lexically_normal().string());
+  // Next to the executable, as data_dir() finds share/jig.
+  if (const fs::path exe = executable_path(); !exe.empty()) out.push_back((exe.parent_path() / JIG_PLUGIN_INSTALL_REL / file).lexically_normal().string());
   const std::string build = (fs::path(JIG_PLUGIN_BUILD_DIR) / file).string();
   if (out.empty() || out.front() != build) out.push_back(build);
   out.push_back(file);

@@ -10,6 +10,10 @@ namespace jig {
 // built from (a build-tree binary). Never throws; the folder may be missing.
 std::filesystem::path data_dir();
 
+// The running executable, symlinks resolved (Linux: /proc/self/exe); empty
+// when it cannot be read. Never throws.
+std::filesystem::path executable_path();
+
 // The installed layout's folder for `exe` (EXE_DIR/../share/jig), whether or not it exists.
 std::filesystem::path installed_data_dir(const std::filesystem::path& exe);
 
