@@ -48,6 +48,8 @@ void check_sampling(const SamplingOptions& o) {
   if (!(o.spacing >= kMinSampleSpacing) || !std::isfinite(o.spacing))
     throw InputError(fmt::format("sampling spacing {} mm: must be a finite number >= {} mm (kMinSampleSpacing)",
                                  o.spacing, kMinSampleSpacing));
+  if (!(o.corner_angle >= 0) || !(o.corner_angle <= std::numbers::pi))
+    throw InputError(fmt::format("sampling corner angle {} rad: must be in [0, pi]", o.corner_angle));
   if (!(o.smoothing_radius >= 0) || !(o.smoothing_radius <= kMaxSmoothingRadius))
     throw InputError(fmt::format("smoothing radius {} mm: must be in [0, {}] mm (kMaxSmoothingRadius)",
                                  o.smoothing_radius, kMaxSmoothingRadius));
@@ -102,8 +104,27 @@ ExactSamples sample_exact(const Polygon& poly, const SamplingOptions& o, const E
     if (u < kSpecLengthTolerance || len[e] - u < kSpecLengthTolerance) continue;
     pos.emplace_back(e, u);
   }
-  if (o.edge_midpoints)
-    for (std::size_t k = 0; k < m; ++k) pos.emplace_back(k, len[k] / 2);
+  if (o.edge_midpoints) {
+    // The midpoint of an edge the arc samples do not represent (see
+    // SamplingOptions::corner_angle): one at least `spacing` long, or one
+    // whose normal turns by corner_angle or more from the last represented
+    // edge before it. Arc-sampled edges are represented; edge m - 1 starts
+    // the walk. So the count is bounded by perimeter / spacing plus total
+    // turning / corner_angle, not by the vertex count (issue 20).
+    std::vector<char> has_arc(m, 0);
+    for (const auto& [edge, u] : pos) has_arc[edge] = 1;
+    const double cos_corner = std::cos(o.corner_angle);
+    Vec2d ref = unit_in[m - 1];
+    for (std::size_t k = 0; k < m; ++k) {
+      const bool turns = o.corner_angle <= 0 || ref.dot(unit_in[k]) < cos_corner;
+      if (len[k] >= o.spacing || turns) {
+        pos.emplace_back(k, len[k] / 2);
+        ref = unit_in[k];
+      } else if (has_arc[k]) {
+        ref = unit_in[k];
+      }
+    }
+  }
   std::sort(pos.begin(), pos.end());
   pos.erase(std::unique(pos.begin(), pos.end(),
                         [](const auto& x, const auto& y) { return x.first == y.first && std::abs(x.second - y.second) < 1e-9; }),

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -87,6 +88,7 @@ struct BodyState {
   Polygon base;                // as written in the scene
   Transform X;                 // current placement
   Polygon now;                 // X(base)
+  std::uint64_t version = 0;   // unique per placement set (set_pose): keys caches of X-dependent values
 };
 
 struct Finger {
@@ -120,9 +122,11 @@ struct Planner {
       if (bodies[i].id == id) return static_cast<int>(i);
     return -1;
   }
+  std::uint64_t pose_versions = 0;  // set_pose's counter (BodyState::version)
   void set_pose(int i, const Transform& X) {
     bodies[i].X = X;
     bodies[i].now = X.apply(bodies[i].base);
+    bodies[i].version = ++pose_versions;
   }
 
   bool in_workspace(Vec2d p) const {
@@ -143,6 +147,22 @@ struct Planner {
     if (!opt.arm) return true;
     const double d = (p - opt.arm->base).norm();
     return d >= opt.arm->min_radius && d <= opt.arm->max_radius;
+  }
+
+  // Whether arm_cheap_ok fails for every c1', c2' whose midpoint lies within
+  // mid_slack of (c1 + c2) / 2 and whose difference c2' - c1' lies within
+  // dir_slack of c2 - c1 [mm] (a double filter for the exact tests' points).
+  bool arm_surely_fails(Vec2d c1, Vec2d c2, double mid_slack, double dir_slack) const {
+    if (!opt.arm) return false;
+    const Vec2d r = (c1 + c2) * 0.5 - opt.arm->base, w = c2 - c1;
+    const double d = r.norm(), wn = w.norm();
+    if (d + mid_slack < opt.arm->min_radius || d - mid_slack > opt.arm->max_radius) return true;  // arm_radius_ok fails
+    if (d <= mid_slack || wn <= dir_slack) return false;
+    // yaw_ok: the finger line within yaw_tolerance of perpendicular to r;
+    // moving r by <= mid_slack turns it by <= asin(mid_slack / d), w likewise.
+    constexpr double kAngleSlack = 1e-9;  // [rad] above the rounding of asin
+    const double off = std::asin(std::min(1.0, std::abs(w.dot(r)) / (wn * d)));
+    return off > opt.arm->yaw_tolerance + std::asin(mid_slack / d) + std::asin(dir_slack / wn) + kAngleSlack;
   }
 
   // The arm's cheap tests at one finger placement c1, c2 of body `o` (yaw and
@@ -223,18 +243,29 @@ struct Planner {
     return -1;
   }
 
-  // A closed 2-finger grasp of body `o` for a move from its current pose to
-  // pre (X_pre) and on to `to` (X_to) by the exact slide v. Fingers come from
-  // the grasp problem's samples of goal object `go`; a body that is not a goal
-  // object (go = -1) is gripped at its edge midpoints.
-  // Returns the pick contact points, or the blocking body through `blocker`.
-  std::optional<std::array<Vec2d, 2>> two_finger(int o, int go, MoveRole role, const Transform& X_pre, const Vector& v,
-                                                 int& blocker) {
-    blocker = -1;
-    const BodyState& b = bodies[o];
-    // Candidate contacts in the body frame (scene coordinates at identity).
-    std::vector<Vec2d> pts, nin;
+  // The finger pairs of body `o` in the body frame, in preference order: they
+  // depend on the body and `go` only, so they are made once per (o, go)
+  // (two_finger runs once per placement tried).
+  struct FingerPairs {
+    std::vector<Vec2d> pts, nin;  // contact points and inward normals, body frame
     std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    std::vector<std::size_t> order;  // into pairs
+    // The contact points at the body's current placement (version), each
+    // computed when first needed: the same exact transform and rounding.
+    std::uint64_t pick_version = std::numeric_limits<std::uint64_t>::max();
+    std::vector<Vec2d> pick;
+    std::vector<char> pick_known;
+  };
+  std::map<std::pair<int, int>, FingerPairs> finger_pairs_cache;
+  FingerPairs& finger_pairs(int o, int go) {
+    const auto cache_key = std::make_pair(o, go);
+    if (const auto it = finger_pairs_cache.find(cache_key); it != finger_pairs_cache.end()) return it->second;
+    FingerPairs& fp = finger_pairs_cache[cache_key];
+    const BodyState& b = bodies[o];
+    auto& pts = fp.pts;
+    auto& nin = fp.nin;
+    auto& pairs = fp.pairs;
+    // Candidate contacts in the body frame (scene coordinates at identity).
     if (go >= 0) {
       const Transform asm_inv = Transform::from_pose(gp.pose(go)).inverse();
       const auto& s = gp.samples(go);
@@ -262,32 +293,85 @@ struct Planner {
           if (two_finger_closed(ci, cj)) pairs.emplace_back(i, j);
         }
     }
-    if (pairs.empty()) return std::nullopt;
+    if (pairs.empty()) return fp;
     // Prefer grasps whose midpoint is near the body's vertex centroid (stable, central).
     Vec2d ctr{0, 0};
     for (const Vec2d& p : b.base.to_doubles()) ctr = ctr + p;
     ctr = ctr * (1.0 / static_cast<double>(b.base.size()));
     std::vector<double> key(pairs.size());
-    for (std::size_t k = 0; k < pairs.size(); ++k) key[k] = ((pts[pairs[k].first] + pts[pairs[k].second]) * 0.5 - ctr).norm();
-    std::vector<std::size_t> order(pairs.size());
+    // Rounded to kPairKeyQuantum: mirror-image pairs of a symmetric body have
+    // equal distances whose doubles differ in the last bits depending on how
+    // far the lazy kernel refined the points before; rounded, they tie and the
+    // sample index decides (the same order whatever was evaluated earlier).
+    constexpr double kPairKeyQuantum = 1e-9;  // [mm]
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      key[k] = std::round(((pts[pairs[k].first] + pts[pairs[k].second]) * 0.5 - ctr).norm() / kPairKeyQuantum);
+    std::vector<std::size_t>& order = fp.order;
+    order.resize(pairs.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return key[x] < key[y]; });
+    return fp;
+  }
+
+  // A closed 2-finger grasp of body `o` for a move from its current pose to
+  // pre (X_pre) and on to `to` (X_to) by the exact slide v. Fingers come from
+  // the grasp problem's samples of goal object `go`; a body that is not a goal
+  // object (go = -1) is gripped at its edge midpoints.
+  // Returns the pick contact points, or the blocking body through `blocker`.
+  std::optional<std::array<Vec2d, 2>> two_finger(int o, int go, MoveRole role, const Transform& X_pre, const Vector& v,
+                                                 int& blocker) {
+    blocker = -1;
+    const BodyState& b = bodies[o];
+    FingerPairs& fp = finger_pairs(o, go);
+    if (fp.pairs.empty()) return std::nullopt;
+    if (fp.pick_version != b.version) {
+      fp.pick_version = b.version;
+      fp.pick.assign(fp.pts.size(), Vec2d{});
+      fp.pick_known.assign(fp.pts.size(), 0);
+    }
+    const auto pick_of = [&](std::size_t i) {
+      if (!fp.pick_known[i]) fp.pick[i] = to_double(b.X.apply(to_exact(fp.pts[i]))), fp.pick_known[i] = 1;
+      return fp.pick[i];
+    };
+    const auto& pts = fp.pts;
+    const auto& nin = fp.nin;
+    const auto& pairs = fp.pairs;
+    const auto& order = fp.order;
     const double r = scene.gripper.finger_radius;
     int tried = 0;
     const Transform pick_to_pre = X_pre.compose(b.X.inverse());
     const auto to_pre = [&](Vec2d p) { return to_double(pick_to_pre.apply(to_exact(p))); };
+    // pick_to_pre in doubles: its rotation within kRotationTolerance of the
+    // nominal angle (per composed transform), so for points within 1e4 mm the
+    // error is far below kPreSlack.
+    const Pose2d P_pre = pick_to_pre.to_pose();
+    const double cp = std::cos(P_pre.theta), spre = std::sin(P_pre.theta);
+    const auto approx_pre = [&](Vec2d p) { return Vec2d{cp * p.x - spre * p.y + P_pre.tx, spre * p.x + cp * p.y + P_pre.ty}; };
+    constexpr double kPreSlack = 1e-6;          // [mm]
+    constexpr double kPreFilterReach = 1e4;     // [mm] the filter only for points and translations within this
     const Vec2d vd = to_double(v);
     for (std::size_t k : order) {
       if (++tried > sp.max_finger_pairs || expired()) break;
       const auto [i, j] = pairs[k];
-      const std::array<Vec2d, 2> pick{to_double(b.X.apply(to_exact(pts[i]))), to_double(b.X.apply(to_exact(pts[j])))};
+      const std::array<Vec2d, 2> pick{pick_of(i), pick_of(j)};
       // The arm's cheap tests first (double arithmetic; the disk tests below are exact).
       // Yaw at pick and at both ends of the slide: along a straight slide the
       // radial line turns monotonically, so both ends within tolerance means
       // every point between is (the arm executes the whole slide).
       if (opt.arm) {
+        if (!arm_cheap_ok(o, role, "pick", pick[0], pick[1])) continue;
+        // pre and the slide end in doubles first: a pair refused there by more
+        // than the rounding (kPreSlack) is refused without the exact transforms
+        // (the refusal recorded from the double points).
+        const std::array<Vec2d, 2> a_pre{approx_pre(pick[0]), approx_pre(pick[1])};
+        const bool filter = opt.arm_filters && std::max({pick[0].norm(), pick[1].norm(), std::hypot(P_pre.tx, P_pre.ty)}) < kPreFilterReach;
+        if (filter && (arm_surely_fails(a_pre[0], a_pre[1], kPreSlack, 2 * kPreSlack) ||
+                       arm_surely_fails(a_pre[0] + vd, a_pre[1] + vd, kPreSlack, 2 * kPreSlack))) {
+          if (arm_cheap_ok(o, role, "pre", a_pre[0], a_pre[1])) arm_cheap_ok(o, role, "slide end", a_pre[0] + vd, a_pre[1] + vd);
+          continue;
+        }
         const std::array<Vec2d, 2> f_pre{to_pre(pick[0]), to_pre(pick[1])};
-        if (!arm_cheap_ok(o, role, "pick", pick[0], pick[1]) || !arm_cheap_ok(o, role, "pre", f_pre[0], f_pre[1]) ||
+        if (!arm_cheap_ok(o, role, "pre", f_pre[0], f_pre[1]) ||
             !arm_cheap_ok(o, role, "slide end", f_pre[0] + vd, f_pre[1] + vd))
           continue;
       }
@@ -689,6 +773,25 @@ struct Planner {
 
   // place_at's result per PhaseKey (nullopt: no viable placement there).
   std::map<PhaseKey, std::optional<Placement>> place_cache;
+  std::map<PhaseKey, EdgeFrame> frame_cache;  // edge_frame per (role, sample, body, edge, -1)
+
+  // With an arm: whether at_placement's arm test ("goal": the held object's
+  // contact points at X) fails for grasp g wherever the slide of placement
+  // (e, pos) can end, so that its exact slide need not be computed for g.
+  // A viable placement ends with the support sample within kViableTolerance
+  // of the support's boundary after a slide tt in [0, clearance] from the
+  // lifted start, i.e. X = X_q + (clearance - tt) n_e where X_q puts the
+  // sample on q: the contacts are within `clearance` of their place under X_q.
+  // Double arithmetic with that slack (the rounding is ~1e-12 mm).
+  bool arm_rejects_placement(const BodyState& sup, std::size_t e, const EdgeFrame& f, int pos, const Grasp3& g) const {
+    if (!opt.arm) return false;
+    constexpr double kRoundingSlack = 1e-6;  // [mm] far above the doubles' rounding here
+    const double u = f.short_edge ? 0.5 : sp.edge_positions[static_cast<std::size_t>(pos)];
+    const Vec2d a = to_double(sup.now.vertex(e)), b = to_double(sup.now.vertex(e + 1));
+    const Vec2d shift = a + (b - a) * u - to_double(f.Rs);
+    const Vec2d c1 = to_double(f.R.apply(to_exact(g.p[0]))) + shift, c2 = to_double(f.R.apply(to_exact(g.p[1]))) + shift;
+    return arm_surely_fails(c1, c2, scene.clearance + kRoundingSlack, 0.0);
+  }
 
   // Cheap early test: the held object's fingers at pick must be reachable.
   bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
@@ -725,17 +828,45 @@ struct Planner {
       const BodyState& sup = bodies[bi];
       if (!sup.fixed || (scene.support && sup.id != *scene.support)) continue;
       for (std::size_t e = 0; e < sup.now.size(); ++e) {
-        const EdgeFrame f = edge_frame(sup, e, g);
+        // The frame depends on the support sample (g's support point and
+        // normal) and the edge only: made once per (role, sample, body, edge).
+        const auto [fit, ffresh] = frame_cache.try_emplace(PhaseKey{role, t.s, bi, e, -1});
+        if (ffresh) fit->second = edge_frame(sup, e, g);
+        const EdgeFrame& f = fit->second;
         for (int pos = 0; pos < f.positions; ++pos) {
           if (expired()) return std::nullopt;
           // The slide depends only on the pair, the fixed bodies (which never
           // move) and the support sample: computed once per key, as the phase.
           const PhaseKey key{role, t.s, bi, e, pos};
           auto [slot, fresh] = place_cache.try_emplace(key);
+          // Arm rules first: a placement the arm rejects for this grasp
+          // wherever its slide ends is skipped before the slide is computed
+          // (once the search has met the arm's limit, so that the stage it
+          // reports is the one it would have reached: unreachable).
+          if (fresh && opt.arm_filters && deepest >= Stage::unreachable && arm_rejects_placement(sup, e, f, pos, g)) {
+            place_cache.erase(slot);
+            continue;
+          }
           if (fresh) slot->second = place_at(sup, e, f, pos, g, pair);
           const std::optional<Placement>& pl = slot->second;
           if (!pl) continue;
           reach(Stage::blocked);
+          // at_placement's first test (the arm at the goal) in doubles: a
+          // grasp refused there by more than the rounding skips the exact
+          // transforms (the refusal recorded from the double points).
+          if (opt.arm && opt.arm_filters) {
+            const Pose2d P = pl->X.to_pose();
+            const double c = std::cos(P.theta), sn = std::sin(P.theta);
+            const auto apply = [&](Vec2d p) { return Vec2d{c * p.x - sn * p.y + P.tx, sn * p.x + c * p.y + P.ty}; };
+            const Vec2d a0 = apply(g.p[0]), a1 = apply(g.p[1]);
+            constexpr double kGoalSlack = 1e-6, kGoalFilterReach = 1e4;  // [mm] as two_finger's kPreSlack
+            if (std::max({g.p[0].norm(), g.p[1].norm(), std::hypot(P.tx, P.ty)}) < kGoalFilterReach &&
+                arm_surely_fails(a0, a1, kGoalSlack, 2 * kGoalSlack)) {
+              arm_cheap_ok(h, MoveRole::insert, "goal", a0, a1);
+              ++stats.backtracks;
+              continue;
+            }
+          }
           auto moves = at_placement(role, t, g, pl->X, pl->slide, static_cast<int>(bi), pl->sX, key);
           if (moves) {
             moves->back().score = score;
@@ -758,14 +889,14 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   const GraspProblem gp = GraspProblem::from_scene(scene, go);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
-    BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}};
+    BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0};
     s.now = s.base;
     p.bodies.push_back(std::move(s));
   }
   for (const Body& b : scene.objects) {
-    BodyState s{b.id, false, Polygon::from_points(b.polygon, b.id), Transform(), {}};
+    BodyState s{b.id, false, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0};
     s.now = s.base;
     p.bodies.push_back(std::move(s));
   }

@@ -74,10 +74,96 @@ TEST(GraspContacts, SmoothedNormalsReduceNoise) {
   EXPECT_LT(smooth, raw / 2);
 }
 
+// A random simple polygon: a star of n vertices at sorted angles and random radii.
+std::vector<Vec2d> random_star(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> radius(10, 40), jitter(0.2, 0.8);
+  std::vector<Vec2d> p;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * (k + jitter(rng)) / n, r = radius(rng);
+    p.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  return p;
+}
+double min_turn(const std::vector<Vec2d>& p) {  // [rad] smallest turning angle at a vertex
+  double m = 1e9;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2d u = p[i] - p[(i + p.size() - 1) % p.size()], v = p[(i + 1) % p.size()] - p[i];
+    m = std::min(m, std::abs(std::atan2(u.x * v.y - u.y * v.x, u.dot(v))));
+  }
+  return m;
+}
+
+// Where every vertex turns by corner_angle or more, the rule samples every
+// edge midpoint, as corner_angle = 0 (the rule before it) does: the same samples.
+TEST(GraspContacts, CornerRuleKeepsEveryMidpointAtCorners) {
+  std::mt19937_64 rng(20261223);
+  std::uniform_int_distribution<int> n(3, 40);
+  std::uniform_real_distribution<double> spacing(0.5, 6);
+  int compared = 0;
+  for (int i = 0; i < test::cases(3000); ++i) {
+    const auto p = random_star(rng, n(rng));
+    if (min_turn(p) < 2 * kCornerAngle) continue;
+    SamplingOptions o;
+    o.spacing = spacing(rng);
+    SamplingOptions all = o;
+    all.corner_angle = 0;
+    const auto a = sample_boundary(p, o), b = sample_boundary(p, all);
+    ASSERT_EQ(a.size(), b.size()) << "case " << i;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].point, b[k].point) << "case " << i;
+      EXPECT_EQ(a[k].edge, b[k].edge) << "case " << i;
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, test::cases(3000) / 2);
+}
+
+// Cutting each edge into k collinear pieces (a resampled outline): the old
+// rule's count grows with k (a midpoint per piece), the corner rule's does not
+// grow beyond one midpoint per piece at least `spacing` long; every sample
+// still lies on an original edge with that edge's normal.
+TEST(GraspContacts, CollinearPiecesAddNoSamples) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_int_distribution<int> n(3, 12), pieces(2, 60);
+  for (int i = 0; i < test::cases(500); ++i) {
+    const auto p = random_star(rng, n(rng));
+    const int k = pieces(rng);
+    std::vector<Vec2d> cut;
+    double perimeter = 0;
+    for (std::size_t e = 0; e < p.size(); ++e) {
+      const Vec2d a = p[e], b = p[(e + 1) % p.size()];
+      perimeter += (b - a).norm();
+      for (int j = 0; j < k; ++j) cut.push_back(a + (b - a) * (static_cast<double>(j) / k));
+    }
+    SamplingOptions o;
+    o.spacing = 2;
+    SamplingOptions all = o;
+    all.corner_angle = 0;
+    const std::size_t whole = sample_boundary(p, o).size();
+    const auto c = sample_boundary(cut, o);
+    EXPECT_LE(c.size(), whole + static_cast<std::size_t>(perimeter / o.spacing)) << "case " << i << ", " << k << " pieces";
+    EXPECT_GE(sample_boundary(cut, all).size(), p.size() * static_cast<std::size_t>(k)) << "case " << i;
+    for (const ContactSample& s : c) {
+      const std::size_t e = s.edge / static_cast<std::size_t>(k);  // the original edge
+      const Vec2d a = p[e], b = p[(e + 1) % p.size()], d = b - a;
+      const Vec2d n_in = Vec2d{-d.y, d.x} * (1.0 / d.norm());
+      EXPECT_NEAR(std::abs(d.x * (s.point.y - a.y) - d.y * (s.point.x - a.x)) / d.norm(), 0.0, 1e-9) << "case " << i;
+      EXPECT_NEAR(s.normal_in.dot(n_in), 1.0, 1e-9) << "case " << i;
+    }
+  }
+}
+
 TEST(GraspContacts, BadInput) {
   const std::vector<Vec2d> sq{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
   EXPECT_THROW(sample_boundary(sq, {0.0, true, 0.0}), InputError);
   EXPECT_THROW(sample_boundary(sq, {1.0, true, -1.0}), InputError);
+  for (const double bad : {-0.1, 3.5, std::nan("")}) {
+    SamplingOptions o;
+    o.corner_angle = bad;
+    const std::string m = test::error_of<InputError>([&] { (void)sample_boundary(sq, o); });
+    EXPECT_NE(m.find("corner angle"), std::string::npos) << m;
+    EXPECT_NE(m.find("must be in [0, pi]"), std::string::npos) << m;
+  }
   const std::vector<Vec2d> bow{{0, 0}, {10, 10}, {10, 0}, {0, 10}};
   const std::string msg = test::error_of<InvalidPolygon>([&] { (void)sample_boundary(bow, {1.0, true, 0.0}); });
   EXPECT_FALSE(msg.empty());

@@ -94,6 +94,63 @@ TEST(PlannerArm, MovesTheArmCheckRefusesNeverAppear) {
   EXPECT_GT(refusing, 0) << "the line never refused anything: the test says nothing";
 }
 
+// The arm's double filters (PlannerOptions::arm_filters) against the exact
+// tests alone as the reference: on seeded scenes and arm placements, the same
+// outcome, the same moves (to 1e-9 mm), the same grasps tried; the filters only
+// skip work (backtracks may count fewer, never more).
+TEST(PlannerArm, ArmFiltersChangeNoMove) {
+  const Scene base = read_scene(std::string(JIG_DATASETS) + "/demo/scene.json");
+  const arm::ArmConfig arm0 = arm::read_arm_config(arm::default_arm_config_path());
+  std::mt19937_64 rng(20261223);
+  std::uniform_real_distribution<double> shift(-15, 15), turn(-0.3, 0.3), base_shift(-60, 60), yaw(0.03, 0.2);
+  int solved = 0, skipped_work = 0;
+  for (int i = 0; i < kScenes; ++i) {
+    Scene s = base;
+    if (i > 0)
+      for (Body& b : s.objects) b = moved(b, {shift(rng), shift(rng)}, turn(rng));
+    arm::ArmConfig arm = arm0;
+    if (i > 0) arm.X_WB = Pose2d{arm0.X_WB.tx + base_shift(rng), arm0.X_WB.ty + base_shift(rng), arm0.X_WB.theta};
+    PlannerOptions fast;
+    fast.arm = rule(arm);
+    if (i % 2 == 1) fast.arm->yaw_tolerance = yaw(rng);  // tighter or looser than the arm's own
+    fast.max_grasps_per_role = 150;  // infeasible cases run the whole search: keep it short
+    PlannerOptions ref = fast;
+    ref.arm_filters = false;
+    const Plan a = plan_assembly(s, fast), b = plan_assembly(s, ref);
+    ASSERT_EQ(a.solved, b.solved) << "scene " << i;
+    EXPECT_EQ(a.reason, b.reason) << "scene " << i;
+    EXPECT_EQ(a.stats.tried, b.stats.tried) << "scene " << i;
+    EXPECT_LE(a.stats.backtracks, b.stats.backtracks) << "scene " << i;
+    if (a.stats.backtracks < b.stats.backtracks) ++skipped_work;
+    ASSERT_EQ(a.moves.size(), b.moves.size()) << "scene " << i;
+    // The same grasps and placements; doubles equal up to the last bits the
+    // lazy kernel's rounding may change (kSame), far below the spec's 1e-6 mm.
+    constexpr double kSame = 1e-9;
+    const auto near = [&](Vec2d x, Vec2d y) { return (x - y).norm() <= kSame; };
+    const auto near_pose = [&](Pose2d x, Pose2d y) {
+      return std::abs(x.tx - y.tx) <= kSame && std::abs(x.ty - y.ty) <= kSame && std::abs(x.theta - y.theta) <= kSame;
+    };
+    for (std::size_t k = 0; k < a.moves.size(); ++k) {
+      const Move &x = a.moves[k], &y = b.moves[k];
+      EXPECT_EQ(x.object, y.object) << "scene " << i << " move " << k;
+      EXPECT_EQ(x.role, y.role) << "scene " << i << " move " << k;
+      EXPECT_TRUE(near(x.fingers[0], y.fingers[0]) && near(x.fingers[1], y.fingers[1])) << "scene " << i << " move " << k;
+      EXPECT_TRUE(near_pose(x.from, y.from) && near_pose(x.pre, y.pre) && near_pose(x.to, y.to)) << "scene " << i << " move " << k;
+      EXPECT_TRUE(near(x.direction, y.direction)) << "scene " << i << " move " << k;
+      EXPECT_NEAR(x.distance, y.distance, kSame) << "scene " << i << " move " << k;
+      ASSERT_EQ(x.contact.has_value(), y.contact.has_value()) << "scene " << i << " move " << k;
+      if (x.contact) {
+        EXPECT_EQ(x.contact->body, y.contact->body) << "scene " << i << " move " << k;
+        EXPECT_TRUE(near(x.contact->point, y.contact->point)) << "scene " << i << " move " << k;
+      }
+      EXPECT_EQ(x.score, y.score) << "scene " << i << " move " << k;
+    }
+    if (a.solved) ++solved;
+  }
+  EXPECT_GT(solved, 0);
+  EXPECT_GT(skipped_work, 0) << "the filters never skipped anything: the test says nothing";
+}
+
 TEST(PlannerArm, InfeasibleSaysWhichMoveAndWhy) {
   const Scene base = read_scene(std::string(JIG_DATASETS) + "/demo/scene.json");
   arm::ArmConfig arm = arm::read_arm_config(arm::default_arm_config_path());

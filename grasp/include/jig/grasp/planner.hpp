@@ -78,6 +78,11 @@ struct PlannerOptions {
   std::uint64_t seed = 1;          // for the random ranker and tie-breaking
   double time_limit_s = 60.0;      // [s] wall clock; infeasible "time limit" past it
   bool brute = false;              // enumerate candidates with the brute-force reference
+  // With an arm: its cheap tests first in double arithmetic with slack, before
+  // the exact transforms and slides (a grasp or placement refused there by
+  // more than the slack is skipped). Off: the exact tests alone (the
+  // reference; the same moves, `backtracks` may count more).
+  bool arm_filters = true;
   bool allow_clear = true;         // relocate a blocking object (beyond the paper)
   GraspOptions grasp;              // contact sampling
   int max_grasps_per_role = 400;   // [count] ranked candidates tried per role before giving up on it
