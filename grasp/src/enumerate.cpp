@@ -11,11 +11,16 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <utility>
+
+#if defined(__linux__)
+#include <sys/mman.h>  // madvise (advise_huge_pages)
+#endif
 
 #include "closure_core.hpp"
 #include "smoothing.hpp"
@@ -217,13 +222,6 @@ struct GraspProblem::Impl {
   std::vector<Vec2d> hull_in;                 // inward unit normal of hull edge k
   std::vector<double> hull_off;               // hull_in[k] . (a point of edge k)
   std::array<std::vector<std::vector<std::uint32_t>>, 2> by_hull_edge;  // reachable samples per hull edge
-  // Maximal runs of consecutive reachable sample indices on one hull edge,
-  // ordered by index: {hull edge, first, last}.
-  struct Run {
-    int edge;
-    std::uint32_t first, last;
-  };
-  std::array<std::vector<Run>, 2> runs;
   double finger_r = 0;
   std::array<std::vector<Vec2d>, 2> centres;  // finger centres [mm]
   Vec2d centroid{0, 0};
@@ -242,9 +240,13 @@ struct GraspProblem::Impl {
   }
   // Condition 5: both finger centres at least r - tol inside the support line
   // (the hull edge k), i.e. the fingers stay out of the support's half-plane.
-  bool clear_of_support(int o, std::size_t i, std::size_t j, int k) const {
+  // (The test is per finger: candidates() tabulates finger_clear per finger.)
+  bool finger_clear(int o, std::size_t i, int k) const {
     const double lim = finger_r - kSpecLengthTolerance;
-    return hull_in[k].dot(centres[o][i]) - hull_off[k] >= lim && hull_in[k].dot(centres[o][j]) - hull_off[k] >= lim;
+    return hull_in[k].dot(centres[o][i]) - hull_off[k] >= lim;
+  }
+  bool clear_of_support(int o, std::size_t i, std::size_t j, int k) const {
+    return finger_clear(o, i, k) && finger_clear(o, j, k);
   }
 };
 
@@ -532,21 +534,6 @@ void add_hull_vertex_supports(Impl& m, int o, const PairHull& ph) {
   }
 }
 
-// Step 6: maximal runs of consecutive reachable samples on one hull edge.
-void build_runs(Impl& m) {
-  for (int o = 0; o < 2; ++o) {
-    for (std::uint32_t i = 0; i < m.hull_edge[o].size(); ++i) {
-      const int k = m.hull_edge[o][i];
-      if (k < 0) continue;
-      if (!m.runs[o].empty() && m.runs[o].back().edge == k && m.runs[o].back().last + 1 == i) {
-        m.runs[o].back().last = i;
-      } else {
-        m.runs[o].push_back(Impl::Run{k, i, i});
-      }
-    }
-  }
-}
-
 }  // namespace
 
 GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& options) {
@@ -579,7 +566,6 @@ GraspProblem GraspProblem::from_scene(const Scene& scene, const GraspOptions& op
     if (options.hull_vertex_supports) add_hull_vertex_supports(m, o, ph);
     m.deadline.check();
   }
-  build_runs(m);
   return GraspProblem(std::move(impl));
 }
 
@@ -651,39 +637,83 @@ std::size_t GraspProblem::finger_pair_count(Role role) const {
   return indexed_pairs(*impl_, held_object(role)).size();
 }
 
+namespace {
+// Outputs of at least this many bytes ask the kernel for transparent huge
+// pages: a role's candidates can take hundreds of MB, written once, and at
+// 4 KiB pages the page faults cost more than the writes (perf on
+// bench_speed's BM_Enumerate: 27% of the time in the fault handler).
+constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;  // x86-64 PMD huge page
+constexpr std::size_t kHugePageMinOutput = 4 * kHugePageBytes;
+
+// madvise(MADV_HUGEPAGE) on the huge-page-aligned part of [p, p + bytes):
+// advisory only (no effect where THP is off or the call fails; the contents
+// and the allocation are not changed). Linux-only; nothing elsewhere.
+void advise_huge_pages([[maybe_unused]] void* p, [[maybe_unused]] std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes < kHugePageMinOutput) return;
+  const auto b = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t lo = (b + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+  const std::uintptr_t hi = (b + bytes) & ~(kHugePageBytes - 1);
+  if (hi > lo) (void)::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+}
+}  // namespace
+
 std::vector<Triple> GraspProblem::candidates(Role role) const {
   JIG_ASSERT(role == Role::fingers_on_a || role == Role::fingers_on_b, "candidates: role out of range");
   const Impl& m = *impl_;
   const int h = held_object(role), s = supported_object(role);
   const auto pairs = indexed_pairs(m, h);
-  // Support samples come grouped by hull edge; condition 5 is one test per
-  // (pair, hull edge), so the work per pair is O(hull edges + its output).
-  const auto& groups = m.by_hull_edge[s];
-  const auto& runs = m.runs[s];
-  // Two passes: condition 5 per (pair, hull edge) and the output size, then
-  // the output written once into reserved memory (no reallocation copies).
-  const std::size_t ng = groups.size();
-  std::vector<char> ok(pairs.size() * ng, 0);
-  std::size_t total = 0;
+  if (pairs.empty()) return {};
+  // Condition 5 is an AND of one test per finger (Impl::clear_of_support), so
+  // each free finger sample gets a bit row over the supported object's
+  // reachable samples (ascending index): bit q is finger_clear against q's
+  // support line. A pair's candidates are then the set bits of the AND of
+  // its two rows, in ascending q: the sorted order, with the same predicate.
+  std::vector<std::uint32_t> reach;  // reachable support samples, ascending
+  for (std::uint32_t q = 0; q < m.hull_edge[s].size(); ++q)
+    if (m.hull_edge[s][q] >= 0) reach.push_back(q);
+  if (reach.empty()) return {};
+  constexpr std::size_t kBits = 64;
+  const std::size_t words = (reach.size() + kBits - 1) / kBits;
+  const std::size_t nh = m.ex[h].samples.size();
+  const std::size_t ng = m.by_hull_edge[s].size();  // support lines (hull edges and hull-vertex lines)
+  std::vector<std::uint64_t> rows(nh * words, 0);
+  std::vector<char> clear(ng, 0);
   std::size_t polls = 0;
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    m.deadline.check_every(polls, 1024);
-    char* okp = ok.data() + p * ng;
+  for (std::size_t i = 0; i < nh; ++i) {
+    if (!m.free[h][i]) continue;  // never in a pair
+    m.deadline.check_every(polls, 64);
     for (std::size_t k = 0; k < ng; ++k)
-      okp[k] = !groups[k].empty() && m.clear_of_support(h, pairs[p].first, pairs[p].second, static_cast<int>(k));
-    for (const auto& run : runs)
-      if (okp[run.edge]) total += run.last - run.first + 1;
+      clear[k] = !m.by_hull_edge[s][k].empty() && m.finger_clear(h, i, static_cast<int>(k));
+    std::uint64_t* row = rows.data() + i * words;
+    for (std::size_t r = 0; r < reach.size(); ++r)
+      if (clear[static_cast<std::size_t>(m.hull_edge[s][reach[r]])]) row[r / kBits] |= std::uint64_t{1} << (r % kBits);
+  }
+  // Two passes: the output size, then the output written once into reserved
+  // memory (no reallocation copies).
+  std::size_t total = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    m.deadline.check_every(polls, 4096);
+    const std::uint64_t* ri = rows.data() + pairs[p].first * words;
+    const std::uint64_t* rj = rows.data() + pairs[p].second * words;
+    for (std::size_t w = 0; w < words; ++w) total += static_cast<std::size_t>(std::popcount(ri[w] & rj[w]));
   }
   std::vector<Triple> out;
   out.reserve(total);
+  advise_huge_pages(out.data(), total * sizeof(Triple));
   for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const char* okp = ok.data() + p * ng;
+    m.deadline.check_every(polls, 4096);
     const auto [i, j] = pairs[p];
-    for (const auto& run : runs)
-      if (okp[run.edge])
-        for (std::uint32_t q = run.first; q <= run.last; ++q) out.push_back(Triple{i, j, q});
+    const std::uint64_t* ri = rows.data() + i * words;
+    const std::uint64_t* rj = rows.data() + j * words;
+    for (std::size_t w = 0; w < words; ++w) {
+      const std::uint32_t* base = reach.data() + w * kBits;
+      for (std::uint64_t bits = ri[w] & rj[w]; bits != 0; bits &= bits - 1)
+        out.push_back(Triple{i, j, base[std::countr_zero(bits)]});
+    }
   }
-  return out;  // sorted: pairs sorted, runs in index order
+  return out;  // sorted: pairs sorted, bits in ascending q
 }
 
 std::vector<Triple> GraspProblem::candidates_brute(Role role, std::span<const std::uint32_t> supports) const {
