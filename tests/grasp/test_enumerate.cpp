@@ -204,6 +204,64 @@ TEST(GraspEnumerate, IndexedEqualsBruteOnRandomPolygons) {
               total, rejected);
 }
 
+// Many support lines: near-convex outlines with many vertices put most
+// samples on the pair's hull, so the per-finger bit rows of candidates() span
+// several 64-bit words (word boundaries, the last partial word); finger radii
+// from tiny to larger than the outlines' features, friction 0 to large. Some
+// outputs are large enough for the huge-page advice (>= 8 MiB).
+TEST(GraspEnumerate, IndexedEqualsBruteWithManySupportLines) {
+  std::mt19937_64 rng(4096);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int n_cases = test::cases(60);
+  std::size_t total = 0, nonempty = 0, multiword = 0, big = 0, ran = 0;
+  for (int k = 0; k < n_cases; ++k) {
+    StarPolygonOptions oa, ob;
+    oa.radius = 15 + 25 * u(rng);
+    ob.radius = 15 + 25 * u(rng);
+    oa.jitter = ob.jitter = k % 3 == 0 ? 0.0 : 0.08 * u(rng);
+    oa.smooth = ob.smooth = k % 2 == 0;
+    ob.center = {100, 50};
+    const int va = 16 + static_cast<int>(u(rng) * 180), vb = 16 + static_cast<int>(u(rng) * 180);
+    auto a = random_star_polygon(rng, va, oa);
+    auto b = random_star_polygon(rng, vb, ob);
+    const double ang = 2 * std::numbers::pi * u(rng), dist = (oa.radius + ob.radius) * (0.9 + 0.4 * u(rng));
+    const double th = 2 * std::numbers::pi * u(rng);
+    const Vec2d cb = Pose2d{0, 0, th}.apply(ob.center);
+    Scene s = pair_scene(a, b, {dist * std::cos(ang) - cb.x, dist * std::sin(ang) - cb.y, th}, true);
+    random_gripper(s, rng);
+    const double rr = u(rng);
+    s.gripper.finger_radius = rr < 0.2 ? 1e-3 * u(rng) : (rr < 0.35 ? 10 + 20 * u(rng) : 3 * u(rng));
+    const double rf = u(rng);
+    s.gripper.friction = rf < 0.1 ? 0.0 : (rf < 0.3 ? 2 + 8 * u(rng) : s.gripper.friction);
+    s.gripper.max_opening = 30 + 100 * u(rng);
+    const int n_target = k % 20 == 0 ? 200 + static_cast<int>(u(rng) * 60) : 40 + static_cast<int>(u(rng) * 110);
+    const GraspProblem g = GraspProblem::from_scene(s, sampling_for(s, n_target, u(rng) < 0.5));
+    std::size_t reach_most = 0;
+    for (int o = 0; o < 2; ++o) {
+      std::size_t r = 0;
+      for (std::size_t i = 0; i < g.samples(o).size(); ++i) r += g.support_reachable(o, i);
+      reach_most = std::max(reach_most, r);
+    }
+    multiword += reach_most > 64;
+    const std::size_t n = expect_same_sets(g, "many-lines case " + std::to_string(k));
+    if (::testing::Test::HasFailure()) FAIL() << "first failing case " << k;
+    ++ran;
+    total += n;
+    nonempty += n > 0;
+    big += n * sizeof(Triple) >= 2 * (std::size_t{8} << 20);  // both roles: at least one over 8 MiB
+    if (k % 20 == 0)
+      for (const Role role : kRoles) recheck(g, role, g.candidates(role));
+  }
+  EXPECT_GT(nonempty, ran / 2);
+  EXPECT_GT(multiword, ran / 4) << "too few cases with more than one word of support bits";
+  if (n_cases >= 60) {
+    EXPECT_GT(big, 0u) << "no case large enough for the huge-page path";
+  }
+  std::printf("[ info ] %zu many-line cases, %zu with candidates, %zu with > 64 reachable supports, %zu large, %zu "
+              "candidates\n",
+              ran, nonempty, multiword, big, total);
+}
+
 // Real outlines: ESICUP parts and MPEG-7 silhouettes, scaled to 40-80 mm, paired.
 std::vector<std::vector<Vec2d>> real_outlines(std::size_t max_count) {
   std::vector<std::vector<Vec2d>> out;
