@@ -7,8 +7,11 @@
 //               outlines, the finger-free tests through the edge grid
 //               (DiskIndex) / every edge (GraspOptions::unindexed_free_test,
 //               the test as it was);
-//   enumerate:  from_scene + candidates() of both roles (grid, kd-tree) /
-//               from_scene (every edge) + candidates_brute() of both roles;
+//   enumerate:  from_scene + candidates() of both roles (grid, kd-tree,
+//               per-finger bit rows) / from_scene (every edge) +
+//               candidates_brute() of both roles; 3 iterations, since the
+//               first in a process also pays the first touch of fresh memory
+//               for the ~260 MB output (the "ms" arrays keep each one);
 //   rank_rbf:   the best-first order's first grasp of each role with the
 //               rbf model bench/results/svm_own.model / from_scene +
 //               candidates(), on the pen/cap and screwdriver/sheath scenes.
@@ -137,7 +140,7 @@ void BM_Enumerate(benchmark::State& state) {
     r.info = {{"candidates", n}};
   }
 }
-BENCHMARK(BM_Enumerate)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Enumerate)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 // Ranking with the best RBF model the repository holds (bench/results/svm_own.model:
 // rbf, paper9 features, 163 support vectors) against enumerating, on the

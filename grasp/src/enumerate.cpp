@@ -1,5 +1,6 @@
 // Contact sampling on exact polygons and the 3-contact candidate enumeration
-// (indexed with a CGAL kd-tree, and the brute-force reference). The one
+// (indexed with a CGAL kd-tree and per-finger bit rows for the support
+// condition, and the brute-force reference). The one
 // CGAL-kernel-heavy translation unit of jig::grasp.
 #include "jig/grasp/enumerate.hpp"
 

@@ -96,8 +96,11 @@ class GraspProblem {
   // All candidates of a role, sorted. Indexed: a 4-D kd-tree over (point,
   // normal) of the free finger samples answers, for each sample, a box query
   // enclosing the friction-cone sector within reach and the matching normal
-  // arc; the exact tests above then decide. Work ~ n log n + pairs tried +
-  // output.
+  // arc; the exact tests above then decide. Condition 5 (per finger) is
+  // tabulated as one bit row per finger over the supported object's reachable
+  // samples; a pair's supports are the AND of its two rows. Work ~ n log n +
+  // pairs tried x (reachable supports / 64) + output. Large outputs are
+  // advised for transparent huge pages (Linux; advisory only).
   std::vector<Triple> candidates(Role role) const;
   // The paper's method: every triple (s outermost, then f1 < f2) is tested
   // with the same predicates. O(n_held^2 n_supported). `supports` restricts s
