@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <utility>
@@ -253,29 +254,49 @@ class FastQuadratic {
 class SvmRanker final : public Ranker {
  public:
   SvmRanker(SvmModel m, std::string path) : model_(std::move(m)), path_(std::move(path)) {
-    const SvmModel::QuadraticForm* q = model_.quadratic_form();
-    if (q == nullptr) return;
-    if (model_.feature_set() == "paper9") paper9_.emplace(*q);
-    if (model_.feature_set() == "ext") ext_.emplace(*q);
-    if (model_.feature_set() == "ext2") ext2_.emplace(*q);
     if (model_.has_probability()) platt_ = model_.platt();
+    const SvmModel::QuadraticForm* q = model_.quadratic_form();
+    const std::string& set = model_.feature_set();
+    if (q == nullptr) {
+      // rbf: the fitted quadratic (SvmModel::surrogate_form) on the poly2 fast path is the pre-filter.
+      const SvmModel::QuadraticForm& s = model_.surrogate_form();
+      if (set == "paper9") s_paper9_.emplace(s);
+      if (set == "ext") s_ext_.emplace(s);
+      if (set == "ext2") s_ext2_.emplace(s);
+      return;
+    }
+    if (set == "paper9") paper9_.emplace(*q);
+    if (set == "ext") ext_.emplace(*q);
+    if (set == "ext2") ext2_.emplace(*q);
   }
 
   std::vector<double> score(const GraspProblem& p, Role role, std::span<const Triple> t) const override {
     if (paper9_) return score_fast(*paper9_, p, role, t);
     if (ext_) return score_fast(*ext_, p, role, t);
     if (ext2_) return score_fast(*ext2_, p, role, t);
+    if (model_.kernel() == "rbf") return score_rbf(p, role, t);
     std::vector<Grasp3> g;
     g.reserve(t.size());
     for (const Triple& x : t) g.push_back(p.grasp(role, x));
     return model_.probabilities(g);
+  }
+  // rbf models only (a poly2 model's own fast path costs as little as a
+  // surrogate would): the fitted quadratic's decision, times -A of Platt so
+  // that it increases with P(good); -inf where the features are not finite.
+  // ~30 ns a triple against ~1.2 us for the RBF sum (bench_speed).
+  std::vector<double> surrogate(const GraspProblem& p, Role role, std::span<const Triple> t) const override {
+    if (s_paper9_) return score_fast<true>(*s_paper9_, p, role, t);
+    if (s_ext_) return score_fast<true>(*s_ext_, p, role, t);
+    if (s_ext2_) return score_fast<true>(*s_ext2_, p, role, t);
+    return {};
   }
   std::string name() const override { return "svm:" + path_; }
 
  private:
   // The AVX-512 (8 doubles a vector) or AVX2 (4) clone picked at load time where the CPU
   // has it, else SSE2. (An AVX2+FMA "arch=haswell" clone measured slower here.)
-  template <class L>
+  // kSurrogate: the oriented decision values (see surrogate()) instead of P(good).
+  template <bool kSurrogate = false, class L>
   __attribute__((target_clones("avx512f", "avx2", "default"))) std::vector<double> score_fast(const FastQuadratic<L>& form,
                                                                                   const GraspProblem& p, Role role,
                                                                                   std::span<const Triple> t) const {
@@ -312,6 +333,14 @@ class SvmRanker final : public Ranker {
       const bool finite = fp.l12 > 0 && std::isfinite(sum);
       const auto m = static_cast<Eigen::Index>(n);
       const Eigen::Map<const Eigen::ArrayXd> d(dec, m);
+      if constexpr (kSurrogate) {
+        Eigen::Map<Eigen::ArrayXd>(out.data() + i, m) = -platt_.a * d;
+        if (!finite)
+          for (std::size_t q = 0; q < n; ++q)
+            if (!std::isfinite(out[i + q]) || !(fp.l12 > 0)) out[i + q] = -std::numeric_limits<double>::infinity();
+        i = end;
+        continue;
+      }
       Eigen::Map<Eigen::ArrayXd>(out.data() + i, m) =
           (1.0 / (1.0 + (platt_.a * d + platt_.b).exp())).max(1e-7).min(1 - 1e-7);
       // Coincident points (the features' precondition) give a non-finite value:
@@ -323,11 +352,31 @@ class SvmRanker final : public Ranker {
     return out;
   }
 
+  // rbf: grasp_features of each triple, then SvmModel::decisions_of_features
+  // (each triple's value independent of the batch it is scored in, so that
+  // RankedOrder's blocks and the full scoring agree exactly) and Platt.
+  std::vector<double> score_rbf(const GraspProblem& p, Role role, std::span<const Triple> t) const {
+    const std::size_t d = feature_count(model_.feature_set());
+    std::vector<double> rows;
+    rows.reserve(t.size() * d);
+    for (const Triple& x : t) {
+      const std::vector<double> f = grasp_features(p.grasp(role, x), model_.feature_set());
+      rows.insert(rows.end(), f.begin(), f.end());
+    }
+    std::vector<double> out(t.size());
+    model_.decisions_of_features(rows, out);
+    for (double& v : out) v = model_.probability_of_decision(v);
+    return out;
+  }
+
   SvmModel model_;
   std::string path_;
   std::optional<FastQuadratic<Paper9Layout>> paper9_;
   std::optional<FastQuadratic<ExtLayout<false>>> ext_;
   std::optional<FastQuadratic<ExtLayout<true>>> ext2_;
+  std::optional<FastQuadratic<Paper9Layout>> s_paper9_;  // rbf: the surrogate's
+  std::optional<FastQuadratic<ExtLayout<false>>> s_ext_;
+  std::optional<FastQuadratic<ExtLayout<true>>> s_ext2_;
   SvmModel::Platt platt_;
 };
 
@@ -365,19 +414,58 @@ bool ranks_after(const RankedOrder::Item& x, const RankedOrder::Item& y) {
 }
 }  // namespace
 
-RankedOrder::RankedOrder(const Ranker& ranker, const GraspProblem& problem, Role role, std::span<const Triple> triples) {
-  const std::vector<double> s = ranker.score(problem, role, triples);
-  JIG_ASSERT(s.size() == triples.size(), "ranker: one score per triple (bug)");
-  scored_ = s.size();
-  heap_.resize(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
+std::vector<double> Ranker::surrogate(const GraspProblem&, Role, std::span<const Triple>) const { return {}; }
+
+RankedOrder::RankedOrder(const Ranker& ranker, const GraspProblem& problem, Role role, std::span<const Triple> triples,
+                         RankOptions options)
+    : ranker_(&ranker), problem_(&problem), role_(role), triples_(triples), block_size_(options.block) {
+  const std::size_t n = triples.size();
+  std::vector<double> s;
+  if (block_size_ > 0 && block_size_ < n) s = ranker.surrogate(problem, role, triples);
+  lazy_ = !s.empty();
+  if (!lazy_) {
+    s = ranker.score(problem, role, triples);
+    JIG_ASSERT(s.size() == n, "ranker: one score per triple (bug)");
+    scored_ = n;
+  }
+  JIG_ASSERT(s.size() == n, "ranker: one surrogate value per triple (bug)");
+  heap_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     JIG_ASSERT(!std::isnan(s[i]), "ranker: NaN score (bug)");
     heap_[i] = Item{i, s[i]};
   }
   std::make_heap(heap_.begin(), heap_.end(), ranks_after);
 }
 
+// The surrogate's next block_size_ best, scored, sorted with the best last.
+void RankedOrder::fill_block() {
+  const std::size_t k = std::min(block_size_, heap_.size());
+  std::vector<Triple> t(k);
+  block_.resize(k);
+  for (std::size_t j = 0; j < k; ++j) {
+    std::pop_heap(heap_.begin(), heap_.end(), ranks_after);
+    block_[j] = heap_.back();
+    heap_.pop_back();
+    t[j] = triples_[block_[j].index];
+  }
+  const std::vector<double> s = ranker_->score(*problem_, role_, t);
+  JIG_ASSERT(s.size() == k, "ranker: one score per triple (bug)");
+  scored_ += k;
+  for (std::size_t j = 0; j < k; ++j) {
+    JIG_ASSERT(!std::isnan(s[j]), "ranker: NaN score (bug)");
+    block_[j].score = s[j];
+  }
+  std::sort(block_.begin(), block_.end(), ranks_after);  // "comes after" first: the best is last
+}
+
 std::optional<RankedOrder::Item> RankedOrder::next() {
+  if (lazy_) {
+    if (block_.empty() && !heap_.empty()) fill_block();
+    if (block_.empty()) return std::nullopt;
+    const Item it = block_.back();
+    block_.pop_back();
+    return it;
+  }
   if (heap_.empty()) return std::nullopt;
   std::pop_heap(heap_.begin(), heap_.end(), ranks_after);
   const Item it = heap_.back();
@@ -389,6 +477,19 @@ std::vector<std::size_t> rank_order_brute(std::span<const double> scores) {
   std::vector<std::size_t> order(scores.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return scores[x] > scores[y]; });
+  return order;
+}
+
+std::vector<std::size_t> rank_order_blocks_brute(std::span<const double> scores, std::span<const double> surrogate,
+                                                 std::size_t block) {
+  JIG_ASSERT(scores.size() == surrogate.size(), "rank_order_blocks_brute: one surrogate value per score");
+  if (block == 0 || block >= scores.size()) return rank_order_brute(scores);
+  std::vector<std::size_t> order = rank_order_brute(surrogate);
+  for (std::size_t b = 0; b < order.size(); b += block) {
+    const auto first = order.begin() + static_cast<std::ptrdiff_t>(b);
+    const auto last = order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), b + block));
+    std::sort(first, last, [&](std::size_t x, std::size_t y) { return scores[x] != scores[y] ? scores[x] > scores[y] : x < y; });
+  }
   return order;
 }
 

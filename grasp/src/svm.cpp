@@ -42,12 +42,14 @@ struct SvmModel::Impl {
   // Batch evaluation (Eigen): SVs as rows, their squared norms, coefficients.
   Eigen::MatrixXd sv_mat;
   Eigen::VectorXd sv_norm2, coef_vec;
+  std::vector<double> sv_t;  // rbf: the support vectors by feature (d x l, row-major): sv_t[i * l + k] = sv[k][i]
   // poly2: the kernel sum as x^T qs_a x + qs_b.x + qs_c on SCALED features
   // (label0-oriented, rho included), and on RAW features oriented to "good".
   Eigen::MatrixXd qs_a;
   Eigen::VectorXd qs_b;
   double qs_c = 0;
   QuadraticForm raw;
+  QuadraticForm surrogate;  // finalize_surrogate
   bool poly() const { return kernel == "poly2"; }
 
   // Sum_k a_k (g x.s_k + r)^2 - rho = g^2 x^T (Sum a_k s_k s_k^T) x + 2 g r (Sum a_k s_k).x + r^2 Sum a_k - rho.
@@ -67,11 +69,10 @@ struct SvmModel::Impl {
     qs_b *= 2 * gamma * coef0;
     qs_c = coef0 * coef0 * sum_a - rho;
   }
-  // After the scaling is known: the raw-feature form f^T A f + b.f + c with
-  // x = D f + e (D = 2 / (hi - lo), e = -2 lo / (hi - lo) - 1; 0 when hi == lo).
-  void finalize_raw() {
-    raw = QuadraticForm{};
-    if (!poly()) return;
+  // After the scaling is known: a form x^T qa x + qb.x + qc on SCALED features
+  // (label0-oriented) as f^T A f + b.f + c on RAW features oriented to "good",
+  // with x = D f + e (D = 2 / (hi - lo), e = -2 lo / (hi - lo) - 1; 0 when hi == lo).
+  QuadraticForm to_raw(const Eigen::MatrixXd& qa, const Eigen::VectorXd& qb, double qc) const {
     const auto d = static_cast<Eigen::Index>(lo.size());
     Eigen::VectorXd D(d), e(d);
     for (Eigen::Index i = 0; i < d; ++i) {
@@ -80,18 +81,88 @@ struct SvmModel::Impl {
       e(i) = hi[u] > lo[u] ? -2 * lo[u] / (hi[u] - lo[u]) - 1 : 0.0;
     }
     const double sign = label0 == 1 ? 1.0 : -1.0;
-    const Eigen::MatrixXd A = sign * (D.asDiagonal() * qs_a * D.asDiagonal());
-    const Eigen::VectorXd Ae = qs_a * e;
-    const Eigen::VectorXd b = sign * D.cwiseProduct(2 * Ae + qs_b);
-    const double c0 = sign * (e.dot(Ae) + qs_b.dot(e) + qs_c);
-    raw.d = static_cast<std::size_t>(d);
-    raw.a.resize(raw.d * raw.d);
-    raw.b.resize(raw.d);
+    const Eigen::MatrixXd A = sign * (D.asDiagonal() * qa * D.asDiagonal());
+    const Eigen::VectorXd Ae = qa * e;
+    const Eigen::VectorXd b = sign * D.cwiseProduct(2 * Ae + qb);
+    const double c0 = sign * (e.dot(Ae) + qb.dot(e) + qc);
+    QuadraticForm out;
+    out.d = static_cast<std::size_t>(d);
+    out.a.resize(out.d * out.d);
+    out.b.resize(out.d);
     for (Eigen::Index i = 0; i < d; ++i) {
-      raw.b[static_cast<std::size_t>(i)] = b(i);
-      for (Eigen::Index j = 0; j < d; ++j) raw.a[static_cast<std::size_t>(i * d + j)] = A(i, j);
+      out.b[static_cast<std::size_t>(i)] = b(i);
+      for (Eigen::Index j = 0; j < d; ++j) out.a[static_cast<std::size_t>(i * d + j)] = A(i, j);
     }
-    raw.c = c0;
+    out.c = c0;
+    return out;
+  }
+  void finalize_raw() {
+    raw = QuadraticForm{};
+    if (poly()) raw = to_raw(qs_a, qs_b, qs_c);
+  }
+  // rbf: the weighted least-squares quadratic in the scaled features through
+  // the decision values at the support vectors and at kSurrogateJitter seeded
+  // copies of each, moved by up to kSurrogateReach / sqrt(gamma) per
+  // coordinate (the kernel's width), so that the fit sees the function around
+  // the support vectors, where the features of grasps lie. Each point weighs
+  // exp(kSurrogateWeight * its good-oriented decision), so the fit follows the
+  // top of the function, the part RankedOrder's blocks need (unweighted, the
+  // first grasp was the exact first in 21% of the roles at block 64; weighted,
+  // 63%: the tuning of bench/results/speed_rbf.txt, done on the same
+  // regression and real sets it reports, so not a held-out figure). It only
+  // orders candidates for the pre-filter, so it needs no accuracy promise.
+  // Normal equations (55 unknowns for paper9) with a tiny ridge for rank safety.
+  static constexpr int kSurrogateJitter = 8;
+  static constexpr double kSurrogateReach = 0.5;
+  static constexpr double kSurrogateWeight = 4;
+  static constexpr double kSurrogateWeightCap = 50;  // decision values beyond it weigh as it (no overflow)
+  static constexpr double kSurrogateRidge = 1e-9;
+  void finalize_surrogate() {
+    if (poly() || sv.empty()) {
+      surrogate = raw;
+      return;
+    }
+    const std::size_t d = lo.size();
+    const std::size_t nb = 1 + d + d * (d + 1) / 2;  // 1, x_i, x_i x_j (i <= j)
+    Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nb), static_cast<Eigen::Index>(nb));
+    Eigen::VectorXd aty = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nb));
+    Eigen::VectorXd phi(static_cast<Eigen::Index>(nb));
+    std::mt19937_64 rng(0x5eed5u);
+    const double reach = kSurrogateReach / std::sqrt(gamma);
+    std::vector<double> x(d);
+    for (const auto& s : sv)
+      for (int j = 0; j <= kSurrogateJitter; ++j) {
+        for (std::size_t i = 0; i < d; ++i) {
+          // Uniform in [-reach, reach] from the raw 64 bits (std::mt19937_64 is the same everywhere; the distributions are not).
+          const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+          x[i] = s[i] + (j == 0 ? 0.0 : reach * (2 * u - 1));
+        }
+        Eigen::Index w = 0;
+        phi(w++) = 1;
+        for (std::size_t i = 0; i < d; ++i) phi(w++) = x[i];
+        for (std::size_t i = 0; i < d; ++i)
+          for (std::size_t k = i; k < d; ++k) phi(w++) = x[i] * x[k];
+        const double yv = decision_scaled(x);
+        const double wt = std::exp(kSurrogateWeight * std::min(label0 == 1 ? yv : -yv, kSurrogateWeightCap));
+        ata.selfadjointView<Eigen::Lower>().rankUpdate(phi, wt);
+        aty += wt * yv * phi;
+      }
+    ata = ata.selfadjointView<Eigen::Lower>();
+    ata.diagonal().array() += kSurrogateRidge * std::max(1.0, ata.diagonal().maxCoeff());
+    const Eigen::VectorXd coef_q = ata.ldlt().solve(aty);
+    Eigen::MatrixXd qa = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d));
+    Eigen::VectorXd qb(static_cast<Eigen::Index>(d));
+    Eigen::Index w = 0;
+    const double qc = coef_q(w++);
+    for (std::size_t i = 0; i < d; ++i) qb(static_cast<Eigen::Index>(i)) = coef_q(w++);
+    for (std::size_t i = 0; i < d; ++i)
+      for (std::size_t k = i; k < d; ++k) {
+        const double v = coef_q(w++);
+        const auto ii = static_cast<Eigen::Index>(i), kk = static_cast<Eigen::Index>(k);
+        if (i == k) qa(ii, ii) = v;
+        else qa(ii, kk) = qa(kk, ii) = v / 2;
+      }
+    surrogate = to_raw(qa, qb, qc);
   }
   double raw_decision(std::span<const double> f) const {  // good-oriented
     const std::size_t d = raw.d;
@@ -106,12 +177,16 @@ struct SvmModel::Impl {
   void finalize() {
     finalize_kernel();
     finalize_raw();
+    finalize_surrogate();
     const auto l = static_cast<Eigen::Index>(sv.size()), d = static_cast<Eigen::Index>(lo.size());
     sv_mat.resize(l, d);
     for (Eigen::Index k = 0; k < l; ++k)
       for (Eigen::Index i = 0; i < d; ++i) sv_mat(k, i) = sv[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
     sv_norm2 = sv_mat.rowwise().squaredNorm();
     coef_vec = Eigen::Map<const Eigen::VectorXd>(coef.data(), l);
+    sv_t.assign(static_cast<std::size_t>(l * d), 0.0);
+    for (std::size_t k = 0; k < sv.size(); ++k)
+      for (std::size_t i = 0; i < lo.size(); ++i) sv_t[i * sv.size() + k] = sv[k][i];
   }
   double p_good(double dec) const {
     // libsvm's sigmoid_predict: P(label0) = 1 / (1 + exp(A dec + B)), clipped like its coupling step.
@@ -427,6 +502,7 @@ SvmModel::Platt SvmModel::platt() const {
   return Platt{impl_->prob_a, impl_->label0 == 1 ? impl_->prob_b : -impl_->prob_b};
 }
 const SvmModel::QuadraticForm* SvmModel::quadratic_form() const { return impl_->poly() ? &impl_->raw : nullptr; }
+const SvmModel::QuadraticForm& SvmModel::surrogate_form() const { return impl_->surrogate; }
 
 double SvmModel::decision_of_features(std::span<const double> f) const {
   const Impl& m = *impl_;
@@ -437,6 +513,49 @@ double SvmModel::decision_of_features(std::span<const double> f) const {
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = m.hi[i] > m.lo[i] ? 2 * (x[i] - m.lo[i]) / (m.hi[i] - m.lo[i]) - 1 : 0.0;
   const double dec = m.decision_scaled(x);
   return m.label0 == 1 ? dec : -dec;
+}
+
+namespace {
+// The rbf decision sum - rho (label0-oriented) of each scaled row x (n x d):
+// squared distances to all l support vectors accumulated feature by feature
+// (the loop over support vectors vectorises at the clone's width), then
+// Eigen's exp and the dot with the coefficients, row by row.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void rbf_rows(const SvmModel::Impl& m, const double* x,
+                                                                             std::size_t n, double* out) {
+  const std::size_t l = m.sv.size(), d = m.lo.size();
+  std::vector<double> d2(l);
+  for (std::size_t r = 0; r < n; ++r) {
+    const double* xr = x + r * d;
+    std::fill(d2.begin(), d2.end(), 0.0);
+    for (std::size_t i = 0; i < d; ++i) {
+      const double xi = xr[i];
+      const double* s = m.sv_t.data() + i * l;
+      for (std::size_t k = 0; k < l; ++k) d2[k] += (xi - s[k]) * (xi - s[k]);
+    }
+    const Eigen::Map<const Eigen::ArrayXd> a(d2.data(), static_cast<Eigen::Index>(l));
+    out[r] = (-m.gamma * a).exp().matrix().dot(m.coef_vec) - m.rho;
+  }
+}
+}  // namespace
+
+void SvmModel::decisions_of_features(std::span<const double> rows, std::span<double> out) const {
+  const Impl& m = *impl_;
+  const std::size_t d = m.lo.size(), n = out.size();
+  if (rows.size() != n * d)
+    throw InputError(fmt::format("svm: {} feature values given for {} rows of {}", rows.size(), n, d));
+  if (m.poly()) {
+    for (std::size_t r = 0; r < n; ++r) out[r] = m.raw_decision(rows.subspan(r * d, d));
+    return;
+  }
+  std::vector<double> x(rows.begin(), rows.end());
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t i = 0; i < d; ++i) {
+      double& v = x[r * d + i];
+      v = m.hi[i] > m.lo[i] ? 2 * (v - m.lo[i]) / (m.hi[i] - m.lo[i]) - 1 : 0.0;
+    }
+  rbf_rows(m, x.data(), n, out.data());
+  if (m.label0 != 1)
+    for (double& v : out) v = -v;
 }
 
 double SvmModel::libsvm_decision_of_features(std::span<const double> f) const {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <algorithm>
+#include <numeric>
 #include <random>
 
 #include <fmt/core.h>
@@ -252,6 +253,48 @@ TEST(GraspSvm, FastDecisionEqualsLibsvmPredictOnRandomFeatureVectors) {
     }
 }
 
+// decisions_of_features on 2,000 seeded rows (feature vectors around the
+// training data and far outside it), rbf and poly2: libsvm's own predictor per
+// row within 1e-9 of the term scale, and each row's value the same whatever
+// the batch it is in (alone, in the whole, in a shuffled block of 37); a
+// wrong number of values names the counts.
+TEST(GraspSvm, BatchDecisionsEqualLibsvmAndDoNotDependOnTheBatch) {
+  const auto data = scene_labels(60);
+  for (const char* kernel : {"rbf", "poly2"}) {
+    const SvmModel m = SvmModel::fit(data, "paper9", 10, std::string(kernel) == "rbf" ? 2.0 : 0.1, true, kernel);
+    std::mt19937_64 rng(77);
+    const std::size_t n = 2000, d = 9;
+    std::vector<double> rows(n * d);
+    for (std::size_t r = 0; r < n; ++r) {
+      const auto f = grasp_features(data[r % data.size()].grasp, "paper9");
+      const double spread = r % 4 == 0 ? 3.0 : 0.2;
+      for (std::size_t i = 0; i < d; ++i)
+        rows[r * d + i] = f[i] + spread * (static_cast<double>(rng() % 2001) / 1000.0 - 1.0);
+    }
+    std::vector<double> all(n);
+    m.decisions_of_features(rows, all);
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::span<const double> f(rows.data() + r * d, d);
+      const double ref = m.libsvm_decision_of_features(f);
+      ASSERT_NEAR(all[r], ref, 1e-9 * std::max(1.0, std::abs(ref))) << kernel << " row " << r;
+      double one = 0;
+      m.decisions_of_features(f, std::span<double>(&one, 1));
+      ASSERT_EQ(one, all[r]) << kernel << " row " << r;
+    }
+    std::vector<std::size_t> perm(n);
+    std::iota(perm.begin(), perm.end(), 0);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<double> block(37 * d), out(37);
+    for (std::size_t k = 0; k < 37; ++k)
+      std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(perm[k] * d), d, block.begin() + static_cast<std::ptrdiff_t>(k * d));
+    m.decisions_of_features(block, out);
+    for (std::size_t k = 0; k < 37; ++k) ASSERT_EQ(out[k], all[perm[k]]) << kernel;
+    std::vector<double> two(2);
+    const std::string e = test::error_of<InputError>([&] { m.decisions_of_features(std::span<const double>(rows.data(), 10), two); });
+    EXPECT_NE(e.find("10 feature values given for 2 rows of 9"), std::string::npos) << e;
+  }
+}
+
 TEST(GraspSvm, Poly2SaveLoadRoundTripAndFormatErrors) {
   const auto data = scene_labels(100);
   const SvmModel m = SvmModel::fit(data, "paper9", 10, 0.5, true, "poly2");
@@ -416,10 +459,180 @@ TEST(RankedOrder, SvmRankerOrderEqualsTheFullSortOnCandidates) {
   for (const Role role : kRoles) {
     const auto c = g.candidates(role);
     const auto ref = rank_order_brute(ranker->score(g, role, c));
-    RankedOrder o(*ranker, g, role, c);
+    RankedOrder o(*ranker, g, role, c, RankOptions::exact());
+    EXPECT_TRUE(o.exact());
+    EXPECT_EQ(o.scored(), c.size());
     for (std::size_t k = 0; k < c.size(); ++k) ASSERT_EQ(o.next()->index, ref[k]) << "rank " << k;
     EXPECT_TRUE(o.done());
   }
+}
+
+// A ranker of given scores and surrogate values (triple.s indexes both).
+class TableSurrogateRanker final : public Ranker {
+ public:
+  TableSurrogateRanker(std::vector<double> s, std::vector<double> q) : s_(std::move(s)), q_(std::move(q)) {}
+  std::vector<double> score(const GraspProblem&, Role, std::span<const Triple> t) const override {
+    std::vector<double> out;
+    for (const Triple& x : t) out.push_back(s_.at(x.s));
+    return out;
+  }
+  std::vector<double> surrogate(const GraspProblem&, Role, std::span<const Triple> t) const override {
+    std::vector<double> out;
+    for (const Triple& x : t) out.push_back(q_.at(x.s));
+    return out;
+  }
+  std::string name() const override { return "table+surrogate"; }
+
+ private:
+  std::vector<double> s_, q_;
+};
+
+// 3,000 seeded cases (sizes 0..1,500, blocks 1..n+2, scores and surrogates with
+// many ties, few, none; the surrogate unrelated to, or a noisy copy of, the
+// score): the block order is a permutation, equals rank_order_blocks_brute,
+// equals rank_order_brute when the block covers every triple, and its first is
+// the best score (lowest index on ties) among the surrogate's top `block`,
+// found by a direct scan; scored() counts the blocks opened.
+TEST(RankedOrder, BlockOrderOnRandomCases) {
+  const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json"));
+  std::mt19937_64 rng(20261223);
+  for (int c = 0; c < 3000; ++c) {
+    const std::size_t n = c < 30 ? static_cast<std::size_t>(c) : rng() % 1500;
+    const std::size_t block = c % 5 == 0 ? n + rng() % 3 : 1 + rng() % std::max<std::size_t>(1, n < 80 ? n : 80);
+    const std::uint64_t levels = c % 3 == 0 ? 3 : c % 3 == 1 ? 40 : std::uint64_t{1} << 40;
+    std::vector<double> s(n), q(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      s[i] = static_cast<double>(rng() % levels) / static_cast<double>(levels);
+      const double noise = static_cast<double>(rng() % levels) / static_cast<double>(levels);
+      q[i] = c % 2 ? noise : s[i] + 0.3 * noise;
+    }
+    std::vector<Triple> t(n);
+    for (std::size_t i = 0; i < n; ++i) t[i].s = static_cast<std::uint32_t>(i);
+    const auto ref = rank_order_blocks_brute(s, q, block);
+    if (block >= n) {
+      EXPECT_EQ(ref, rank_order_brute(s)) << "case " << c;
+    }
+    const TableSurrogateRanker ranker(s, q);
+    RankedOrder o(ranker, g, Role::fingers_on_a, t, RankOptions{block});
+    EXPECT_EQ(o.exact(), block >= n || n == 0) << "case " << c;
+    EXPECT_EQ(o.scored(), o.exact() ? n : 0u) << "case " << c;
+    std::vector<std::size_t> got;
+    while (!o.done()) {
+      const auto it = o.next();
+      ASSERT_TRUE(it.has_value());
+      ASSERT_EQ(it->score, s[it->index]);
+      got.push_back(it->index);
+      if (got.size() == 1 && n > 0) {
+        // The direct scan: the surrogate's top `block` (surrogate descending, index ascending), then their best score.
+        std::vector<std::size_t> by_q(n);
+        std::iota(by_q.begin(), by_q.end(), 0);
+        std::sort(by_q.begin(), by_q.end(), [&](std::size_t x, std::size_t y) { return q[x] != q[y] ? q[x] > q[y] : x < y; });
+        std::size_t best = by_q[0];
+        for (std::size_t k = 0; k < (block == 0 ? n : std::min(block, n)); ++k) {
+          const std::size_t i = by_q[k];
+          if (s[i] > s[best] || (s[i] == s[best] && i < best)) best = i;
+        }
+        ASSERT_EQ(it->index, best) << "case " << c;
+        if (!o.exact()) {
+          EXPECT_EQ(o.scored(), std::min(block, n)) << "case " << c;
+        }
+      }
+    }
+    EXPECT_FALSE(o.next().has_value());
+    EXPECT_EQ(o.scored(), n) << "case " << c;
+    ASSERT_EQ(got, ref) << "case " << c;
+    std::vector<std::size_t> sorted = got;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(sorted[i], i) << "case " << c;  // a permutation
+  }
+}
+
+// The svm ranker with an rbf model on the real candidates: its surrogate is
+// -A (Platt) times SvmModel::surrogate_form() on the features (the reference
+// evaluates the form on grasp_features, the fast path on the samples); the
+// surrogate orders the candidates like the RBF decision overall (Spearman rank
+// correlation over each role's candidates above 0.25; 0.48-0.76 measured with
+// this model, while a fit wrong in sign or layout gives ~0 or below; it is
+// weighted to the top, so the overall correlation is not its aim); the default order is rank_order_blocks_brute's
+// for that surrogate; with a block >= n it is the exact order. A poly2
+// model's surrogate form is its own quadratic form, and its ranker has no
+// surrogate (it is already as cheap).
+TEST(RankedOrder, RbfSurrogateOrderOnCandidates) {
+  const auto data = scene_labels(100);
+  const auto path = tmp("surrogate_rbf.model");
+  SvmModel::fit(data, "paper9", 10, 2.0, true, "rbf").save(path);
+  const SvmModel m = SvmModel::load(path);
+  const auto ranker = make_ranker("svm:" + path.string());
+  const SvmModel::QuadraticForm& q = m.surrogate_form();
+  ASSERT_EQ(q.d, 9u);
+  auto rank_of = [](const std::vector<double>& v) {
+    const auto o = rank_order_brute(v);
+    std::vector<double> r(v.size());
+    for (std::size_t k = 0; k < o.size(); ++k) r[o[k]] = static_cast<double>(k);
+    return r;
+  };
+  for (const char* f : {"pen_cap.json", "screwdriver_sheath.json"}) {
+    const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / f));
+    for (const Role role : kRoles) {
+      const auto c = g.candidates(role);
+      ASSERT_GT(c.size(), 1000u) << f;
+      const auto sur = ranker->surrogate(g, role, c);
+      const auto sc = ranker->score(g, role, c);
+      ASSERT_EQ(sur.size(), c.size());
+      std::vector<double> dec(c.size());
+      double worst = 0;
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const auto x = grasp_features(g.grasp(role, c[i]), "paper9");
+        double v = q.c;
+        for (std::size_t a = 0; a < 9; ++a) {
+          double r = q.b[a];
+          for (std::size_t b = 0; b < 9; ++b) r += q.a[a * 9 + b] * x[b];
+          v += r * x[a];
+        }
+        const double want = -m.platt().a * v;
+        worst = std::max(worst, std::abs(sur[i] - want) / std::max(1.0, std::abs(want)));
+        dec[i] = m.decision(g.grasp(role, c[i]));
+      }
+      EXPECT_LT(worst, 1e-9) << f;
+      const auto rs = rank_of(sur), rd = rank_of(dec);
+      double d2 = 0;
+      for (std::size_t i = 0; i < c.size(); ++i) d2 += (rs[i] - rd[i]) * (rs[i] - rd[i]);
+      const double nn = static_cast<double>(c.size());
+      const double spearman = 1 - 6 * d2 / (nn * (nn * nn - 1));
+      EXPECT_GT(spearman, 0.25) << f << " role " << static_cast<int>(role);
+      for (const std::size_t block : {std::size_t{1}, std::size_t{64}, std::size_t{500}, c.size()}) {
+        const auto ref = rank_order_blocks_brute(sc, sur, block);
+        RankedOrder o(*ranker, g, role, c, RankOptions{block});
+        EXPECT_EQ(o.exact(), block >= c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) {
+          const auto it = o.next();
+          ASSERT_EQ(it->index, ref[k]) << f << " block " << block << " rank " << k;
+          ASSERT_EQ(it->score, sc[it->index]);
+          if (k == 0 && block < c.size()) {
+            EXPECT_EQ(o.scored(), block);
+          }
+        }
+        EXPECT_TRUE(o.done());
+      }
+      RankedOrder def(*ranker, g, role, c);
+      EXPECT_EQ(def.next()->index, rank_order_blocks_brute(sc, sur, RankOptions{}.block)[0]);
+      EXPECT_EQ(def.scored(), RankOptions{}.block);
+    }
+  }
+  const auto ppath = tmp("surrogate_poly2.model");
+  SvmModel::fit(data, "paper9", 10, 0.1, true, "poly2").save(ppath);
+  const SvmModel pm = SvmModel::load(ppath);
+  ASSERT_NE(pm.quadratic_form(), nullptr);
+  EXPECT_EQ(pm.surrogate_form().a, pm.quadratic_form()->a);
+  EXPECT_EQ(pm.surrogate_form().b, pm.quadratic_form()->b);
+  EXPECT_EQ(pm.surrogate_form().c, pm.quadratic_form()->c);
+  const GraspProblem g = GraspProblem::from_scene(read_scene(std::filesystem::path(JIG_DATASETS) / "grasp" / "pen_cap.json"));
+  const auto c = g.candidates(Role::fingers_on_a);
+  const auto pr = make_ranker("svm:" + ppath.string());
+  EXPECT_TRUE(pr->surrogate(g, Role::fingers_on_a, c).empty());
+  EXPECT_TRUE(make_ranker("quality")->surrogate(g, Role::fingers_on_a, c).empty());
+  RankedOrder po(*pr, g, Role::fingers_on_a, c);
+  EXPECT_TRUE(po.exact());
 }
 
 // ---- rankers -----------------------------------------------------------------

@@ -68,6 +68,15 @@ class SvmModel {
   // like decision(): the fast path (the quadratic form for poly2, the sum over
   // support vectors for rbf). Throws InputError for a wrong length, naming both counts.
   double decision_of_features(std::span<const double> features) const;
+  // The decisions of n raw feature rows at once (`rows`: n x d, row-major;
+  // `out`: n values, oriented like decision()). Each row is computed on its own
+  // (the same value whatever the batch around it, unlike probabilities()'s
+  // matrix products): rbf, the sum over the support vectors with direct
+  // differences, vectorised across the support vectors (AVX-512/AVX2 clones
+  // where the CPU has them); poly2, the quadratic form. Equal to
+  // decision_of_features() up to rounding. Throws InputError when rows.size()
+  // is not out.size() * d.
+  void decisions_of_features(std::span<const double> rows, std::span<double> out) const;
   // The reference: libsvm's own svm_predict_values on this model's support
   // vectors, coefficients and rho (oriented like decision()). Same throw.
   double libsvm_decision_of_features(std::span<const double> features) const;
@@ -81,6 +90,13 @@ class SvmModel {
     double c = 0;
   };
   const QuadraticForm* quadratic_form() const;  // nullptr for rbf
+  // A quadratic form on the raw features (oriented like decision()) whose order
+  // approximates the decision's: poly2, the exact form (*quadratic_form());
+  // rbf, a least-squares fit made when the model is built or loaded, through
+  // the decision values at the support vectors and seeded copies of them moved
+  // by up to half the kernel's width (deterministic for a model). The rbf
+  // ranker's pre-filter (RankedOrder); no bound on its error is claimed.
+  const QuadraticForm& surrogate_form() const;
   // Platt scaling on decision(): P(good) = clamp(1 / (1 + exp(a g + b)), 1e-7, 1 - 1e-7)
   // for a decision value g (what probability_of_decision computes). Precondition: has_probability().
   struct Platt {
