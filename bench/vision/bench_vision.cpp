@@ -1,16 +1,20 @@
 // Image-to-polygons on a 1280x800 frame (jig::vision::detect: foreground,
 // morphology, components, sub-pixel contours, polygons in mm) against one
 // cv::BackgroundSubtractorMOG2::apply on the same frame, in one run. The
-// ratio jig / MOG2 is printed at the end (issue 20's target: <= 0.5), and the
+// ratio jig / MOG2 is printed at the end (issue 20's target: <= 0.5), on this frame and on the
+// demo's (datasets/demo), for detect() and for a Detector kept between frames; and the
 // contours by marching squares against the raster reference (ContourTracer::raster).
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/video/background_segm.hpp>
 
+#include "jig/calib/calibration.hpp"
 #include "jig/vision/detect.hpp"
+#include "jig/vision/image_io.hpp"
 #include "jig/vision/iso_contour.hpp"
 #include "jig/vision/render.hpp"
 #include "synthetic_cases.hpp"
@@ -65,6 +69,64 @@ void BM_JigImageToPolygons(benchmark::State& st) {
   for (const auto& [name, ms] : d.timings_ms) st.counters[name] = ms;
 }
 BENCHMARK(BM_JigImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same through a Detector kept between frames (the per-bin foreground table made once,
+// image-sized buffers reused), as a camera loop would run it; MOG2 too keeps its state.
+void BM_JigDetectorImageToPolygons(benchmark::State& st) {
+  const auto& f = fixture();
+  const Threads t(static_cast<int>(st.range(0)));
+  Detector det(f.model, &f.cal);
+  for (auto _ : st) benchmark::DoNotOptimize(det.detect(f.frame).objects.size());
+  const Detection d = det.detect(f.frame);
+  for (const auto& [name, ms] : d.timings_ms) st.counters[name] = ms;
+}
+BENCHMARK(BM_JigDetectorImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The demo's frame (what `jig demo` reads: datasets/demo/image.jpg, its background images
+// and calibration marks), where issue 20's figure was measured.
+struct Demo {
+  cv::Mat frame, bg1, bg2;
+  BackgroundModel model;
+  calib::Calibration cal;
+  Demo() {
+    const std::filesystem::path d = std::filesystem::path(JIG_DATASETS) / "demo";
+    frame = read_image(d / "image.jpg");
+    bg1 = read_image(d / "background1.jpg");
+    bg2 = read_image(d / "background2.jpg");
+    model = BackgroundModel::learn({bg1, bg2}, {});
+    cal = calib::Calibration::fit(calib::read_point_pairs(d / "points.json"));
+  }
+};
+const Demo& demo() {
+  static const Demo d;
+  return d;
+}
+void BM_DemoJigImageToPolygons(benchmark::State& st) {
+  const auto& f = demo();
+  const Threads t(static_cast<int>(st.range(0)));
+  for (auto _ : st) benchmark::DoNotOptimize(detect(f.frame, f.model, &f.cal).objects.size());
+  st.counters["objects"] = static_cast<double>(detect(f.frame, f.model, &f.cal).objects.size());
+}
+BENCHMARK(BM_DemoJigImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_DemoJigDetectorImageToPolygons(benchmark::State& st) {
+  const auto& f = demo();
+  const Threads t(static_cast<int>(st.range(0)));
+  Detector det(f.model, &f.cal);
+  for (auto _ : st) benchmark::DoNotOptimize(det.detect(f.frame).objects.size());
+}
+BENCHMARK(BM_DemoJigDetectorImageToPolygons)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_DemoMog2Apply(benchmark::State& st) {
+  const auto& f = demo();
+  const Threads t(static_cast<int>(st.range(0)));
+  auto mog = cv::createBackgroundSubtractorMOG2();
+  cv::Mat fg;
+  for (int i = 0; i < 20; ++i) mog->apply(i % 2 ? f.bg1 : f.bg2, fg);
+  for (auto _ : st) {
+    mog->apply(f.frame, fg);
+    benchmark::DoNotOptimize(fg.data);
+  }
+}
+BENCHMARK(BM_DemoMog2Apply)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same with the brute-force contour tracer (4x raster + findContours + moving the points).
 void BM_JigImageToPolygonsRasterContours(benchmark::State& st) {
@@ -168,14 +230,19 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&rec);
   for (const char* arg : {"0", "1"}) {
     const auto a = rec.ms.find(std::string("BM_JigImageToPolygons/") + arg + "/real_time");
-    const auto b = rec.ms.find(std::string("BM_Mog2Apply/") + arg + "/real_time");
     const auto r = rec.ms.find(std::string("BM_JigImageToPolygonsRasterContours/") + arg + "/real_time");
     const std::string threads = arg[0] == '1' ? "1 OpenCV thread" : fmt::format("{} OpenCV threads", cv::getNumThreads());
-    if (a != rec.ms.end() && b != rec.ms.end())
-      fmt::print("1280x800 frame, {}: jig image-to-polygons {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f} "
-                 "(CPU {:.2f} / {:.2f} ms: {:.2f})\n",
-                 threads, a->second, b->second, a->second / b->second, rec.cpu_ms[a->first], rec.cpu_ms[b->first],
-                 rec.cpu_ms[a->first] / rec.cpu_ms[b->first]);
+    auto ratio = [&](const char* what, const std::string& jig, const std::string& mog) {
+      const auto x = rec.ms.find(jig + arg + "/real_time"), y = rec.ms.find(mog + arg + "/real_time");
+      if (x != rec.ms.end() && y != rec.ms.end())
+        fmt::print("{}, {}: jig {:.2f} ms, MOG2 apply {:.2f} ms, ratio jig/MOG2 {:.2f} (CPU {:.2f} / {:.2f} ms: {:.2f})\n", what,
+                   threads, x->second, y->second, x->second / y->second, rec.cpu_ms[x->first], rec.cpu_ms[y->first],
+                   rec.cpu_ms[x->first] / rec.cpu_ms[y->first]);
+    };
+    ratio("1280x800 frame, detect()", "BM_JigImageToPolygons/", "BM_Mog2Apply/");
+    ratio("1280x800 frame, Detector::detect()", "BM_JigDetectorImageToPolygons/", "BM_Mog2Apply/");
+    ratio("demo frame, detect()", "BM_DemoJigImageToPolygons/", "BM_DemoMog2Apply/");
+    ratio("demo frame, Detector::detect()", "BM_DemoJigDetectorImageToPolygons/", "BM_DemoMog2Apply/");
     if (a != rec.ms.end() && r != rec.ms.end())
       fmt::print("1280x800 frame, {}: with the raster contour reference {:.2f} ms, marching squares / raster {:.2f}\n",
                  threads, r->second, a->second / r->second);

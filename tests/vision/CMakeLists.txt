@@ -1,8 +1,8 @@
 jig_test(test_vision
   SOURCES test_synthetic.cpp test_background.cpp test_real.cpp test_scene.cpp test_render_metrics.cpp test_interactive.cpp
-    test_real_table.cpp test_iso_contour.cpp
+    test_real_table.cpp test_iso_contour.cpp test_detect_steps.cpp
   LIBS jig::vision jig::calib jig::geometry jig::corpus opencv_core opencv_imgproc jig::opencv_io opencv_video fmt::fmt nlohmann_json::nlohmann_json)
-target_include_directories(test_vision PRIVATE ${PROJECT_SOURCE_DIR}/vision/tools)
+target_include_directories(test_vision PRIVATE ${PROJECT_SOURCE_DIR}/vision/tools ${PROJECT_SOURCE_DIR}/vision/src)
 # The command-line tests run the `jig` binary (bad input: one line, exit 2); they
 # skip when it is not built (no build dependency, so a broken other subcommand
 # does not stop these tests from building).

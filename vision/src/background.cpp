@@ -14,10 +14,15 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
+#include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/vision/image_io.hpp"
+#include "buffers.hpp"
 
 namespace jig::vision {
 
@@ -310,82 +315,167 @@ double BackgroundModel::saturation() const {
   return hi > 0 ? (hi - lo) / hi : 0.0;
 }
 
-double BackgroundModel::colour_distance(const cv::Vec3d& x, double floor) const {
+namespace {
+
+// The Mahalanobis distance [sigma] of colour x to the segment {a mean : a in [floor, 1]}
+// (colour_distance()), with A mu and mu^T A mu given: one arithmetic for every caller, so
+// the per-bin decisions of foreground_table() are those of colour_distance() to the bit.
+double segment_distance(const cv::Vec3d& x, double floor, const cv::Vec3d& mean, const cv::Matx33d& icov,
+                        const cv::Vec3d& Amu, double mAm) {
   // min over a in [floor, 1] of (x - a mu)^T A (x - a mu): a quadratic in a, minimum at mu^T A x / mu^T A mu.
-  const cv::Vec3d Amu = icov_ * mean_;
-  const double mAm = mean_.dot(Amu);
   double a = mAm > 0 ? x.dot(Amu) / mAm : 1.0;
   a = std::clamp(a, floor, 1.0);
-  const cv::Vec3d v = x - a * mean_;
-  return std::sqrt(std::max(0.0, (v.t() * icov_ * v)(0)));
+  const cv::Vec3d v = x - a * mean;
+  return std::sqrt(std::max(0.0, (v.t() * icov * v)(0)));
 }
 
-cv::Mat BackgroundModel::foreground(const cv::Mat& bgr, double sigma, double shadow_floor) const {
-  CV_Assert(bgr.type() == CV_8UC3);
+void check_foreground_args(double sigma, double shadow_floor) {
   if (!(sigma > 0 && sigma <= kMaxThresholdSigma))
     throw InputError(fmt::format("foreground threshold {} sigma not in (0, {}]", sigma, kMaxThresholdSigma));
   if (!(shadow_floor > 0 && shadow_floor <= 1))
     throw InputError(fmt::format("shadow floor {} not in (0, 1] (the darkest a shadow leaves the background)", shadow_floor));
+}
+
+}  // namespace
+
+double BackgroundModel::colour_distance(const cv::Vec3d& x, double floor) const {
+  const cv::Vec3d Amu = icov_ * mean_;
+  return segment_distance(x, floor, mean_, icov_, Amu, mean_.dot(Amu));
+}
+
+std::vector<unsigned char> BackgroundModel::foreground_table(double sigma, double shadow_floor) const {
+  check_foreground_args(sigma, shadow_floor);
   const double thr = value_threshold(sigma);
-  // Per-bin decision once, then a byte lookup per pixel.
   std::vector<unsigned char> fg(table_.size());
   if (shadow_floor >= 1) {
     for (std::size_t i = 0; i < table_.size(); ++i) fg[i] = table_[i] < thr ? 255 : 0;
-  } else {  // the bin centre's distance to the shadow segment
-    const double w = 256.0 / bins_;
-    std::size_t k = 0;
-    for (int b = 0; b < bins_; ++b)
-      for (int g = 0; g < bins_; ++g)
-        for (int r = 0; r < bins_; ++r, ++k) {
-          const cv::Vec3d c((b + 0.5) * w - 0.5, (g + 0.5) * w - 0.5, (r + 0.5) * w - 0.5);
-          fg[k] = table_[k] < thr && colour_distance(c, shadow_floor) > sigma ? 255 : 0;
-        }
+    return fg;
   }
-  int shift = 0;
-  while ((256 >> shift) > bins_) ++shift;
-  const bool pow2 = (256 >> shift) == bins_;
-  cv::Mat out(bgr.size(), CV_8U);
-  const int nb = bins_;
-  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& r) {
-    for (int y = r.start; y < r.end; ++y) {
-      const auto* p = bgr.ptr<cv::Vec3b>(y);
-      auto* o = out.ptr<unsigned char>(y);
-      if (pow2) {
-        for (int x = 0; x < bgr.cols; ++x)
-          o[x] = fg[static_cast<std::size_t>((((p[x][0] >> shift) * nb) + (p[x][1] >> shift)) * nb + (p[x][2] >> shift))];
-      } else {
-        for (int x = 0; x < bgr.cols; ++x) {
-          const int b = p[x][0] * nb / 256, g = p[x][1] * nb / 256, rr = p[x][2] * nb / 256;
-          o[x] = fg[static_cast<std::size_t>((b * nb + g) * nb + rr)];
-        }
+  // The bin centre's distance to the shadow segment, where the bin is beyond the threshold at all.
+  const cv::Vec3d Amu = icov_ * mean_;
+  const double mAm = mean_.dot(Amu);
+  const double w = 256.0 / bins_;
+  std::size_t k = 0;
+  for (int b = 0; b < bins_; ++b)
+    for (int g = 0; g < bins_; ++g)
+      for (int r = 0; r < bins_; ++r, ++k) {
+        const cv::Vec3d c((b + 0.5) * w - 0.5, (g + 0.5) * w - 0.5, (r + 0.5) * w - 0.5);
+        fg[k] = table_[k] < thr && segment_distance(c, shadow_floor, mean_, icov_, Amu, mAm) > sigma ? 255 : 0;
       }
-    }
-  });
+  return fg;
+}
+
+cv::Mat BackgroundModel::foreground(const cv::Mat& bgr, double sigma, double shadow_floor) const {
+  CV_Assert(bgr.type() == CV_8UC3);
+  const std::vector<unsigned char> table = foreground_table(sigma, shadow_floor);
+  cv::Mat out;
+  foreground(bgr, table, out);
   return out;
 }
 
+void BackgroundModel::foreground(const cv::Mat& bgr, const std::vector<unsigned char>& table, cv::Mat& out) const {
+  CV_Assert(bgr.type() == CV_8UC3);
+  JIG_ASSERT(table.size() == table_.size(), "foreground: a table of another model");
+  // The bin index as a sum of one offset per channel: (b' * bins + g') * bins + r' with
+  // c' = c * bins / 256 (c >> shift for a power of two), looked up per channel value.
+  std::array<std::int32_t, 256> ob{}, og{}, orr{};
+  for (int v = 0; v < 256; ++v) {
+    const int q = v * bins_ / 256;
+    ob[static_cast<std::size_t>(v)] = q * bins_ * bins_;
+    og[static_cast<std::size_t>(v)] = q * bins_;
+    orr[static_cast<std::size_t>(v)] = q;
+  }
+  detail::reuse(out, bgr.size(), CV_8U);
+  const unsigned char* fg = table.data();
+  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const unsigned char* p = bgr.ptr<unsigned char>(y);
+      unsigned char* o = out.ptr<unsigned char>(y);
+      for (int x = 0; x < bgr.cols; ++x, p += 3) o[x] = fg[ob[p[0]] + og[p[1]] + orr[p[2]]];
+    }
+  });
+}
+
 cv::Mat BackgroundModel::distance(const cv::Mat& bgr, const cv::Rect& roi, double shadow_floor) const {
+  cv::Mat out;
+  distance(bgr, roi, shadow_floor, out);
+  return out;
+}
+
+void BackgroundModel::distance(const cv::Mat& bgr, const cv::Rect& roi, double shadow_floor, cv::Mat& out,
+                               const cv::Mat& where) const {
   CV_Assert(bgr.type() == CV_8UC3);
   CV_Assert(shadow_floor > 0 && shadow_floor <= 1);
-  cv::Mat out(roi.size(), CV_32F);
+  CV_Assert((roi & cv::Rect(0, 0, bgr.cols, bgr.rows)) == roi);
+  CV_Assert(where.empty() || (where.type() == CV_8U && where.size() == roi.size()));
+  if (out.size() != roi.size() || out.type() != CV_32F) detail::reuse(out, roi.size(), CV_32F);
   const cv::Matx33d& A = icov_;
   const cv::Vec3d Amu = icov_ * mean_;
   const double mAm = mean_.dot(Amu);
+  const bool shadows = !(shadow_floor >= 1 || !(mAm > 0));
+  const double m0 = mean_[0], m1 = mean_[1], m2 = mean_[2], u0 = Amu[0], u1 = Amu[1], u2 = Amu[2];
+  const double a00 = A(0, 0), a11 = A(1, 1), a22 = A(2, 2), a01 = A(0, 1), a02 = A(0, 2), a12 = A(1, 2);
+  // One row's channels as doubles, then straight-line arithmetic the compiler vectorises
+  // (the same operations in the same order as per pixel: the same values to the bit).
+  std::vector<double> c0(static_cast<std::size_t>(roi.width)), c1(c0.size()), c2(c0.size());
   for (int y = 0; y < roi.height; ++y) {
-    const auto* p = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
-    auto* o = out.ptr<float>(y);
-    for (int x = 0; x < roi.width; ++x) {
+    float* o = out.ptr<float>(y);
+    int x0 = 0, x1 = roi.width;  // the span computed
+    if (!where.empty()) {
+      const unsigned char* w = where.ptr<unsigned char>(y);
+      while (x0 < x1 && !w[x0]) ++x0;
+      while (x1 > x0 && !w[x1 - 1]) --x1;
+      std::fill(o, o + x0, 0.0f);
+      std::fill(o + x1, o + roi.width, 0.0f);
+    }
+    const unsigned char* p = bgr.ptr<unsigned char>(roi.y + y) + 3 * roi.x;
+    for (int x = x0; x < x1; ++x) {
+      c0[static_cast<std::size_t>(x)] = p[3 * x];
+      c1[static_cast<std::size_t>(x)] = p[3 * x + 1];
+      c2[static_cast<std::size_t>(x)] = p[3 * x + 2];
+    }
+    const double* b = c0.data();
+    const double* g = c1.data();
+    const double* r = c2.data();
+    int x = x0;
+#if defined(__SSE2__)
+    // Two pixels at a time: the same IEEE operations as the scalar loop below (maxpd/minpd
+    // pick as the comparisons there do for these finite values).
+    const __m128d U0 = _mm_set1_pd(u0), U1 = _mm_set1_pd(u1), U2 = _mm_set1_pd(u2), MAM = _mm_set1_pd(mAm),
+                  LO = _mm_set1_pd(shadow_floor), ONE = _mm_set1_pd(1.0), ZERO = _mm_setzero_pd(), TWO = _mm_set1_pd(2.0),
+                  M0 = _mm_set1_pd(m0), M1 = _mm_set1_pd(m1), M2 = _mm_set1_pd(m2), A00 = _mm_set1_pd(a00),
+                  A11 = _mm_set1_pd(a11), A22 = _mm_set1_pd(a22), A01 = _mm_set1_pd(a01), A02 = _mm_set1_pd(a02),
+                  A12 = _mm_set1_pd(a12);
+    for (; x + 2 <= x1; x += 2) {
+      const __m128d B = _mm_loadu_pd(b + x), G = _mm_loadu_pd(g + x), R = _mm_loadu_pd(r + x);
+      __m128d a = ONE;
+      if (shadows) {
+        const __m128d t =
+            _mm_div_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(B, U0), _mm_mul_pd(G, U1)), _mm_mul_pd(R, U2)), MAM);
+        a = _mm_min_pd(_mm_max_pd(t, LO), ONE);
+      }
+      const __m128d v0 = _mm_sub_pd(B, _mm_mul_pd(a, M0)), v1 = _mm_sub_pd(G, _mm_mul_pd(a, M1)),
+                    v2 = _mm_sub_pd(R, _mm_mul_pd(a, M2));
+      const __m128d sq = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(A00, v0), v0), _mm_mul_pd(_mm_mul_pd(A11, v1), v1)),
+                                    _mm_mul_pd(_mm_mul_pd(A22, v2), v2));
+      const __m128d cross = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(A01, v0), v1), _mm_mul_pd(_mm_mul_pd(A02, v0), v2)),
+                                       _mm_mul_pd(_mm_mul_pd(A12, v1), v2));
+      const __m128d d2 = _mm_add_pd(sq, _mm_mul_pd(TWO, cross));
+      _mm_storel_pi(reinterpret_cast<__m64*>(o + x), _mm_cvtpd_ps(_mm_sqrt_pd(_mm_max_pd(d2, ZERO))));
+    }
+#endif
+    for (; x < x1; ++x) {
       // The nearest point a * mean of the shadow segment (a = 1 without shadows).
-      const double a = shadow_floor >= 1 || !(mAm > 0)
-                           ? 1.0
-                           : std::clamp((p[x][0] * Amu[0] + p[x][1] * Amu[1] + p[x][2] * Amu[2]) / mAm, shadow_floor, 1.0);
-      const double v0 = p[x][0] - a * mean_[0], v1 = p[x][1] - a * mean_[1], v2 = p[x][2] - a * mean_[2];
-      const double d2 = A(0, 0) * v0 * v0 + A(1, 1) * v1 * v1 + A(2, 2) * v2 * v2 +
-                        2 * (A(0, 1) * v0 * v1 + A(0, 2) * v0 * v2 + A(1, 2) * v1 * v2);
-      o[x] = static_cast<float>(std::sqrt(std::max(0.0, d2)));
+      double a = 1.0;
+      if (shadows) {
+        const double t = (b[x] * u0 + g[x] * u1 + r[x] * u2) / mAm;
+        a = t < shadow_floor ? shadow_floor : (1.0 < t ? 1.0 : t);  // std::clamp(t, shadow_floor, 1.0)
+      }
+      const double v0 = b[x] - a * m0, v1 = g[x] - a * m1, v2 = r[x] - a * m2;
+      const double d2 = a00 * v0 * v0 + a11 * v1 * v1 + a22 * v2 * v2 + 2 * (a01 * v0 * v1 + a02 * v0 * v2 + a12 * v1 * v2);
+      o[x] = static_cast<float>(std::sqrt(d2 > 0.0 ? d2 : 0.0));  // std::max(0.0, d2)
     }
   }
-  return out;
 }
 
 void BackgroundModel::save(const std::filesystem::path& path) const {

@@ -8,11 +8,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "jig/core/error.hpp"
 #include "jig/geometry/simplify.hpp"
 #include "jig/vision/image_io.hpp"
 #include "jig/vision/iso_contour.hpp"
+#include "buffers.hpp"
+#include "detect_steps.hpp"
 
 namespace jig::vision {
 namespace {
@@ -55,21 +58,6 @@ constexpr double kPreDecimateFraction = 0.5;  // ... or this fraction of the mm 
 
 cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
-float median_of(const cv::Mat& f, const cv::Mat& mask) {
-  std::vector<float> v;
-  v.reserve(static_cast<std::size_t>(cv::countNonZero(mask)));
-  for (int y = 0; y < f.rows; ++y) {
-    const float* a = f.ptr<float>(y);
-    const unsigned char* m = mask.ptr<unsigned char>(y);
-    for (int x = 0; x < f.cols; ++x)
-      if (m[x]) v.push_back(a[x]);
-  }
-  if (v.empty()) return 0.0f;
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 Vec2d centroid_of(const std::vector<Vec2d>& p) {
   double a = 0, cx = 0, cy = 0;
   for (std::size_t i = 0, n = p.size(); i < n; ++i) {
@@ -83,17 +71,17 @@ Vec2d centroid_of(const std::vector<Vec2d>& p) {
   return {cx / (3 * a), cy / (3 * a)};
 }
 
-// The pixel of component `label` farthest from its outside (L2 distance transform
-// of the component in its box, padded by 1 px so the box edge counts as outside).
-Vec2d inside_pixel(const cv::Mat& labels, int label, const cv::Rect& box) {
-  cv::Mat comp;
-  cv::copyMakeBorder(cv::Mat(labels(box) == label), comp, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-  cv::Mat dist;
-  cv::distanceTransform(comp, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  cv::Point at;
-  cv::minMaxLoc(dist, nullptr, nullptr, nullptr, &at);
-  return {static_cast<double>(box.x + at.x - 1), static_cast<double>(box.y + at.y - 1)};
+// The pixel of component `label` farthest from its outside (exact L2 distance in its
+// box, the box edge counting as outside), from its mask `comp` on `roi` (which holds box).
+Vec2d inside_pixel(const cv::Mat& comp, const cv::Rect& roi, const cv::Rect& box) {
+  const cv::Point at = detail::farthest_inside(comp(box - roi.tl()));
+  return {static_cast<double>(box.x + at.x), static_cast<double>(box.y + at.y)};
 }
+
+// Scratch buffers of one object's steps (grown as needed, kept by the Detector).
+struct ObjectScratch {
+  cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp, lab2;
+};
 
 // Largest external contour of a binary image.
 std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
@@ -111,27 +99,50 @@ std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
   return best;
 }
 
-// Sub-pixel contour of component `label` [image px], traced by `tracer`.
-std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, int label, const cv::Rect& roi,
-                                    const BackgroundModel& model, ContourTracer tracer, int U, double shadow_floor) {
-  const cv::Mat lab = labels(roi);
-  const cv::Mat comp = lab == label;
-  const cv::Mat others = (lab != label) & (lab != 0);
-  const cv::Mat f = model.distance(bgr, roi, shadow_floor);
-  cv::Mat inner;
+// Sub-pixel contour of component `label` [image px], traced by `tracer`: comp, others and
+// bg are the component's, the other components' and the background's masks on `roi`.
+std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& comp, const cv::Mat& others, const cv::Mat& bg,
+                                    const cv::Rect& roi, const BackgroundModel& model, ContourTracer tracer, int U,
+                                    double shadow_floor, ObjectScratch& s) {
+  using detail::view;
+  const cv::Size sz = roi.size();
+  cv::Mat inner = view(s.inner, sz, CV_8U), near = view(s.near, sz, CV_8U), far = view(s.far, sz, CV_8U),
+          others_grown = view(s.grown, sz, CV_8U), allowed = view(s.allowed, sz, CV_8U), ring = view(s.ring, sz, CV_8U);
   cv::erode(comp, inner, disk(kInnerErode));
-  if (cv::countNonZero(inner) < 5) inner = comp;
-  const float level_obj = median_of(f, inner);
-  cv::Mat near, far, others_grown;
+  const cv::Mat& inner_used = cv::countNonZero(inner) < 5 ? comp : inner;
   cv::dilate(comp, near, disk(kRingNear));
   cv::dilate(comp, far, disk(kRingFar));
   cv::dilate(others, others_grown, disk(1));
-  const cv::Mat ring = far & ~near & (lab == 0);
-  const float level_bg = cv::countNonZero(ring) > 0 ? median_of(f, ring) : 0.0f;
-  const float level = 0.5f * (level_obj + level_bg);
-  cv::Mat allowed;
   cv::dilate(comp, allowed, disk(kAllowedDilate));
-  allowed &= ~others_grown;
+  // The field where it is read: within `far` (the ring, the allowed region and one pixel
+  // around it); everywhere for the raster reference, which samples around its band.
+  cv::Mat f = view(s.f, sz, CV_32F);
+  if (tracer == ContourTracer::marching_squares)
+    model.distance(bgr, roi, shadow_floor, f, far);
+  else
+    model.distance(bgr, roi, shadow_floor, f);
+  int ring_n = 0;
+  for (int y = 0; y < sz.height; ++y) {
+    const uchar *fa = far.ptr<uchar>(y), *ne = near.ptr<uchar>(y), *b = bg.ptr<uchar>(y), *og = others_grown.ptr<uchar>(y);
+    uchar *r = ring.ptr<uchar>(y), *al = allowed.ptr<uchar>(y);
+    for (int x = 0; x < sz.width; ++x) {
+      r[x] = (fa[x] & ~ne[x] & b[x]) ? 255 : 0;  // far & ~near & (lab == 0)
+      ring_n += r[x] != 0;
+      al[x] = al[x] & static_cast<uchar>(~og[x]);
+    }
+  }
+  const float level_obj = detail::masked_median(f, inner_used);
+  const float level_bg = ring_n > 0 ? detail::masked_median(f, ring) : 0.0f;
+  const float level = 0.5f * (level_obj + level_bg);
+  auto above_level = [&]() {  // countNonZero(comp & (f > level))
+    double n = 0;
+    for (int y = 0; y < sz.height; ++y) {
+      const uchar* c = comp.ptr<uchar>(y);
+      const float* fr = f.ptr<float>(y);
+      for (int x = 0; x < sz.width; ++x) n += (c[x] && fr[x] > level) ? 1 : 0;
+    }
+    return n;
+  };
 
   if (tracer == ContourTracer::marching_squares) {
     const std::vector<Loop> loops = iso_loops(f, level, allowed);
@@ -140,8 +151,7 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
     for (const Loop& l : loops)
       if (const double a = loop_area(l); a > best_a) best_a = a, best = &l;  // the largest outer boundary
     if (!best) return {};
-    const double above = cv::countNonZero(comp & (f > level));
-    if (best_a < kIsoCoverage * above) return {};  // as below
+    if (best_a < kIsoCoverage * above_level()) return {};  // as below
     // Reversed: the orientation of cv::findContours' outer contours (negative shoelace area, y down), as the raster's.
     std::vector<Vec2d> out(best->rbegin(), best->rend());
     for (auto& p : out) p = p + Vec2d{static_cast<double>(roi.x), static_cast<double>(roi.y)};
@@ -174,8 +184,7 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& labels, i
   if (c.size() < 3) return {};
   // Textured or many-coloured objects break into pieces at the mid level: then
   // the iso-line is not the object's outline, and the caller uses the mask's.
-  const double above = cv::countNonZero(comp & (f > level));
-  if (cv::contourArea(c) / (U * U) < kIsoCoverage * above) return {};
+  if (cv::contourArea(c) / (U * U) < kIsoCoverage * above_level()) return {};
   std::vector<Vec2d> pts;
   pts.reserve(c.size());
   for (const auto& q : c) pts.push_back({(q.x + 0.5) / U - 0.5, (q.y + 0.5) / U - 0.5});  // ROI px
@@ -241,9 +250,9 @@ double neck_ratio(const std::vector<Vec2d>& outline) {
   return best;
 }
 
-std::vector<Vec2d> pixel_contour(const cv::Mat& labels, int label, const cv::Rect& roi) {
-  const cv::Mat comp = labels(roi) == label;
-  const auto c = largest_contour(comp);
+// Whole-pixel outline from the component's mask on roi (findContours may change its input: a copy).
+std::vector<Vec2d> pixel_contour(const cv::Mat& comp, const cv::Rect& roi) {
+  const auto c = largest_contour(comp.clone());
   std::vector<Vec2d> out;
   for (const auto& q : c) out.push_back({static_cast<double>(q.x + roi.x), static_cast<double>(q.y + roi.y)});
   return out;
@@ -313,172 +322,235 @@ std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& c, const cv::Mat& m
   return out;
 }
 
-Detection detect(const cv::Mat& bgr_in, const BackgroundModel& model, const calib::Calibration* calib,
-                 const DetectParams& p) {
-  if (p.upsample < 1 || p.upsample > 8) throw InputError(fmt::format("upsample {} not in [1, 8]", p.upsample));
-  if (!(p.threshold_sigma > 0 && p.threshold_sigma <= kMaxThresholdSigma))
-    throw InputError(fmt::format("threshold {} sigma: must be in (0, {}] (kMaxThresholdSigma)", p.threshold_sigma,
-                                 kMaxThresholdSigma));
-  for (const auto& [name, r] : {std::pair{"open", p.open_radius}, std::pair{"close", p.close_radius}})
-    if (r < 0 || r > kMaxMorphologyRadius)
-      throw InputError(fmt::format("{} radius {} px: must be in 0..{} (kMaxMorphologyRadius)", name, r,
-                                   kMaxMorphologyRadius));
-  if (!(p.simplify_mm >= 0 && p.simplify_mm <= kMaxSimplifyMm))
-    throw InputError(fmt::format("simplify tolerance {} mm: must be in [0, {}] mm (kMaxSimplifyMm)", p.simplify_mm,
-                                 kMaxSimplifyMm));
-  for (const auto& [name, a] : {std::pair{"min area", p.min_area_px}, std::pair{"max area", p.max_area_px}})
-    if (!(a >= 0 && a <= kMaxAreaPx))
-      throw InputError(fmt::format("{} {} px: must be in [0, {:g}] px (kMaxAreaPx)", name, a, kMaxAreaPx));
+struct Detector::Impl {
+  std::optional<BackgroundModel> owned;  // the Detector's copy (vision::detect() borrows the caller's)
+  const BackgroundModel& model;
+  std::optional<calib::Calibration> cal;
+  DetectParams p;
+  double shadow_floor = 1.0;
+  std::vector<unsigned char> table;  // the foreground decision per colour bin
+  cv::Mat region;                    // CV_8U 255/0, or empty
+  bool region_from_model = false;
+  cv::Mat near_outside;              // pixels next to the region's outside (8-neighbours)
+  cv::Mat k_open, k_close;
+  cv::Mat fg, tmp, labels;           // image-sized buffers, reused
+  ObjectScratch s;
+
+  Impl(const BackgroundModel& m, const calib::Calibration* c, const DetectParams& params, bool copy)
+      : owned(copy ? std::optional<BackgroundModel>(m) : std::nullopt), model(copy ? *owned : m), p(params) {
+    if (c) cal = *c;
+    if (p.upsample < 1 || p.upsample > 8) throw InputError(fmt::format("upsample {} not in [1, 8]", p.upsample));
+    if (!(p.threshold_sigma > 0 && p.threshold_sigma <= kMaxThresholdSigma))
+      throw InputError(fmt::format("threshold {} sigma: must be in (0, {}] (kMaxThresholdSigma)", p.threshold_sigma,
+                                   kMaxThresholdSigma));
+    for (const auto& [name, r] : {std::pair{"open", p.open_radius}, std::pair{"close", p.close_radius}})
+      if (r < 0 || r > kMaxMorphologyRadius)
+        throw InputError(fmt::format("{} radius {} px: must be in 0..{} (kMaxMorphologyRadius)", name, r,
+                                     kMaxMorphologyRadius));
+    if (!(p.simplify_mm >= 0 && p.simplify_mm <= kMaxSimplifyMm))
+      throw InputError(fmt::format("simplify tolerance {} mm: must be in [0, {}] mm (kMaxSimplifyMm)", p.simplify_mm,
+                                   kMaxSimplifyMm));
+    for (const auto& [name, a] : {std::pair{"min area", p.min_area_px}, std::pair{"max area", p.max_area_px}})
+      if (!(a >= 0 && a <= kMaxAreaPx))
+        throw InputError(fmt::format("{} {} px: must be in [0, {:g}] px (kMaxAreaPx)", name, a, kMaxAreaPx));
+    shadow_floor = p.shadow_floor < 0 ? model.default_shadow_floor() : p.shadow_floor;
+    if (!(shadow_floor > 0 && shadow_floor <= 1))
+      throw InputError(fmt::format("shadow floor {}: must be in (0, 1] (the darkest a shadow leaves the sheet; 1: no shadows)",
+                                   p.shadow_floor));
+    table = model.foreground_table(p.threshold_sigma, shadow_floor);
+    if (!p.region.empty()) {
+      cv::Mat g = p.region;
+      if (g.channels() != 1) cv::cvtColor(p.region, g, cv::COLOR_BGR2GRAY);
+      region = g != 0;
+    } else if (p.use_model_mask && !model.mask().empty()) {
+      region = model.mask();
+      region_from_model = true;
+    }
+    if (!region.empty()) cv::dilate(region == 0, near_outside, cv::Mat());
+    if (p.open_radius > 0) k_open = disk(p.open_radius);
+    if (p.close_radius > 0) k_close = disk(p.close_radius);
+    p.region.release();  // kept as `region`
+  }
+
+  Detection run(const cv::Mat& bgr_in);
+  void object(const cv::Mat& bgr, Detection& det, PhaseClock& clock, int l, const detail::ComponentStats& st, bool edge,
+              int& small);
+};
+
+Detection Detector::Impl::run(const cv::Mat& bgr_in) {
   const cv::Mat bgr = to_bgr(bgr_in, "image");
-  if (!p.region.empty() && p.region.size() != bgr.size())
-    throw InputError(fmt::format("region mask is {}x{}, the image is {}x{}", p.region.cols, p.region.rows, bgr.cols,
-                                 bgr.rows));
-  const double shadow_floor = p.shadow_floor < 0 ? model.default_shadow_floor() : p.shadow_floor;
-  if (!(shadow_floor > 0 && shadow_floor <= 1))
-    throw InputError(fmt::format("shadow floor {}: must be in (0, 1] (the darkest a shadow leaves the sheet; 1: no shadows)",
-                                 p.shadow_floor));
+  if (!region.empty() && region.size() != bgr.size()) {
+    if (region_from_model)
+      throw InputError(fmt::format("the background model's mask is {}x{} (learnt with --mask), the image is {}x{}",
+                                   region.cols, region.rows, bgr.cols, bgr.rows));
+    throw InputError(fmt::format("region mask is {}x{}, the image is {}x{}", region.cols, region.rows, bgr.cols, bgr.rows));
+  }
   Detection det;
   det.shadow_floor = shadow_floor;
-  if (!p.region.empty()) {
-    cv::Mat g = p.region;
-    if (g.channels() != 1) cv::cvtColor(p.region, g, cv::COLOR_BGR2GRAY);
-    det.region = g != 0;
-  } else if (p.use_model_mask && !model.mask().empty()) {
-    if (model.mask().size() != bgr.size())
-      throw InputError(fmt::format("the background model's mask is {}x{} (learnt with --mask), the image is {}x{}",
-                                   model.mask().cols, model.mask().rows, bgr.cols, bgr.rows));
-    det.region = model.mask();
-  }
+  det.region = region;
   PhaseClock clock(det);
-  cv::Mat fg = model.foreground(bgr, p.threshold_sigma, shadow_floor);
+  model.foreground(bgr, table, fg);
   clock.lap("foreground");
-  if (!det.region.empty()) fg &= det.region;
-  if (p.open_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_OPEN, disk(p.open_radius));
-  if (p.close_radius > 0) cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, disk(p.close_radius));
-  if (!det.region.empty()) fg &= det.region;  // closing may reach past the region's edge
+  if (!region.empty()) cv::bitwise_and(fg, region, fg);
+  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode, into kept buffers).
+  if (p.open_radius > 0) {
+    detail::reuse(tmp, fg.size(), CV_8U);
+    cv::erode(fg, tmp, k_open);
+    cv::dilate(tmp, fg, k_open);
+  }
+  if (p.close_radius > 0) {
+    detail::reuse(tmp, fg.size(), CV_8U);
+    cv::dilate(fg, tmp, k_close);
+    cv::erode(tmp, fg, k_close);
+  }
+  if (!region.empty()) cv::bitwise_and(fg, region, fg);  // closing may reach past the region's edge
   if (p.fill_holes) {
     // Background reachable from the border stays; everything else is object.
     cv::Mat pad;
     cv::copyMakeBorder(fg, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
     cv::floodFill(pad, cv::Point(0, 0), cv::Scalar(128));
-    fg = pad(cv::Rect(1, 1, fg.cols, fg.rows)) != 128;
+    cv::compare(pad(cv::Rect(1, 1, fg.cols, fg.rows)), 128, fg, cv::CMP_NE);
   }
   det.foreground = fg;
   clock.lap("morphology");
-  cv::Mat stats, centroids;
-  const int n = cv::connectedComponentsWithStats(fg, det.labels, stats, centroids, 8, CV_32S, cv::CCL_BBDT);  // 3x faster here than the default
+  // Components touching the region's outside (8-neighbours) are flagged in the same pass.
+  std::vector<char> at_region_edge;
+  const std::vector<detail::ComponentStats> stats = detail::label_components(fg, labels, near_outside, &at_region_edge);
+  det.labels = labels;
   clock.lap("components");
-  const double max_area = p.max_area_px > 0 ? p.max_area_px : 0.25 * bgr.total();
-  if (n <= 1) {
+  if (stats.empty()) {
     det.warnings.push_back("no objects: no foreground in the image (nothing differs from the background model)");
     return det;
   }
-  // Components with a pixel next to the region's outside (8-neighbours): cut by the mask's edge.
-  std::vector<char> at_region_edge(static_cast<std::size_t>(n), 0);
-  if (!det.region.empty()) {
-    cv::Mat near_outside;
-    cv::dilate(det.region == 0, near_outside, cv::Mat());
-    for (int y = 0; y < fg.rows; ++y) {
-      const int* lab = det.labels.ptr<int>(y);
-      const unsigned char* e = near_outside.ptr<unsigned char>(y);
-      for (int x = 0; x < fg.cols; ++x)
-        if (lab[x] > 0 && e[x]) at_region_edge[static_cast<std::size_t>(lab[x])] = 1;
-    }
-  }
   int small = 0;
-  const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
-  for (int l = 1; l < n; ++l) {
-    const double area = stats.at<int>(l, cv::CC_STAT_AREA);
-    const cv::Rect box(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
-                       stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
-    const Vec2d c{centroids.at<double>(l, 0), centroids.at<double>(l, 1)};
-    if (area < p.min_area_px) {
-      ++small;
-      continue;
-    }
-    const bool at_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
-    std::string reason;
-    if (area > max_area)
-      reason = fmt::format("larger than the maximum area {:.0f} px", max_area);
-    else if (at_border && !p.keep_edge_components)
-      reason = "touches the image border (only partly seen)";
-    else if (at_region_edge[static_cast<std::size_t>(l)] && !p.keep_edge_components)
-      reason = "touches the edge of the mask (only partly inside)";
-    if (!reason.empty()) {
-      DroppedComponent d;
-      d.label = l;
-      d.area_px = area;
-      d.centroid_px = c;
-      d.inside_px = inside_pixel(det.labels, l, box);
-      d.box = {box.x, box.y, box.width, box.height};
-      d.reason = reason;
-      if (area > max_area)  // the others are listed in `dropped` only: a desk at the border is no surprise
-        det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px, area {:.0f} px, is {}: dropped", l, c.x,
-                                           c.y, area, reason));
-      det.dropped.push_back(std::move(d));
-      continue;
-    }
-    DetectedObject o;
-    o.label = l;
-    o.area_px = area;
-    o.centroid_px = c;
-    o.box = {box.x, box.y, box.width, box.height};
-    o.touches_border = at_border;
-    o.inside_px = inside_pixel(det.labels, l, box);
-    const cv::Rect roi = cv::Rect(box.x - kRoiPad, box.y - kRoiPad, box.width + 2 * kRoiPad, box.height + 2 * kRoiPad) & whole;
-    // Touching objects merge into one component: a neck that an erosion cuts shows it ...
-    bool merge_warned = false;
-    {
-      cv::Mat comp = det.labels(roi) == l, er, lab2, st2, c2;
-      cv::erode(comp, er, disk(kMergeErode));
-      const int m = cv::connectedComponentsWithStats(er, lab2, st2, c2, 8, CV_32S);
-      int big = 0;  // parts of comparable size (thin appendages such as straps do not count)
-      for (int j = 1; j < m; ++j)
-        if (st2.at<int>(j, cv::CC_STAT_AREA) >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
-      merge_warned = big >= 2;
-      if (big >= 2) {
-        det.warnings.push_back(fmt::format(
-            "component {} at ({:.0f}, {:.0f}) px looks like {} touching objects merged into one (it splits when eroded "
-            "by {} px); separate them",
-            l, c.x, c.y, big, kMergeErode));
-      }
-    }
-    clock.lap("merge checks");
-    o.contour_px = p.subpixel ? subpixel_contour(bgr, det.labels, l, roi, model, p.tracer, p.upsample, shadow_floor)
-                              : pixel_contour(det.labels, l, roi);
-    if (o.contour_px.size() < 3) o.contour_px = pixel_contour(det.labels, l, roi);
-    // ... or a waist in the outline (shadows excluded: the sub-pixel outline).
-    if (const double neck = neck_ratio(o.contour_px); neck < kNeckRatio && !merge_warned)
-      det.warnings.push_back(fmt::format(
-          "component {} at ({:.0f}, {:.0f}) px looks like 2 touching objects merged into one (a waist {:.2f} times "
-          "as wide as it is deep); separate them",
-          l, c.x, c.y, neck));
-    clock.lap("contours");
-    if (calib) {
-      o.polygon_mm = to_polygon_mm(o.contour_px, *calib, p.simplify_mm);
-      if (o.polygon_mm.empty() && p.subpixel) o.polygon_mm = to_polygon_mm(pixel_contour(det.labels, l, roi), *calib, p.simplify_mm);
-      if (o.polygon_mm.empty()) {
-        det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px: contour is not a simple polygon; skipped", l, c.x, c.y));
-        continue;
-      }
-      o.area_mm2 = std::abs(loop_area(o.polygon_mm));
-      o.centroid_mm = centroid_of(o.polygon_mm);
-    }
-    clock.lap("polygons");
-    {  // Normals on the component's ROI only (the mask gradient needs a few pixels around it).
-      const Vec2d off{static_cast<double>(roi.x), static_cast<double>(roi.y)};
-      std::vector<Vec2d> local;
-      local.reserve(o.contour_px.size());
-      for (const auto& q : o.contour_px) local.push_back(q - off);
-      o.normals_px = contour_normals(local, p.normals == NormalSource::mask_gradient ? cv::Mat(det.labels(roi) == l) : cv::Mat(),
-                                     p.normals);
-    }
-    clock.lap("normals");
-    det.objects.push_back(std::move(o));
-  }
+  for (int l = 1; l <= static_cast<int>(stats.size()); ++l)
+    object(bgr, det, clock, l, stats[static_cast<std::size_t>(l - 1)],
+           !at_region_edge.empty() && at_region_edge[static_cast<std::size_t>(l)], small);
   if (small > 0 && det.objects.empty())
     det.warnings.push_back(fmt::format("no objects: {} foreground specks, all smaller than {:.0f} px", small, p.min_area_px));
   return det;
+}
+
+void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& clock, int l, const detail::ComponentStats& st,
+                            bool at_region_edge, int& small) {
+  const double max_area = p.max_area_px > 0 ? p.max_area_px : 0.25 * bgr.total();
+  const double area = st.area;
+  const cv::Rect box(st.left, st.top, st.width, st.height);
+  const Vec2d c = st.centroid;
+  if (area < p.min_area_px) {
+    ++small;
+    return;
+  }
+  const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect roi = cv::Rect(box.x - kRoiPad, box.y - kRoiPad, box.width + 2 * kRoiPad, box.height + 2 * kRoiPad) & whole;
+  // The component's, the other components' and the background's masks on the ROI, in one pass.
+  const cv::Size sz = roi.size();
+  cv::Mat comp = detail::view(s.comp, sz, CV_8U), others = detail::view(s.others, sz, CV_8U), bg = detail::view(s.bg, sz, CV_8U);
+  for (int y = 0; y < sz.height; ++y) {
+    const int* lab = labels.ptr<int>(roi.y + y) + roi.x;
+    uchar *cr = comp.ptr<uchar>(y), *o = others.ptr<uchar>(y), *b = bg.ptr<uchar>(y);
+    for (int x = 0; x < sz.width; ++x) {
+      const int v = lab[x];
+      cr[x] = v == l ? 255 : 0;
+      o[x] = (v != l && v != 0) ? 255 : 0;
+      b[x] = v == 0 ? 255 : 0;
+    }
+  }
+  const bool at_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
+  std::string reason;
+  if (area > max_area)
+    reason = fmt::format("larger than the maximum area {:.0f} px", max_area);
+  else if (at_border && !p.keep_edge_components)
+    reason = "touches the image border (only partly seen)";
+  else if (at_region_edge && !p.keep_edge_components)
+    reason = "touches the edge of the mask (only partly inside)";
+  if (!reason.empty()) {
+    DroppedComponent d;
+    d.label = l;
+    d.area_px = area;
+    d.centroid_px = c;
+    d.inside_px = inside_pixel(comp, roi, box);
+    d.box = {box.x, box.y, box.width, box.height};
+    d.reason = reason;
+    if (area > max_area)  // the others are listed in `dropped` only: a desk at the border is no surprise
+      det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px, area {:.0f} px, is {}: dropped", l, c.x,
+                                         c.y, area, reason));
+    det.dropped.push_back(std::move(d));
+    return;
+  }
+  DetectedObject o;
+  o.label = l;
+  o.area_px = area;
+  o.centroid_px = c;
+  o.box = {box.x, box.y, box.width, box.height};
+  o.touches_border = at_border;
+  o.inside_px = inside_pixel(comp, roi, box);
+  // Touching objects merge into one component: a neck that an erosion cuts shows it ...
+  bool merge_warned = false;
+  {
+    cv::Mat er = detail::view(s.tmp, sz, CV_8U);
+    cv::erode(comp, er, disk(kMergeErode));
+    cv::Mat& lab2 = s.lab2;
+    const int m = cv::connectedComponents(er, lab2, 8, CV_32S, cv::CCL_BBDT);
+    std::vector<int> part_area(static_cast<std::size_t>(m), 0);
+    for (int y = 0; y < lab2.rows; ++y) {
+      const int* r = lab2.ptr<int>(y);
+      for (int x = 0; x < lab2.cols; ++x) ++part_area[static_cast<std::size_t>(r[x])];
+    }
+    int big = 0;  // parts of comparable size (thin appendages such as straps do not count)
+    for (int j = 1; j < m; ++j)
+      if (part_area[static_cast<std::size_t>(j)] >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
+    merge_warned = big >= 2;
+    if (big >= 2) {
+      det.warnings.push_back(fmt::format(
+          "component {} at ({:.0f}, {:.0f}) px looks like {} touching objects merged into one (it splits when eroded "
+          "by {} px); separate them",
+          l, c.x, c.y, big, kMergeErode));
+    }
+  }
+  clock.lap("merge checks");
+  o.contour_px = p.subpixel ? subpixel_contour(bgr, comp, others, bg, roi, model, p.tracer, p.upsample, shadow_floor, s)
+                            : pixel_contour(comp, roi);
+  if (o.contour_px.size() < 3) o.contour_px = pixel_contour(comp, roi);
+  // ... or a waist in the outline (shadows excluded: the sub-pixel outline).
+  if (const double neck = neck_ratio(o.contour_px); neck < kNeckRatio && !merge_warned)
+    det.warnings.push_back(fmt::format(
+        "component {} at ({:.0f}, {:.0f}) px looks like 2 touching objects merged into one (a waist {:.2f} times "
+        "as wide as it is deep); separate them",
+        l, c.x, c.y, neck));
+  clock.lap("contours");
+  if (cal) {
+    o.polygon_mm = to_polygon_mm(o.contour_px, *cal, p.simplify_mm);
+    if (o.polygon_mm.empty() && p.subpixel) o.polygon_mm = to_polygon_mm(pixel_contour(comp, roi), *cal, p.simplify_mm);
+    if (o.polygon_mm.empty()) {
+      det.warnings.push_back(fmt::format("component {} at ({:.0f}, {:.0f}) px: contour is not a simple polygon; skipped", l, c.x, c.y));
+      return;
+    }
+    o.area_mm2 = std::abs(loop_area(o.polygon_mm));
+    o.centroid_mm = centroid_of(o.polygon_mm);
+  }
+  clock.lap("polygons");
+  {  // Normals on the component's ROI only (the mask gradient needs a few pixels around it).
+    const Vec2d off{static_cast<double>(roi.x), static_cast<double>(roi.y)};
+    std::vector<Vec2d> local;
+    local.reserve(o.contour_px.size());
+    for (const auto& q : o.contour_px) local.push_back(q - off);
+    o.normals_px = contour_normals(local, p.normals == NormalSource::mask_gradient ? comp : cv::Mat(), p.normals);
+  }
+  clock.lap("normals");
+  det.objects.push_back(std::move(o));
+}
+
+Detector::Detector(const BackgroundModel& model, const calib::Calibration* calib, const DetectParams& params)
+    : impl_(std::make_unique<Impl>(model, calib, params, true)) {}
+Detector::~Detector() = default;
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+Detection Detector::detect(const cv::Mat& bgr) { return impl_->run(bgr); }
+
+Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::Calibration* calib, const DetectParams& p) {
+  Detector::Impl d(model, calib, p, false);
+  return d.run(bgr);
 }
 
 cv::Mat draw_overlay(const cv::Mat& bgr_in, const Detection& det, const calib::Calibration* calib, double scale,

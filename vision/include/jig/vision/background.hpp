@@ -106,8 +106,21 @@ class BackgroundModel {
   // Precondition: 8-bit BGR. Throws InputError unless 0 < sigma <= kMaxThresholdSigma and
   // 0 < shadow_floor <= 1 (1: no shadow test).
   cv::Mat foreground(const cv::Mat& bgr, double sigma, double shadow_floor = 1.0) const;
+  // The per-bin decisions foreground() looks up: bins()^3 bytes, index (b * bins + g) * bins + r
+  // (bin indices), 255 where the bin is foreground. Same preconditions and throws as foreground().
+  std::vector<unsigned char> foreground_table(double sigma, double shadow_floor = 1.0) const;
+  // foreground() with a table from this model's foreground_table(), into `out` (CV_8U, the image's
+  // size; its memory is reused when it already has that size and type and is not shared).
+  // Precondition: 8-bit BGR, table.size() == bins()^3.
+  void foreground(const cv::Mat& bgr, const std::vector<unsigned char>& table, cv::Mat& out) const;
   // Continuous distance [sigma] of each pixel of `bgr(roi)` to the shadow segment (CV_32F).
+  // Precondition: roi inside the image. The same values, to the bit, as colour_distance() computed
+  // with this function's arithmetic (tests/vision/test_background.cpp keeps the per-pixel reference).
   cv::Mat distance(const cv::Mat& bgr, const cv::Rect& roi, double shadow_floor = 1.0) const;
+  // distance() into `out` (reused as foreground()'s); with `where` (CV_8U, roi's size), only on
+  // each row between its first and last non-zero pixel of `where` (0 elsewhere).
+  void distance(const cv::Mat& bgr, const cv::Rect& roi, double shadow_floor, cv::Mat& out,
+                const cv::Mat& where = cv::Mat()) const;
   // The distance [sigma] of one colour (B, G, R) to the segment, exactly (no bins).
   double colour_distance(const cv::Vec3d& bgr, double shadow_floor = 1.0) const;
 

@@ -12,6 +12,7 @@
 // brute-force reference (ContourTracer::raster, for tests and the bench) traces
 // it on a grid upsampled `upsample` times and moves each point onto the iso-line.
 #include <array>
+#include <memory>
 #include <opencv2/core/mat.hpp>
 #include <string>
 #include <utility>
@@ -112,6 +113,29 @@ struct Detection {
 // An image without foreground gives no objects and a warning.
 Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::Calibration* calib,
                  const DetectParams& params = {});
+
+// detect() for a stream of images with one model, calibration and parameters: what does not
+// depend on the image (the foreground decision of every colour bin, the region) is made once
+// by the constructor, and the image-sized buffers are kept between calls (reused when the
+// caller no longer holds the last Detection's foreground and labels; else new ones are made,
+// so a kept Detection is never overwritten). detect(bgr) returns what
+// vision::detect(bgr, model, calib, params) returns. One thread at a time per Detector.
+// The constructor copies the model and the calibration, and throws InputError as detect()
+// for params out of range.
+class Detector {
+ public:
+  Detector(const BackgroundModel& model, const calib::Calibration* calib, const DetectParams& params = {});
+  ~Detector();
+  Detector(Detector&&) noexcept;
+  Detector& operator=(Detector&&) noexcept;
+  // Throws InputError as vision::detect() for a bad image or a region of another size.
+  Detection detect(const cv::Mat& bgr);
+
+  struct Impl;  // (also runs vision::detect())
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 // Outward unit normals of a closed contour [px]: from the gradient of the
 // Gaussian-smoothed mask (CV_8U, same pixel frame as the contour) at each

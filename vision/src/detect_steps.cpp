@@ -1,0 +1,251 @@
+// detect()'s steps and their references (detect_steps.hpp).
+#include "detect_steps.hpp"
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "buffers.hpp"
+
+namespace jig::vision::detail {
+
+std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
+                                             std::vector<char>* at_edge) {
+  CV_Assert(fg.type() == CV_8U);
+  reuse(labels, fg.size(), CV_32S);
+  const int n = cv::connectedComponents(fg, labels, 8, CV_32S, cv::CCL_BBDT);
+  struct Acc {
+    int left = INT_MAX, top = INT_MAX, right = -1, bottom = -1, area = 0;
+    std::uint64_t sx = 0, sy = 0;  // exact sums, as connectedComponentsWithStats' integrals
+  };
+  std::vector<Acc> acc(static_cast<std::size_t>(std::max(0, n - 1)));
+  if (at_edge) at_edge->assign(static_cast<std::size_t>(std::max(1, n)), 0);
+  for (int y = 0; y < fg.rows; ++y) {
+    const unsigned char* f = fg.ptr<unsigned char>(y);
+    const int* lab = labels.ptr<int>(y);
+    const unsigned char* e = edge.empty() ? nullptr : edge.ptr<unsigned char>(y);
+    int x = 0;
+    while (x < fg.cols) {
+      // Background 8 pixels at a time (most of an image).
+      if (x + 8 <= fg.cols) {
+        std::uint64_t w;
+        std::memcpy(&w, f + x, 8);
+        if (w == 0) {
+          x += 8;
+          continue;
+        }
+      }
+      if (f[x]) {
+        const int l = lab[x];
+        Acc& a = acc[static_cast<std::size_t>(l - 1)];
+        a.left = std::min(a.left, x);
+        a.right = std::max(a.right, x);
+        a.top = std::min(a.top, y);
+        a.bottom = std::max(a.bottom, y);
+        ++a.area;
+        a.sx += static_cast<std::uint64_t>(x);
+        a.sy += static_cast<std::uint64_t>(y);
+        if (e && e[x]) (*at_edge)[static_cast<std::size_t>(l)] = 1;
+      }
+      ++x;
+    }
+  }
+  std::vector<ComponentStats> out(acc.size());
+  for (std::size_t i = 0; i < acc.size(); ++i) {
+    const Acc& a = acc[i];
+    out[i] = {a.left, a.top, a.right - a.left + 1, a.bottom - a.top + 1, a.area,
+              {static_cast<double>(a.sx) / a.area, static_cast<double>(a.sy) / a.area}};
+  }
+  return out;
+}
+
+std::vector<ComponentStats> label_components_reference(const cv::Mat& fg, cv::Mat& labels) {
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(fg, labels, stats, centroids, 8, CV_32S, cv::CCL_BBDT);
+  std::vector<ComponentStats> out;
+  for (int l = 1; l < n; ++l)
+    out.push_back({stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP), stats.at<int>(l, cv::CC_STAT_WIDTH),
+                   stats.at<int>(l, cv::CC_STAT_HEIGHT), stats.at<int>(l, cv::CC_STAT_AREA),
+                   {centroids.at<double>(l, 0), centroids.at<double>(l, 1)}});
+  return out;
+}
+
+cv::Point farthest_inside(const cv::Mat& inside) {
+  CV_Assert(inside.type() == CV_8U);
+  const int W = inside.cols, H = inside.rows;
+  if (W == 0 || H == 0) return {-1, -1};
+  // g: vertical distance [px] to the nearest outside pixel in the column (beyond the
+  // image is outside), by a downward and an upward pass.
+  thread_local std::vector<int> g;
+  g.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
+  auto G = [&](int x, int y) -> int& { return g[static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x)]; };
+  for (int y = 0; y < H; ++y) {
+    const unsigned char* m = inside.ptr<unsigned char>(y);
+    const int* above = y > 0 ? &G(0, y - 1) : nullptr;
+    int* row = &G(0, y);
+    for (int x = 0; x < W; ++x) row[x] = m[x] ? (above ? above[x] : 0) + 1 : 0;
+  }
+  for (int x = 0; x < W; ++x) G(x, H - 1) = std::min(G(x, H - 1), 1);  // beyond the last row is outside
+  for (int y = H - 2; y >= 0; --y) {
+    const int* below = &G(0, y + 1);
+    int* row = &G(0, y);
+    for (int x = 0; x < W; ++x) row[x] = std::min(row[x], below[x] + 1);
+  }
+  // Upper bound per row: max over x of min(g, h), h the horizontal distance to the outside.
+  thread_local std::vector<int> ub, left;
+  ub.assign(static_cast<std::size_t>(H), 0);
+  left.resize(static_cast<std::size_t>(W));
+  for (int y = 0; y < H; ++y) {
+    const int* row = &G(0, y);
+    int run = 0;
+    for (int x = 0; x < W; ++x) left[static_cast<std::size_t>(x)] = run = row[x] ? run + 1 : 0;
+    run = 0;
+    int best = 0;
+    for (int x = W - 1; x >= 0; --x) {
+      run = row[x] ? run + 1 : 0;
+      best = std::max(best, std::min({row[x], run, left[static_cast<std::size_t>(x)]}));
+    }
+    ub[static_cast<std::size_t>(y)] = best;
+  }
+  thread_local std::vector<int> order;
+  order.resize(static_cast<std::size_t>(H));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const int ua = ub[static_cast<std::size_t>(a)], ubb = ub[static_cast<std::size_t>(b)];
+    return ua != ubb ? ua > ubb : a < b;
+  });
+  // The distance as cv::distanceTransform gives it: the float square root of the squared distance.
+  auto key = [](long long d2) { return std::sqrt(static_cast<float>(d2)); };
+  // Exact squared distance along a row: the lower envelope of the parabolas (x - i)^2 + g(i)^2
+  // over the columns i and the two outside columns beyond the image (Felzenszwalb and
+  // Huttenlocher's algorithm), the row padded by one outside pixel on each side.
+  const int n = W + 2;
+  thread_local std::vector<double> f, z;
+  thread_local std::vector<int> v;
+  f.resize(static_cast<std::size_t>(n));
+  z.resize(static_cast<std::size_t>(n) + 1);
+  v.resize(static_cast<std::size_t>(n));
+  float best_key = -1;
+  int best_x = -1, best_y = -1;
+  for (const int y : order) {
+    const int u = ub[static_cast<std::size_t>(y)];
+    if (u == 0) break;
+    const float uk = key(static_cast<long long>(u) * u);
+    if (uk < best_key || (uk == best_key && y > best_y)) break;  // the rows after have no larger bound
+    const int* row = &G(0, y);
+    f[0] = 0;
+    f[static_cast<std::size_t>(n - 1)] = 0;
+    for (int x = 0; x < W; ++x) f[static_cast<std::size_t>(x + 1)] = static_cast<double>(row[x]) * row[x];
+    int k = 0;
+    v[0] = 0;
+    z[0] = -std::numeric_limits<double>::infinity();
+    z[1] = std::numeric_limits<double>::infinity();
+    for (int q = 1; q < n; ++q) {
+      double s;
+      for (;;) {
+        const int p = v[static_cast<std::size_t>(k)];
+        s = ((f[static_cast<std::size_t>(q)] + static_cast<double>(q) * q) - (f[static_cast<std::size_t>(p)] + static_cast<double>(p) * p)) /
+            (2.0 * (q - p));
+        if (s > z[static_cast<std::size_t>(k)] || k == 0) break;
+        --k;
+      }
+      ++k;
+      v[static_cast<std::size_t>(k)] = q;
+      z[static_cast<std::size_t>(k)] = s;
+      z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
+    }
+    const unsigned char* m = inside.ptr<unsigned char>(y);
+    k = 0;
+    for (int q = 1; q <= W; ++q) {
+      while (z[static_cast<std::size_t>(k) + 1] < q) ++k;
+      if (!m[q - 1]) continue;
+      const long long dx = q - v[static_cast<std::size_t>(k)];
+      const long long d2 = dx * dx + static_cast<long long>(f[static_cast<std::size_t>(v[static_cast<std::size_t>(k)])]);
+      const float kq = key(d2);
+      if (kq > best_key || (kq == best_key && (y < best_y || (y == best_y && q - 1 < best_x))))
+        best_key = kq, best_x = q - 1, best_y = y;
+    }
+  }
+  return {best_x, best_y};
+}
+
+cv::Point farthest_inside_reference(const cv::Mat& inside) {
+  cv::Mat pad;
+  cv::copyMakeBorder(cv::Mat(inside != 0), pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::Mat dist;
+  cv::distanceTransform(pad, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double mx = 0;
+  cv::Point at;
+  cv::minMaxLoc(dist, nullptr, &mx, nullptr, &at);
+  if (mx <= 0) return {-1, -1};
+  return {at.x - 1, at.y - 1};
+}
+
+namespace {
+
+// Float bits mapped so that unsigned order is float order.
+inline std::uint32_t ordered_bits(float v) {
+  std::uint32_t u;
+  std::memcpy(&u, &v, 4);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+inline float from_ordered_bits(std::uint32_t k) {
+  const std::uint32_t u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+  float v;
+  std::memcpy(&v, &u, 4);
+  return v;
+}
+
+}  // namespace
+
+float masked_median(const cv::Mat& f, const cv::Mat& mask) {
+  CV_Assert(f.type() == CV_32F && mask.type() == CV_8U && f.size() == mask.size());
+  thread_local std::vector<std::uint32_t> keys;
+  keys.clear();
+  for (int y = 0; y < f.rows; ++y) {
+    const float* a = f.ptr<float>(y);
+    const unsigned char* m = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < f.cols; ++x)
+      if (m[x]) keys.push_back(ordered_bits(a[x]));
+  }
+  if (keys.empty()) return 0.0f;
+  std::size_t k = keys.size() / 2, n = keys.size();
+  // Radix selection: 11, 11 and 10 bits, each pass keeping the bucket that holds rank k.
+  constexpr std::array<int, 3> kShift{21, 10, 0};
+  constexpr std::array<std::uint32_t, 3> kMask{2047, 2047, 1023};
+  std::array<std::uint32_t, 2048> hist;
+  for (std::size_t pass = 0; pass < 3; ++pass) {
+    const int sh = kShift[pass];
+    const std::uint32_t mk = kMask[pass];
+    hist.fill(0);
+    for (std::size_t i = 0; i < n; ++i) ++hist[(keys[i] >> sh) & mk];
+    std::uint32_t b = 0;
+    while (k >= hist[b]) k -= hist[b++];
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (((keys[i] >> sh) & mk) == b) keys[m++] = keys[i];
+    n = m;
+  }
+  return from_ordered_bits(keys[0]);
+}
+
+float masked_median_reference(const cv::Mat& f, const cv::Mat& mask) {
+  std::vector<float> v;
+  for (int y = 0; y < f.rows; ++y) {
+    const float* a = f.ptr<float>(y);
+    const unsigned char* m = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < f.cols; ++x)
+      if (m[x]) v.push_back(a[x]);
+  }
+  if (v.empty()) return 0.0f;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace jig::vision::detail

@@ -1,0 +1,46 @@
+#pragma once
+// Steps of detect() with their brute-force references (internal to jig::vision; the
+// tests include this header from vision/src to compare each fast step with its
+// reference on seeded random inputs).
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <vector>
+
+#include "jig/core/types.hpp"
+
+namespace jig::vision::detail {
+
+// Per-component statistics as cv::connectedComponentsWithStats gives them (row l of
+// stats and centroids, l >= 1; label 0 is not counted).
+struct ComponentStats {
+  int left = 0, top = 0, width = 0, height = 0, area = 0;  // [px]
+  Vec2d centroid;                                          // [px] mean of the pixel coordinates
+};
+
+// Labels (CV_32S, 8-connected, cv::CCL_BBDT's numbering) of `fg` (CV_8U) into `labels`
+// (reused), and each label's statistics (index l - 1 for label l): labels alone, then one
+// pass over the foreground pixels, where connectedComponentsWithStats updates statistics
+// at every pixel, label 0 included. With `edge` (CV_8U, fg's size, may be empty), the
+// flags per label (index l) of components with a pixel where edge is non-zero.
+std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
+                                             std::vector<char>* at_edge);
+// Reference: cv::connectedComponentsWithStats(fg, labels, ..., 8, CV_32S, cv::CCL_BBDT).
+std::vector<ComponentStats> label_components_reference(const cv::Mat& fg, cv::Mat& labels);
+
+// The pixel of a binary image (CV_8U, non-zero = inside) farthest from the outside, the
+// outside including everything beyond the image (exact Euclidean distance; among equal
+// distances the first in raster order); (-1, -1) when no pixel is inside. Row upper
+// bounds (the vertical and horizontal distances) leave the exact distance to a few rows.
+cv::Point farthest_inside(const cv::Mat& inside);
+// Reference: cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE) of the image padded by
+// one outside pixel, cv::minMaxLoc's maximum.
+cv::Point farthest_inside_reference(const cv::Mat& inside);
+
+// The median (element n / 2 of the sorted values, as std::nth_element) of f (CV_32F)
+// where mask (CV_8U) is non-zero; 0 when there is none. Radix selection on the floats'
+// ordered bit patterns: O(n), a few passes.
+float masked_median(const cv::Mat& f, const cv::Mat& mask);
+// Reference: std::nth_element.
+float masked_median_reference(const cv::Mat& f, const cv::Mat& mask);
+
+}  // namespace jig::vision::detail
