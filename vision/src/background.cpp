@@ -17,6 +17,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "jig/core/assert.hpp"
 #include "jig/core/error.hpp"
@@ -329,6 +332,54 @@ double segment_distance(const cv::Vec3d& x, double floor, const cv::Vec3d& mean,
   return std::sqrt(std::max(0.0, (v.t() * icov * v)(0)));
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+bool has_ssse3() {
+  static const bool yes = __builtin_cpu_supports("ssse3");
+  return yes;
+}
+
+// The foreground lookup of 16 pixels at a time, from the start of a row of n BGR pixels:
+// the channels separated by byte shuffles, the bin index (b >> s << 2k | g >> s << k | r >> s,
+// bins = 2^k, s = 8 - k) in 16-bit lanes, then the table. Returns how many pixels it did (a
+// multiple of 16; the caller does the rest). The same index as the per-pixel lookup.
+__attribute__((target("ssse3"))) int lookup16(const unsigned char* p, unsigned char* o, int n, const unsigned char* fg, int k) {
+  const __m128i mb0 = _mm_setr_epi8(0, 3, 6, 9, 12, 15, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1),
+                mb1 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, 2, 5, 8, 11, 14, -1, -1, -1, -1, -1),
+                mb2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 1, 4, 7, 10, 13),
+                mg0 = _mm_setr_epi8(1, 4, 7, 10, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1),
+                mg1 = _mm_setr_epi8(-1, -1, -1, -1, -1, 0, 3, 6, 9, 12, 15, -1, -1, -1, -1, -1),
+                mg2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 2, 5, 8, 11, 14),
+                mr0 = _mm_setr_epi8(2, 5, 8, 11, 14, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1),
+                mr1 = _mm_setr_epi8(-1, -1, -1, -1, -1, 1, 4, 7, 10, 13, -1, -1, -1, -1, -1, -1),
+                mr2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 3, 6, 9, 12, 15);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i s = _mm_cvtsi32_si128(8 - k), sk = _mm_cvtsi32_si128(k), s2k = _mm_cvtsi32_si128(2 * k);
+  alignas(16) std::uint16_t idx[16];
+  int x = 0;
+  for (; x + 16 <= n; x += 16, p += 48) {
+    const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)),
+                  a1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)),
+                  a2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 32));
+    const __m128i b = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(a0, mb0), _mm_shuffle_epi8(a1, mb1)), _mm_shuffle_epi8(a2, mb2));
+    const __m128i g = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(a0, mg0), _mm_shuffle_epi8(a1, mg1)), _mm_shuffle_epi8(a2, mg2));
+    const __m128i r = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(a0, mr0), _mm_shuffle_epi8(a1, mr1)), _mm_shuffle_epi8(a2, mr2));
+    auto index = [&](__m128i bb, __m128i gg, __m128i rr) {
+      return _mm_or_si128(_mm_or_si128(_mm_sll_epi16(_mm_srl_epi16(bb, s), s2k), _mm_sll_epi16(_mm_srl_epi16(gg, s), sk)),
+                          _mm_srl_epi16(rr, s));
+    };
+    _mm_store_si128(reinterpret_cast<__m128i*>(idx),
+                    index(_mm_unpacklo_epi8(b, zero), _mm_unpacklo_epi8(g, zero), _mm_unpacklo_epi8(r, zero)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(idx + 8),
+                    index(_mm_unpackhi_epi8(b, zero), _mm_unpackhi_epi8(g, zero), _mm_unpackhi_epi8(r, zero)));
+    for (int i = 0; i < 16; ++i) o[x + i] = fg[idx[i]];
+  }
+  return x;
+}
+#else
+bool has_ssse3() { return false; }
+int lookup16(const unsigned char*, unsigned char*, int, const unsigned char*, int) { return 0; }
+#endif
+
 void check_foreground_args(double sigma, double shadow_floor) {
   if (!(sigma > 0 && sigma <= kMaxThresholdSigma))
     throw InputError(fmt::format("foreground threshold {} sigma not in (0, {}]", sigma, kMaxThresholdSigma));
@@ -387,11 +438,16 @@ void BackgroundModel::foreground(const cv::Mat& bgr, const std::vector<unsigned 
   }
   detail::reuse(out, bgr.size(), CV_8U);
   const unsigned char* fg = table.data();
+  int k = 0;  // bins = 2^k: 16 pixels at a time (SSSE3) while the index fits 16 bits
+  while ((1 << k) < bins_) ++k;
+  const bool simd = (1 << k) == bins_ && 3 * k <= 16 && has_ssse3();
   cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const unsigned char* p = bgr.ptr<unsigned char>(y);
       unsigned char* o = out.ptr<unsigned char>(y);
-      for (int x = 0; x < bgr.cols; ++x, p += 3) o[x] = fg[ob[p[0]] + og[p[1]] + orr[p[2]]];
+      const int x0 = simd ? lookup16(p, o, bgr.cols, fg, k) : 0;
+      p += 3 * x0;
+      for (int x = x0; x < bgr.cols; ++x, p += 3) o[x] = fg[ob[p[0]] + og[p[1]] + orr[p[2]]];
     }
   });
 }
