@@ -3,6 +3,16 @@
 // force closure and Ferrari-Canny epsilon >= --epsilon. Scenes come from the
 // files given and/or from real outlines (--real N pairs outlines of
 // ../shared/datasets, ESICUP and MPEG-7).
+//
+// --physics (issue 16): labels from physical outcomes instead. Per scene,
+// --per-scene candidates (closed 3-contact grasps, both roles) are drawn; each
+// is planned as the grasp of the insert move (grasp::plan_with_grasp) and its
+// plan replayed in the physics world (jig::physics, the scene's "physics"
+// object): good when the unperturbed replay ends assembled and at least
+// --physics-rate of --physics-trials noisy replays do (what `jig plan --physics
+// --physics-trials N --physics-rate R` accepts), bad otherwise. A grasp the
+// planner finds no plan for is not labelled (counted as "no plan"). Cost per
+// label: one plan and 1 + N replays (~150 ms each); --jobs runs grasps in parallel.
 #include <fmt/core.h>
 
 #include <cmath>
@@ -11,6 +21,9 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <atomic>
+#include <mutex>
+#include <thread>
 
 #include "arg_checks.hpp"
 #include "command.hpp"
@@ -23,6 +36,7 @@
 #include "jig/geometry/scene_io.hpp"
 #include "jig/corpus/outlines.hpp"
 #include "jig/grasp/labelling.hpp"
+#include "jig/physics/replay.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/render.hpp"
@@ -38,7 +52,74 @@ struct LabelArgs {
   std::size_t mpeg7_per_class = 2;
   bool json = false;
   jig::grasp::LabelOptions opt;
+  // --physics
+  bool physics = false;
+  int physics_trials = 10;
+  double physics_rate = 0.8;
+  std::uint64_t physics_seed = 2001;  // apart from jig plan --physics's 1.. and the benches' 1001..
+  int jobs = 1;
+  double time_limit = 10;  // [s] per plan
 };
+
+constexpr int kPhysicsPerSceneDefault = 10;  // --physics: grasps drawn per scene unless --per-scene
+
+struct PhysicsStats {
+  std::size_t drawn = 0, planned = 0, assembled = 0, good = 0, bad = 0;
+  long long replays = 0;
+};
+
+// --physics: labels of `grasps` (scene index, drawn grasp), in that order;
+// the ones without a plan are left out. Run on `jobs` threads; the result does
+// not depend on their number.
+std::vector<jig::grasp::LabelledGrasp> physics_labels(
+    const std::vector<std::pair<std::string, jig::Scene>>& scenes, const std::vector<jig::physics::Params>& params,
+    const std::vector<std::pair<std::size_t, jig::grasp::DrawnGrasp>>& grasps, const LabelArgs& a,
+    const jig::grasp::PlannerOptions& po, PhysicsStats& stats) {
+  std::vector<int> label(grasps.size(), 0), assembled(grasps.size(), 0);  // label 0: no plan
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<long long> replays{0};
+  std::mutex m;
+  std::exception_ptr error;
+  jig::app::Progress progress("grasps planned and replayed");
+  const auto work = [&] {
+    for (std::size_t i; (i = next++) < grasps.size();) {
+      try {
+        const auto& [si, g] = grasps[i];
+        const jig::Scene& scene = scenes[si].second;
+        const jig::Plan plan = jig::grasp::plan_with_grasp(scene, g, po);
+        if (plan.solved) {
+          const bool ok = jig::physics::replay(scene, plan, params[si]).success;
+          assembled[i] = ok ? 1 : 0;
+          const auto t = jig::physics::replay_trials(scene, plan, params[si], a.physics_trials, true, a.physics_seed);
+          replays += 1 + a.physics_trials;
+          label[i] = ok && t.success_rate >= a.physics_rate ? 1 : -1;
+        }
+      } catch (...) {
+        std::lock_guard lock(m);
+        if (!error) error = std::current_exception();
+        next = grasps.size();
+      }
+      std::lock_guard lock(m);
+      progress.update(++done, grasps.size());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < a.jobs; ++j) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  std::vector<jig::grasp::LabelledGrasp> out;
+  stats.drawn += grasps.size();
+  stats.replays += replays;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    if (label[i] == 0) continue;
+    ++stats.planned;
+    stats.assembled += static_cast<std::size_t>(assembled[i]);
+    (label[i] > 0 ? stats.good : stats.bad)++;
+    out.push_back({grasps[i].second.grasp, label[i]});
+  }
+  return out;
+}
 
 // --camera: each goal object alone on the green sheet, rendered by the
 // synthetic camera (vision/render.hpp defaults: 1280x800 px, about 4.6 px/mm,
@@ -99,7 +180,7 @@ class CameraOutlines {
 };
 
 const bool registered = jig::app::add_command(
-    "label", "Writes labelled grasps (spec section 8) from the analytic grasp quality",
+    "label", "Writes labelled grasps (spec section 8) from the analytic grasp quality or, with --physics, from replays",
     [](CLI::App& sub) -> jig::app::Runner {
       auto a = std::make_shared<LabelArgs>();
       sub.add_option("SCENE", a->scenes, "Scene files (jig-scene/1)");
@@ -110,7 +191,9 @@ const bool registered = jig::app::add_command(
       sub.add_option("--mpeg7-per-class", a->mpeg7_per_class,
                      "For --real: MPEG-7 instances per class in the pool (0: ESICUP outlines only)");
       sub.add_option("--write-scenes", a->write_scenes, "Folder to save the generated scenes in");
-      sub.add_option("--per-scene", a->opt.per_scene, "Labels per scene (half good, half bad)")
+      sub.add_option("--per-scene", a->opt.per_scene,
+                     fmt::format("Labels per scene (half good, half bad; --physics: grasps drawn, default {})",
+                                 kPhysicsPerSceneDefault))
           ->check(CLI::Range(1, jig::grasp::kMaxLabelsPerScene));
       sub.add_option("--epsilon", a->opt.epsilon_min, "Good: force closed and epsilon >= this")
           ->check(jig::app::finite_in(0, 1e6));
@@ -127,13 +210,37 @@ const bool registered = jig::app::add_command(
                    "Features measured on the outlines jig's vision pipeline extracts from a rendered camera image");
       sub.add_option("--seed", a->opt.seed, "Random seed")->check(jig::app::decimal_digits());
       sub.add_flag("--json", a->json, "Print the counts as one JSON object on stdout");
-      return [a]() {
+      sub.add_flag("--physics", a->physics,
+                   "Labels from physics: good when the grasp's plan replays assembled and in at least --physics-rate "
+                   "of --physics-trials noisy replays");
+      sub.add_option("--physics-trials", a->physics_trials, "--physics: noisy replays per plan (jig replay --noise) [count]")
+          ->capture_default_str()->check(CLI::Range(1, 1000));
+      sub.add_option("--physics-rate", a->physics_rate, "--physics: least noisy success rate of a good grasp")
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 1.0));
+      sub.add_option("--physics-seed", a->physics_seed, "--physics: seed of the noise (trial i uses seed + i)")
+          ->capture_default_str()->check(jig::app::decimal_digits());
+      sub.add_option("--time-limit", a->time_limit, "--physics: time limit of each plan [s]")
+          ->capture_default_str()->check(jig::app::finite_above(0, 1e7));
+      sub.add_option("--jobs", a->jobs, "--physics: grasps planned and replayed in parallel")
+          ->capture_default_str()->check(CLI::Range(1, 256));
+      return [a, &sub]() {
+        if (!a->physics)
+          for (const char* f : {"--physics-trials", "--physics-rate", "--physics-seed", "--time-limit", "--jobs"})
+            if (sub.count(f) > 0) throw jig::InputError(fmt::format("{} applies to --physics labels only", f));
+        if (a->physics) {
+          for (const char* f : {"--epsilon", "--noise", "--smooth", "--simplify", "--camera"})
+            if (sub.count(f) > 0) throw jig::InputError(fmt::format("--physics and {} are exclusive", f));
+          if (sub.count("--per-scene") == 0) a->opt.per_scene = kPhysicsPerSceneDefault;
+        }
         if (a->json && jig::is_stdio(a->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
         jig::check_writable(a->out);  // before the labelling (a typo costs nothing)
         std::vector<std::pair<std::string, jig::Scene>> scenes;
+        std::vector<jig::physics::Params> params;  // each scene's "physics" object (defaults for --real)
         for (const auto& f : a->scenes) {
           std::vector<std::string> warnings;
-          scenes.emplace_back(f, jig::read_scene(f, &warnings));
+          const std::string text = jig::read_file(f);
+          scenes.emplace_back(f, jig::parse_scene(text, jig::display_name(f), &warnings));
+          params.push_back(jig::physics::parse_params(text, jig::display_name(f), &warnings));
           for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
         }
         if (a->real > 0) {
@@ -150,10 +257,50 @@ const bool registered = jig::app::add_command(
               jig::write_scene(std::filesystem::path(a->write_scenes) / (name + ".json"), made[i]);
             }
             scenes.emplace_back(name, std::move(made[i]));
+            params.emplace_back();
           }
         }
         if (scenes.empty()) throw jig::InputError("no scenes: give SCENE files and/or --real N");
         if (a->camera && a->opt.noise_sigma > 0) throw jig::InputError("--camera and --noise are exclusive");
+        if (a->physics) {
+          jig::grasp::PlannerOptions po;
+          po.grasp.sampling.spacing = a->opt.spacing;
+          po.time_limit_s = a->time_limit;
+          std::vector<std::pair<std::size_t, jig::grasp::DrawnGrasp>> grasps;
+          std::set<std::string> objects;
+          for (std::size_t i = 0; i < scenes.size(); ++i) {
+            try {
+              for (auto& g : jig::grasp::draw_candidates(scenes[i].second, po.grasp, a->opt.per_scene,
+                                                         a->opt.seed * 1000003 + i))
+                grasps.emplace_back(i, g);
+            } catch (const jig::InputError& e) {
+              throw jig::InputError(fmt::format("{}: {}", scenes[i].first, e.what()));
+            }
+            objects.insert(scenes[i].second.goal.a), objects.insert(scenes[i].second.goal.b);
+          }
+          PhysicsStats st;
+          const auto all = physics_labels(scenes, params, grasps, *a, po, st);
+          if (all.empty())
+            throw jig::InputError(fmt::format("no grasp could be labelled: {} drawn, none with a plan", st.drawn));
+          jig::grasp::write_labels(a->out, all);
+          jig::app::info("{}: {} labels ({} good, {} bad) from {} scenes: {} grasps drawn, {} without a plan, "
+                         "{} plans assembled unperturbed, {} replays\n",
+                         jig::display_name(a->out, true), all.size(), st.good, st.bad, scenes.size(), st.drawn,
+                         st.drawn - st.planned, st.assembled, st.replays);
+          if (a->json)
+            fmt::print("{}\n", nlohmann::json{{"labels", all.size()},
+                                              {"good", st.good},
+                                              {"bad", st.bad},
+                                              {"scenes", scenes.size()},
+                                              {"objects", objects.size()},
+                                              {"tried", st.drawn},
+                                              {"no_plan", st.drawn - st.planned},
+                                              {"assembled", st.assembled},
+                                              {"replays", st.replays},
+                                              {"out", jig::display_name(a->out, true)}}
+                                   .dump());
+          return 0;
+        }
         std::unique_ptr<CameraOutlines> camera;
         if (a->camera) camera = std::make_unique<CameraOutlines>();
         std::vector<jig::grasp::LabelledGrasp> all;

@@ -8,7 +8,12 @@
 // scene's "physics" object) and rejects those that fail, so the search
 // backtracks to the next grasp; with `--physics-trials N` a plan must also
 // succeed in at least `--physics-rate` of N noisy replays. The rejections are
-// counted ("physics_rejections" in --json).
+// counted ("physics_rejections" in --json). `--friction-margin M` plans on a
+// copy of the scene whose gripper and support frictions are multiplied by M
+// (<= 1): a grasp closed with less friction is closed with more (the friction
+// cones only widen), so the plan is also checked, and must pass, against the
+// real scene (check_plan); it is meant to keep grasps away from the cones'
+// edges, where a real friction drop makes them slip.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -55,6 +60,7 @@ struct Options {
   int physics_trials = 0;    // noisy replays a plan must also pass (0: the unperturbed one only)
   double physics_rate = 0.9; // their least success rate
   std::uint64_t physics_seed = 1;
+  double friction_margin = 1.0;  // plan with the gripper's and support's frictions times this
   // Search (defaults: PlannerOptions / SearchParams).
   int max_grasps = jig::grasp::PlannerOptions{}.max_grasps_per_role;
   int positions_per_edge = jig::grasp::SearchParams{}.positions_per_edge;
@@ -205,6 +211,10 @@ const bool registered = jig::app::add_command(
           ->capture_default_str()->check(jig::app::finite_in(0.0, 1.0));
       sub.add_option("--physics-seed", o->physics_seed, "--physics: seed of the noise (trial i uses seed + i)")
           ->capture_default_str()->check(jig::app::decimal_digits());
+      sub.add_option("--friction-margin", o->friction_margin,
+                     "Plan as if the gripper's and support's frictions were this fraction of the scene's (the plan is "
+                     "checked against the real scene): grasps away from the friction cones' edges")
+          ->capture_default_str()->check(jig::app::finite_in(0.05, 1.0));
       return [o]() {
         // --time-limit bounds the whole command, from the start of the process
         // (loading its shared libraries counts) through reading the scene.
@@ -248,8 +258,16 @@ const bool registered = jig::app::add_command(
         };
         const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections](const jig::Scene& scene) {
           jig::grasp::PlannerOptions p = po;
+          // --friction-margin: the planner sees lower frictions; every plan it
+          // finishes is checked against the real scene as well.
+          jig::Scene planning = scene;
+          planning.gripper.friction *= o->friction_margin;
+          planning.support_friction *= o->friction_margin;
+          if (o->friction_margin < 1.0)
+            p.accept = [&scene](const jig::Plan& plan) { return jig::check_plan(scene, plan).valid(); };
           if (o->physics)
-            p.accept = [&scene, o, physics_params, physics_rejections](const jig::Plan& plan) {
+            p.accept = [&scene, o, physics_params, physics_rejections, real = p.accept](const jig::Plan& plan) {
+              if (real && !real(plan)) return false;
               const jig::physics::Params& params = *physics_params;
               bool ok = jig::physics::replay(scene, plan, params).success;
               if (ok && o->physics_trials > 0)
@@ -265,7 +283,7 @@ const bool registered = jig::app::add_command(
             for (const jig::Body& b : *list) vertices += b.polygon.size();
           const double draw_s = o->svg.empty() && o->png.empty() ? 0.0 : kDrawSecondsPerVertex * static_cast<double>(vertices);
           p.time_limit_s = std::max(1e-3, o->time_limit - read_s - reserve - draw_s);
-          return jig::grasp::plan_assembly(scene, p);
+          return jig::grasp::plan_assembly(planning, p);
         };
         const auto until = end - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                      std::chrono::duration<double>(reserve / 2));

@@ -10,6 +10,14 @@ median replay vs planning time) and the command.
 
     replay_set.py JIG OUT.json DIR_OR_SCENE... [--trials N] [--jobs J] [--plans DIR] [--ranker R]
                   [--physics] [--physics-trials N] [--physics-rate R] [--seed S]
+                  [--friction-margin M] [--first N]
+
+--friction-margin M plans with `jig plan --friction-margin M` (frictions of
+the gripper and support scaled by M for planning); every solved plan is also
+checked by `jig check` against the real scene ("check_ok"). --first N takes
+the first N scenes of each folder in name order (a seeded subset of a seeded
+set). The summary also gives the first grasp tried (plans with stats.tried 1:
+the ranker's first grasp) and the figures per folder.
 
 --physics plans with `jig plan --physics` (plans that fail their replay, or
 with --physics-trials N succeed in under R of N noisy replays seeded 1..N, are
@@ -31,7 +39,7 @@ import time
 def one(jig, scene, plans, trials, seed, ranker, plan_args):
     name = os.path.splitext(os.path.basename(scene))[0]
     plan = os.path.join(plans, name + ".plan.json")
-    rec = {"instance": name, "scene": scene}
+    rec = {"instance": name, "scene": scene, "set": os.path.basename(os.path.dirname(os.path.abspath(scene)))}
     t0 = time.monotonic()
     r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker, "--json"] + plan_args,
                        capture_output=True, text=True)
@@ -48,8 +56,11 @@ def one(jig, scene, plans, trials, seed, ranker, plan_args):
         p = json.load(f)
     rec["solved"] = p.get("status") == "solved"
     rec["planning_ms"] = p.get("stats", {}).get("time_ms")
+    rec["tried"] = p.get("stats", {}).get("tried")
     if not rec["solved"]:
         return rec
+    r = subprocess.run([jig, "check", scene, plan], capture_output=True, text=True)
+    rec["check_ok"] = r.returncode == 0
     r = subprocess.run([jig, "replay", scene, plan, "--json"], capture_output=True, text=True)
     if r.returncode not in (0, 1):
         rec["replay_error"] = r.stderr.strip()
@@ -78,12 +89,15 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--plans", default=None)
     ap.add_argument("--ranker", default="quality")
+    ap.add_argument("--friction-margin", type=float, default=None, help="jig plan --friction-margin M")
+    ap.add_argument("--first", type=int, default=None, help="only the first N scenes of each folder")
     a = ap.parse_args()
     scenes = []
     for i in a.inputs:
         if os.path.isdir(i):
-            scenes += sorted(s for s in glob.glob(os.path.join(i, "*.json"))
-                             if os.path.basename(s) not in ("manifest.json", "expected.json"))
+            found = sorted(s for s in glob.glob(os.path.join(i, "*.json"))
+                           if os.path.basename(s) not in ("manifest.json", "expected.json"))
+            scenes += found[:a.first] if a.first else found
         else:
             scenes.append(i)
     plans = a.plans or tempfile.mkdtemp(prefix="replay_set_")
@@ -91,6 +105,8 @@ def main():
     plan_args = []
     if a.time_limit:
         plan_args += ["--time-limit", str(a.time_limit)]
+    if a.friction_margin is not None:
+        plan_args += ["--friction-margin", str(a.friction_margin)]
     if a.physics:
         plan_args += ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
     records = []
@@ -100,7 +116,19 @@ def main():
             records.append(f.result())
             if (k + 1) % 10 == 0 or k + 1 == len(scenes):
                 print(f"{k + 1}/{len(scenes)}", file=sys.stderr, flush=True)
-    records.sort(key=lambda r: r["instance"])
+    records.sort(key=lambda r: (r["set"], r["instance"]))
+    summary = summarise(records, a)
+    summary["per_set"] = {k: summarise([r for r in records if r["set"] == k], a)
+                          for k in sorted({r["set"] for r in records})}
+    out = {"command": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]), "summary": summary, "records": records}
+    tmp = a.out + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(out, f, indent=1)
+    os.replace(tmp, a.out)
+    print(json.dumps(summary, indent=1))
+
+
+def summarise(records, a):
     solved = [r for r in records if r.get("solved") and "success" in r]
     ok = [r for r in solved if r["success"]]
     reasons = {}
@@ -125,13 +153,18 @@ def main():
         "median_replay_ms": statistics.median(r["replay_ms"] for r in solved) if solved else None,
         "median_planning_ms": statistics.median(r["planning_ms"] for r in solved) if solved else None,
         "physics_rejections": sum(r.get("physics_rejections") or 0 for r in records) if a.physics else None,
+        "check_failed": sum(1 for r in solved if not r.get("check_ok", True)),
+        "noise_plans_at_least_95": sum(1 for r in noise if r["noise_success_rate"] >= 0.95),
     }
-    out = {"command": " ".join([os.path.basename(sys.argv[0])] + sys.argv[1:]), "summary": summary, "records": records}
-    tmp = a.out + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(out, f, indent=1)
-    os.replace(tmp, a.out)
-    print(json.dumps(summary, indent=1))
+    first = [r for r in solved if r.get("tried") == 1]
+    first_noise = [r for r in first if "noise_success_rate" in r]
+    summary["first_grasp"] = {
+        "plans": len(first),
+        "physical_success": sum(1 for r in first if r["success"]),
+        "physical_success_rate": sum(1 for r in first if r["success"]) / len(first) if first else None,
+        "noise_success_rate": statistics.mean(r["noise_success_rate"] for r in first_noise) if first_noise else None,
+    }
+    return summary
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@
 #include "jig/core/error.hpp"
 #include "jig/geometry/polygon.hpp"
 #include "jig/geometry/transform.hpp"
+#include "jig/grasp/ranker.hpp"
 #include "smoothing.hpp"
 
 namespace jig::grasp {
@@ -188,6 +189,59 @@ std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o
   }
   if (stats) stats->good += good, stats->bad += bad, stats->tried += tried;
   return out;
+}
+
+namespace {
+// Puts one candidate first: score 1 for (role, triple), 0 for every other.
+class PinnedRanker final : public Ranker {
+ public:
+  PinnedRanker(Role role, Triple t) : role_(role), t_(t) {}
+  std::vector<double> score(const GraspProblem&, Role role, std::span<const Triple> triples) const override {
+    std::vector<double> s(triples.size(), 0.0);
+    if (role == role_)
+      for (std::size_t i = 0; i < triples.size(); ++i)
+        if (triples[i] == t_) s[i] = kPinnedScore;
+    return s;
+  }
+  std::string name() const override { return "pinned"; }
+  static constexpr double kPinnedScore = 1.0;
+
+ private:
+  Role role_;
+  Triple t_;
+};
+}  // namespace
+
+std::vector<DrawnGrasp> draw_candidates(const Scene& scene, const GraspOptions& options, int count, std::uint64_t seed) {
+  const GraspProblem g = GraspProblem::from_scene(scene, options);
+  std::array<std::vector<Triple>, 2> left{g.candidates(Role::fingers_on_a), g.candidates(Role::fingers_on_b)};
+  std::mt19937_64 rng(seed);
+  std::vector<DrawnGrasp> out;
+  while (static_cast<int>(out.size()) < count && !(left[0].empty() && left[1].empty())) {
+    // A role with candidates left, uniformly; then one of its candidates, without replacement.
+    const std::size_t r = left[0].empty() ? 1 : left[1].empty() ? 0 : rng() % 2;
+    auto& v = left[r];
+    const std::size_t i = rng() % v.size();
+    const Role role = kRoles[r];
+    out.push_back({role, v[i], g.grasp(role, v[i])});
+    v[i] = v.back();
+    v.pop_back();
+  }
+  return out;
+}
+
+Plan plan_with_grasp(const Scene& scene, const DrawnGrasp& drawn, const PlannerOptions& options) {
+  PlannerOptions o = options;
+  o.ranker_instance = std::make_shared<PinnedRanker>(drawn.role, drawn.triple);
+  o.max_grasps_per_role = 1;
+  const auto outer = options.accept;
+  // The first grasp of the other role (tried when that role comes first) has score 0: not this grasp's plan.
+  o.accept = [outer](const Plan& p) {
+    const bool pinned = !p.moves.empty() && p.moves.back().role == MoveRole::insert && p.moves.back().score &&
+                        *p.moves.back().score == PinnedRanker::kPinnedScore;
+    return pinned && (!outer || outer(p));
+  };
+  return plan_assembly(scene, o);
 }
 
 std::array<std::vector<Vec2d>, 2> assembled_outlines(const Scene& scene) {

@@ -1,5 +1,5 @@
 jig_test(grasp_tests
-  SOURCES test_closure.cpp test_features.cpp test_contacts.cpp test_enumerate.cpp test_learning.cpp
+  SOURCES test_closure.cpp test_features.cpp test_contacts.cpp test_enumerate.cpp test_learning.cpp test_plan_labels.cpp
   LIBS jig::grasp jig::geometry jig::corpus)
 target_link_libraries(grasp_tests PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 # Internal headers of jig::grasp (the SVM fast path's features, for test_learning.cpp).

@@ -11,3 +11,10 @@ if(TARGET jig)
            ${JIG_DATASETS}/regression ${CMAKE_CURRENT_BINARY_DIR}/replay_cli)
   set_tests_properties(replay_cli PROPERTIES TIMEOUT 300)
 endif()
+
+# jig label --physics (labels from replays) and jig plan --friction-margin, as a script calls them.
+if(TARGET jig)
+  add_test(NAME label_physics_cli COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/label_cli.py $<TARGET_FILE:jig>
+           ${JIG_DATASETS}/regression ${CMAKE_CURRENT_BINARY_DIR}/label_cli)
+  set_tests_properties(label_physics_cli PROPERTIES TIMEOUT 600)
+endif()

@@ -11,6 +11,7 @@
 #include "jig/core/scene.hpp"
 #include "jig/grasp/enumerate.hpp"
 #include "jig/grasp/labels.hpp"
+#include "jig/grasp/planner.hpp"
 
 namespace jig::grasp {
 
@@ -52,6 +53,37 @@ std::vector<LabelledGrasp> label_scene(const Scene& scene, const LabelOptions& o
 // b assembled to it), CCW [mm]: where LabelOptions::measured outlines belong.
 // Throws InputError for a scene that cannot be assembled.
 std::array<std::vector<Vec2d>, 2> assembled_outlines(const Scene& scene);
+
+// Labels from the plans the planner makes (jig label --physics, issue 16): a
+// drawn grasp is judged by the physical outcome of "its plan", the plan whose
+// insert move holds the inserted object with that 3-contact grasp (fingers on
+// the held object, support contact on the supported one, the role deciding
+// which goal object is held); the support move's two-finger grasp, the
+// placement and the slide are the planner's own choices.
+
+// A 3-contact candidate of the scene's goal pair (enumerate.hpp's frame).
+struct DrawnGrasp {
+  Role role = Role::fingers_on_a;
+  Triple triple;
+  Grasp3 grasp;  // problem.grasp(role, triple): what a label row holds
+};
+
+// Up to `count` distinct candidates (GraspProblem::candidates, so finger
+// closure holds: the planner ranks nothing else), drawn seeded: a role with
+// candidates uniformly, then a candidate of it uniformly; fewer when the scene
+// has fewer. `options` must be the GraspOptions the planner will use
+// (PlannerOptions::grasp), so that the triples index the same samples.
+// Deterministic in `seed`. Throws InputError as GraspProblem::from_scene.
+std::vector<DrawnGrasp> draw_candidates(const Scene& scene, const GraspOptions& options, int count, std::uint64_t seed);
+
+// The plan of `drawn`: plan_assembly with a ranker that puts that candidate
+// first (score 1, every other 0) and max_grasps_per_role = 1, accepting only a
+// plan whose insert move used it (its score 1; also options.accept when set).
+// When the planner tries the other role first, that costs one grasp's search.
+// Infeasible when no placement, slide or support move of the planner works
+// with this grasp. options.ranker, ranker_instance and max_grasps_per_role
+// are replaced; the rest (time limit, sampling, search) is used as given.
+Plan plan_with_grasp(const Scene& scene, const DrawnGrasp& drawn, const PlannerOptions& options);
 
 // Scenes from outlines: pairs of outlines, each scaled to 40-100 mm and made
 // CCW; b is placed touching or partly inside a (overlap allowed); opening and
