@@ -2,6 +2,8 @@
 // on hand-made plans, determinism, the "physics" object, the convex pieces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <regex>
 
 #include <cmath>
@@ -439,6 +441,50 @@ TEST(Partition, PiecesAreConvexSmallAndCoverThePolygon) {
     // Only slivers under 0.1 mm^2 may be dropped.
     EXPECT_NEAR(area, signed_area(ring), 0.1 * static_cast<double>(n)) << "case " << t;
   }
+}
+
+// Nearly collinear vertices (a fine outline, as MPEG-7's 256-point ones) are
+// dropped from the pieces: Box2D's float hull aborted on such a piece. Random
+// polygons with midpoints pushed off their edges by up to 1e-4 of the edge:
+// no piece keeps a vertex turning by less than asin(1e-3), and the area is kept.
+TEST(Partition, NearlyCollinearVerticesAreDropped) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> radius(20.0, 40.0), off(-1e-4, 1e-4);
+  int dropped = 0;
+  for (int t = 0; t < 300; ++t) {
+    const int n = 3 + static_cast<int>(rng() % 12);
+    std::vector<Vec2d> base, ring;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * std::numbers::pi * i / n, r = radius(rng);
+      base.push_back({100 + r * std::cos(a), 50 + r * std::sin(a)});
+    }
+    for (int i = 0; i < n; ++i) {
+      const Vec2d p = base[i], q = base[(i + 1) % n], d = q - p;
+      ring.push_back(p);
+      for (int k = 1; k <= 3; ++k) {  // three points along the edge, each a hair off it
+        const double f = k / 4.0, e = off(rng);
+        ring.push_back({p.x + f * d.x - e * d.y, p.y + f * d.y + e * d.x});
+      }
+    }
+    ring = exact_simple_ring(ring, "fine");
+    const auto pieces = convex_pieces(ring);
+    double area = 0.0;
+    std::vector<Vec2d> kept;
+    for (const auto& p : pieces) {
+      ASSERT_GE(p.size(), 3u);
+      kept.insert(kept.end(), p.begin(), p.end());
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec2d a = p[(i + p.size() - 1) % p.size()], b = p[i], c = p[(i + 1) % p.size()];
+        ASSERT_GT(std::abs((b - a).cross(c - b)), 1e-3 * (b - a).norm() * (c - b).norm()) << "case " << t;
+      }
+      area += signed_area(p);
+    }
+    dropped += std::any_of(ring.begin(), ring.end(), [&](const Vec2d& v) {
+      return std::none_of(kept.begin(), kept.end(), [&](const Vec2d& k) { return (k - v).norm() < 1e-9; });
+    });
+    EXPECT_NEAR(area, signed_area(ring), 0.01 * signed_area(ring)) << "case " << t;
+  }
+  EXPECT_GT(dropped, 250);  // the near-collinear points were there to drop
 }
 
 }  // namespace
