@@ -112,10 +112,14 @@ void BM_DemoPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_DemoPlan)->Arg(0)->Arg(1)->Iterations(7)->Unit(benchmark::kMillisecond);
 
+// The held pair's samples as the issue measured them: every edge midpoint
+// (SamplingOptions::corner_angle = 0, 2,312 samples); the default corner rule
+// samples the same pair with 1,397 (BM_Enumerate's second argument).
 void BM_FromScene(benchmark::State& state) {
   const bool unindexed = state.range(0) != 0;
   grasp::GraspOptions go;
   go.sampling.spacing = 2;
+  go.sampling.corner_angle = 0;
   go.unindexed_free_test = unindexed;
   Result& r = g_results[unindexed ? "from_scene_unindexed" : "from_scene_grid"];
   for (auto _ : state) {
@@ -132,10 +136,13 @@ BENCHMARK(BM_FromScene)->Arg(0)->Arg(1)->Iterations(7)->Unit(benchmark::kMillise
 
 void BM_Enumerate(benchmark::State& state) {
   const bool brute = state.range(0) != 0;
+  const bool corner_rule = state.range(1) != 0;  // the default sampling (else every midpoint, as held)
   grasp::GraspOptions go;
   go.sampling.spacing = 2;
+  if (!corner_rule) go.sampling.corner_angle = 0;
   go.unindexed_free_test = brute;
-  Result& r = g_results[brute ? "enumerate_brute" : "enumerate_indexed"];
+  Result& r = g_results[std::string(brute ? "enumerate_brute" : "enumerate_indexed") +
+                        (corner_rule ? "_default_sampling" : "")];
   for (auto _ : state) {
     const double t0 = thread_cpu_ms();
     const grasp::GraspProblem g = grasp::GraspProblem::from_scene(pair_1024(), go);
@@ -145,7 +152,7 @@ void BM_Enumerate(benchmark::State& state) {
     r.info = {{"candidates", n}};
   }
 }
-BENCHMARK(BM_Enumerate)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Enumerate)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Iterations(3)->Unit(benchmark::kMillisecond);
 
 // Ranking with the best RBF model the repository holds (bench/results/svm_own.model:
 // rbf, paper9 features, 163 support vectors) against enumerating, on the
@@ -300,6 +307,8 @@ int main(int argc, char** argv) {
   j["ratios"] = {{"demo_plan_arm_over_no_arm", ratio("demo_plan_arm", "demo_plan_no_arm")},
                  {"from_scene_unindexed_over_grid", ratio("from_scene_unindexed", "from_scene_grid")},
                  {"enumerate_brute_over_indexed", ratio("enumerate_brute", "enumerate_indexed")},
+                 {"enumerate_brute_over_indexed_default_sampling",
+                  ratio("enumerate_brute_default_sampling", "enumerate_indexed_default_sampling")},
                  {"rank_rbf_first_over_enumerate_pen_cap", ratio("rank_rbf_first_pen_cap.json", "enumerate_pen_cap.json")},
                  {"rank_rbf_first_over_enumerate_screwdriver_sheath",
                   ratio("rank_rbf_first_screwdriver_sheath.json", "enumerate_screwdriver_sheath.json")},
