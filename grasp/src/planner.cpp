@@ -788,15 +788,65 @@ struct Planner {
     constexpr double kRoundingSlack = 1e-6;  // [mm] far above the doubles' rounding here
     const double u = f.short_edge ? 0.5 : sp.edge_positions[static_cast<std::size_t>(pos)];
     const Vec2d a = to_double(sup.now.vertex(e)), b = to_double(sup.now.vertex(e + 1));
-    const Vec2d shift = a + (b - a) * u - to_double(f.Rs);
+    const Vec2d q = a + (b - a) * u;
+    const Vec2d shift = q - to_double(f.Rs);
     const Vec2d c1 = to_double(f.R.apply(to_exact(g.p[0]))) + shift, c2 = to_double(f.R.apply(to_exact(g.p[1]))) + shift;
-    return arm_surely_fails(c1, c2, scene.clearance + kRoundingSlack, 0.0);
+    // The sample ends on the normal segment q + delta n_e, delta in [0,
+    // clearance], within kViableTolerance of the support's boundary. Edge e is
+    // delta from it; when every other edge stays kNearEdge from the segment,
+    // a viable end has delta <= kNearEdge: the slack shrinks to that.
+    constexpr double kNearEdge = 1e-6;  // [mm] far above kViableTolerance and the doubles' rounding
+    bool alone = true;
+    const Vec2d top = q + f.n_e * scene.clearance;
+    for (std::size_t k = 0; k < sup.now.size() && alone; ++k)
+      if (k != e)
+        alone = segment_distance(q, top, to_double(sup.now.vertex(k)), to_double(sup.now.vertex(k + 1))) > 2 * kNearEdge;
+    const double slack = (alone ? kNearEdge : scene.clearance) + kRoundingSlack;
+    return arm_surely_fails(c1, c2, slack, 0.0);
+  }
+  // Distance between segments p0-p1 and q0-q1 [mm] (doubles; 0 when they cross).
+  static double segment_distance(Vec2d p0, Vec2d p1, Vec2d q0, Vec2d q1) {
+    const auto cross = [](Vec2d u, Vec2d v) { return u.x * v.y - u.y * v.x; };
+    const Vec2d r = p1 - p0, t = q1 - q0;
+    const double d1 = cross(r, q0 - p0), d2 = cross(r, q1 - p0), d3 = cross(t, p0 - q0), d4 = cross(t, p1 - q0);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0.0;
+    const auto point_seg = [](Vec2d x, Vec2d s0, Vec2d s1) {
+      const Vec2d d = s1 - s0;
+      const double l2 = d.dot(d);
+      const double w = l2 > 0 ? std::clamp((x - s0).dot(d) / l2, 0.0, 1.0) : 0.0;
+      return (x - (s0 + d * w)).norm();
+    };
+    return std::min({point_seg(p0, q0, q1), point_seg(p1, q0, q1), point_seg(q0, p0, p1), point_seg(q1, p0, p1)});
   }
 
   // Cheap early test: the held object's fingers at pick must be reachable.
+  // The assembled frame -> H's current placement, per role and H's pose version.
+  struct PickFrame {
+    std::uint64_t version = std::numeric_limits<std::uint64_t>::max();
+    Transform X;
+    Pose2d approx;  // X in doubles (for the arm's double filter)
+  };
+  std::array<PickFrame, 2> pick_frames;  // per role_index
   bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
     const int held_go = GraspProblem::held_object(role);
-    const Transform pick = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
+    PickFrame& pf = pick_frames[role_index(role)];
+    if (pf.version != bodies[h].version) {
+      pf.X = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
+      pf.approx = pf.X.to_pose();
+      pf.version = bodies[h].version;
+    }
+    const Transform& pick = pf.X;
+    if (opt.arm && opt.arm_filters) {  // the arm's test in doubles first, as at the goal
+      const double c = std::cos(pf.approx.theta), sn = std::sin(pf.approx.theta);
+      const auto apply = [&](Vec2d p) { return Vec2d{c * p.x - sn * p.y + pf.approx.tx, sn * p.x + c * p.y + pf.approx.ty}; };
+      const Vec2d a0 = apply(g.p[0]), a1 = apply(g.p[1]);
+      constexpr double kPickSlack = 1e-6, kPickFilterReach = 1e4;  // [mm] as two_finger's kPreSlack
+      if (std::max({g.p[0].norm(), g.p[1].norm(), std::hypot(pf.approx.tx, pf.approx.ty)}) < kPickFilterReach &&
+          arm_surely_fails(a0, a1, kPickSlack, 2 * kPickSlack)) {
+        arm_cheap_ok(h, MoveRole::insert, "pick", a0, a1);
+        return false;
+      }
+    }
     const Vec2d f0 = to_double(pick.apply(to_exact(g.p[0]))), f1 = to_double(pick.apply(to_exact(g.p[1])));
     if (!arm_cheap_ok(h, MoveRole::insert, "pick", f0, f1)) return false;
     if (!in_workspace((f0 + f1) * 0.5)) {
@@ -806,6 +856,7 @@ struct Planner {
     return true;
   }
 
+  std::array<std::optional<PairShape>, 2> pair_shape_cache;  // per role_index
   PairShape pair_shape(Role role, int h, int s) const {
     PairShape pair;
     pair.h_asm = Transform::from_pose(gp.pose(GraspProblem::held_object(role))).apply(bodies[h].base);
@@ -823,7 +874,10 @@ struct Planner {
     const int h = index(gp.object_id(GraspProblem::held_object(role)));
     const int s = index(gp.object_id(GraspProblem::supported_object(role)));
     if (!held_fingers_reachable(role, g, h)) return std::nullopt;
-    const PairShape pair = pair_shape(role, h, s);
+    // The pair and the fixed bodies never move: one shape per role.
+    auto& cached = pair_shape_cache[role_index(role)];
+    if (!cached) cached = pair_shape(role, h, s);
+    const PairShape& pair = *cached;
     for (std::size_t bi = 0; bi < bodies.size(); ++bi) {
       const BodyState& sup = bodies[bi];
       if (!sup.fixed || (scene.support && sup.id != *scene.support)) continue;
@@ -889,7 +943,7 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   const GraspProblem gp = GraspProblem::from_scene(scene, go);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0};
     s.now = s.base;
