@@ -18,6 +18,7 @@
 #include "jig/core/error.hpp"
 #include "jig/grasp/svm.hpp"
 #include "ranker_fast.hpp"
+#include "target_clones.hpp"
 
 namespace jig::grasp {
 namespace {
@@ -297,7 +298,7 @@ class SvmRanker final : public Ranker {
   // has it, else SSE2. (An AVX2+FMA "arch=haswell" clone measured slower here.)
   // kSurrogate: the oriented decision values (see surrogate()) instead of P(good).
   template <bool kSurrogate = false, class L>
-  __attribute__((target_clones("avx512f", "avx2", "default"))) std::vector<double> score_fast(const FastQuadratic<L>& form,
+  JIG_TARGET_CLONES std::vector<double> score_fast(const FastQuadratic<L>& form,
                                                                                   const GraspProblem& p, Role role,
                                                                                   std::span<const Triple> t) const {
     constexpr std::size_t kChunk = FastQuadratic<L>::kChunk;

@@ -23,6 +23,7 @@
 #include "jig/core/error.hpp"
 #include "jig/core/file_io.hpp"
 #include "jig/core/json_fields.hpp"
+#include "target_clones.hpp"
 
 namespace jig::grasp {
 
@@ -520,7 +521,7 @@ namespace {
 // squared distances to all l support vectors accumulated feature by feature
 // (the loop over support vectors vectorises at the clone's width), then
 // Eigen's exp and the dot with the coefficients, row by row.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void rbf_rows(const SvmModel::Impl& m, const double* x,
+JIG_TARGET_CLONES void rbf_rows(const SvmModel::Impl& m, const double* x,
                                                                              std::size_t n, double* out) {
   const std::size_t l = m.sv.size(), d = m.lo.size();
   std::vector<double> d2(l);
