@@ -149,6 +149,28 @@ struct Planner {
     return d >= opt.arm->min_radius && d <= opt.arm->max_radius;
   }
 
+  // A transform in doubles for the arm's double filters: its rotation lies
+  // within kRotationTolerance of the nominal angle per composed transform, so
+  // for points and translations within kReach the images are within far less
+  // than kSlack of the exact ones rounded.
+  struct ApproxTransform {
+    static constexpr double kSlack = 1e-6;  // [mm] per point (a pair's difference: 2 kSlack)
+    static constexpr double kReach = 1e4;   // [mm] the filters only apply within this
+    double c = 1, s = 0, tx = 0, ty = 0;
+    explicit ApproxTransform(const Transform& X) {
+      const Pose2d P = X.to_pose();
+      c = std::cos(P.theta), s = std::sin(P.theta), tx = P.tx, ty = P.ty;
+    }
+    Vec2d operator()(Vec2d p) const { return {c * p.x - s * p.y + tx, s * p.x + c * p.y + ty}; }
+    bool covers(Vec2d p0, Vec2d p1) const { return std::max({p0.norm(), p1.norm(), std::hypot(tx, ty)}) < kReach; }
+  };
+  // Whether arm_cheap_ok surely fails at the exact images of p0, p1 under the
+  // transform T approximates (false beyond T's reach).
+  bool arm_filter_refuses(const ApproxTransform& T, Vec2d p0, Vec2d p1, Vec2d shift = {0, 0}) const {
+    return T.covers(p0, p1) &&
+           arm_surely_fails(T(p0) + shift, T(p1) + shift, ApproxTransform::kSlack, 2 * ApproxTransform::kSlack);
+  }
+
   // Whether arm_cheap_ok fails for every c1', c2' whose midpoint lies within
   // mid_slack of (c1 + c2) / 2 and whose difference c2' - c1' lies within
   // dir_slack of c2 - c1 [mm] (a double filter for the exact tests' points).
@@ -341,14 +363,7 @@ struct Planner {
     int tried = 0;
     const Transform pick_to_pre = X_pre.compose(b.X.inverse());
     const auto to_pre = [&](Vec2d p) { return to_double(pick_to_pre.apply(to_exact(p))); };
-    // pick_to_pre in doubles: its rotation within kRotationTolerance of the
-    // nominal angle (per composed transform), so for points within 1e4 mm the
-    // error is far below kPreSlack.
-    const Pose2d P_pre = pick_to_pre.to_pose();
-    const double cp = std::cos(P_pre.theta), spre = std::sin(P_pre.theta);
-    const auto approx_pre = [&](Vec2d p) { return Vec2d{cp * p.x - spre * p.y + P_pre.tx, spre * p.x + cp * p.y + P_pre.ty}; };
-    constexpr double kPreSlack = 1e-6;          // [mm]
-    constexpr double kPreFilterReach = 1e4;     // [mm] the filter only for points and translations within this
+    const ApproxTransform approx_pre(pick_to_pre);
     const Vec2d vd = to_double(v);
     for (std::size_t k : order) {
       if (++tried > sp.max_finger_pairs || expired()) break;
@@ -361,12 +376,11 @@ struct Planner {
       if (opt.arm) {
         if (!arm_cheap_ok(o, role, "pick", pick[0], pick[1])) continue;
         // pre and the slide end in doubles first: a pair refused there by more
-        // than the rounding (kPreSlack) is refused without the exact transforms
-        // (the refusal recorded from the double points).
-        const std::array<Vec2d, 2> a_pre{approx_pre(pick[0]), approx_pre(pick[1])};
-        const bool filter = opt.arm_filters && std::max({pick[0].norm(), pick[1].norm(), std::hypot(P_pre.tx, P_pre.ty)}) < kPreFilterReach;
-        if (filter && (arm_surely_fails(a_pre[0], a_pre[1], kPreSlack, 2 * kPreSlack) ||
-                       arm_surely_fails(a_pre[0] + vd, a_pre[1] + vd, kPreSlack, 2 * kPreSlack))) {
+        // than the rounding is refused without the exact transforms (the
+        // refusal recorded from the double points).
+        if (opt.arm_filters && (arm_filter_refuses(approx_pre, pick[0], pick[1]) ||
+                                arm_filter_refuses(approx_pre, pick[0], pick[1], vd))) {
+          const std::array<Vec2d, 2> a_pre{approx_pre(pick[0]), approx_pre(pick[1])};
           if (arm_cheap_ok(o, role, "pre", a_pre[0], a_pre[1])) arm_cheap_ok(o, role, "slide end", a_pre[0] + vd, a_pre[1] + vd);
           continue;
         }
@@ -785,7 +799,6 @@ struct Planner {
   // Double arithmetic with that slack (the rounding is ~1e-12 mm).
   bool arm_rejects_placement(const BodyState& sup, std::size_t e, const EdgeFrame& f, int pos, const Grasp3& g) const {
     if (!opt.arm) return false;
-    constexpr double kRoundingSlack = 1e-6;  // [mm] far above the doubles' rounding here
     const double u = f.short_edge ? 0.5 : sp.edge_positions[static_cast<std::size_t>(pos)];
     const Vec2d a = to_double(sup.now.vertex(e)), b = to_double(sup.now.vertex(e + 1));
     const Vec2d q = a + (b - a) * u;
@@ -801,7 +814,7 @@ struct Planner {
     for (std::size_t k = 0; k < sup.now.size() && alone; ++k)
       if (k != e)
         alone = segment_distance(q, top, to_double(sup.now.vertex(k)), to_double(sup.now.vertex(k + 1))) > 2 * kNearEdge;
-    const double slack = (alone ? kNearEdge : scene.clearance) + kRoundingSlack;
+    const double slack = (alone ? kNearEdge : scene.clearance) + ApproxTransform::kSlack;
     return arm_surely_fails(c1, c2, slack, 0.0);
   }
   // Distance between segments p0-p1 and q0-q1 [mm] (doubles; 0 when they cross).
@@ -824,7 +837,7 @@ struct Planner {
   struct PickFrame {
     std::uint64_t version = std::numeric_limits<std::uint64_t>::max();
     Transform X;
-    Pose2d approx;  // X in doubles (for the arm's double filter)
+    std::optional<ApproxTransform> approx;  // X in doubles (for the arm's double filter)
   };
   std::array<PickFrame, 2> pick_frames;  // per role_index
   bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
@@ -832,20 +845,14 @@ struct Planner {
     PickFrame& pf = pick_frames[role_index(role)];
     if (pf.version != bodies[h].version) {
       pf.X = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
-      pf.approx = pf.X.to_pose();
+      pf.approx.emplace(pf.X);
       pf.version = bodies[h].version;
     }
     const Transform& pick = pf.X;
-    if (opt.arm && opt.arm_filters) {  // the arm's test in doubles first, as at the goal
-      const double c = std::cos(pf.approx.theta), sn = std::sin(pf.approx.theta);
-      const auto apply = [&](Vec2d p) { return Vec2d{c * p.x - sn * p.y + pf.approx.tx, sn * p.x + c * p.y + pf.approx.ty}; };
-      const Vec2d a0 = apply(g.p[0]), a1 = apply(g.p[1]);
-      constexpr double kPickSlack = 1e-6, kPickFilterReach = 1e4;  // [mm] as two_finger's kPreSlack
-      if (std::max({g.p[0].norm(), g.p[1].norm(), std::hypot(pf.approx.tx, pf.approx.ty)}) < kPickFilterReach &&
-          arm_surely_fails(a0, a1, kPickSlack, 2 * kPickSlack)) {
-        arm_cheap_ok(h, MoveRole::insert, "pick", a0, a1);
-        return false;
-      }
+    // The arm's test in doubles first, as at the goal.
+    if (opt.arm && opt.arm_filters && arm_filter_refuses(*pf.approx, g.p[0], g.p[1])) {
+      arm_cheap_ok(h, MoveRole::insert, "pick", (*pf.approx)(g.p[0]), (*pf.approx)(g.p[1]));
+      return false;
     }
     const Vec2d f0 = to_double(pick.apply(to_exact(g.p[0]))), f1 = to_double(pick.apply(to_exact(g.p[1])));
     if (!arm_cheap_ok(h, MoveRole::insert, "pick", f0, f1)) return false;
@@ -909,14 +916,9 @@ struct Planner {
           // grasp refused there by more than the rounding skips the exact
           // transforms (the refusal recorded from the double points).
           if (opt.arm && opt.arm_filters) {
-            const Pose2d P = pl->X.to_pose();
-            const double c = std::cos(P.theta), sn = std::sin(P.theta);
-            const auto apply = [&](Vec2d p) { return Vec2d{c * p.x - sn * p.y + P.tx, sn * p.x + c * p.y + P.ty}; };
-            const Vec2d a0 = apply(g.p[0]), a1 = apply(g.p[1]);
-            constexpr double kGoalSlack = 1e-6, kGoalFilterReach = 1e4;  // [mm] as two_finger's kPreSlack
-            if (std::max({g.p[0].norm(), g.p[1].norm(), std::hypot(P.tx, P.ty)}) < kGoalFilterReach &&
-                arm_surely_fails(a0, a1, kGoalSlack, 2 * kGoalSlack)) {
-              arm_cheap_ok(h, MoveRole::insert, "goal", a0, a1);
+            const ApproxTransform approx_X(pl->X);
+            if (arm_filter_refuses(approx_X, g.p[0], g.p[1])) {
+              arm_cheap_ok(h, MoveRole::insert, "goal", approx_X(g.p[0]), approx_X(g.p[1]));
               ++stats.backtracks;
               continue;
             }
