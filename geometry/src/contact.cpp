@@ -236,6 +236,19 @@ ContactResult contact_with(const Polygon& m, const Polygon& o, std::size_t k, co
   return r;
 }
 
+// Whether polygons in boxes mb (moving) and ob can never share interior
+// points while mb translates along +-(dx, dy) (doubles of the direction): their
+// projections on the direction's normal are apart by more than a rounding
+// slack, so the moving polygon's sweep stays in a slab that misses ob.
+bool slab_disjoint(const CGAL::Bbox_2& mb, const CGAL::Bbox_2& ob, double dx, double dy) {
+  const double nx = -dy, ny = dx;
+  const auto lo = [&](const CGAL::Bbox_2& b) { return std::min(nx * b.xmin(), nx * b.xmax()) + std::min(ny * b.ymin(), ny * b.ymax()); };
+  const auto hi = [&](const CGAL::Bbox_2& b) { return std::max(nx * b.xmin(), nx * b.xmax()) + std::max(ny * b.ymin(), ny * b.ymax()); };
+  const double m_lo = lo(mb), m_hi = hi(mb), o_lo = lo(ob), o_hi = hi(ob);
+  const double slack = 1e-9 * (std::abs(m_lo) + std::abs(m_hi) + std::abs(o_lo) + std::abs(o_hi) + 1.0);
+  return m_hi < o_lo - slack || o_hi < m_lo - slack;
+}
+
 template <bool Indexed>
 ContactResult translate(const Polygon& moving, std::span<const Polygon> obstacles, const Vector& direction) {
   JIG_ASSERT(direction != CGAL::NULL_VECTOR, "translate_until_contact: zero direction");
@@ -251,6 +264,7 @@ ContactResult translate(const Polygon& moving, std::span<const Polygon> obstacle
       const double mb_min = std::min(dx * mb.xmin(), dx * mb.xmax()) + std::min(dy * mb.ymin(), dy * mb.ymax());
       const double slack = 1e-9 * (std::abs(ob_max) + std::abs(mb_min) + 1.0);
       if (ob_max < mb_min - slack) continue;
+      if (slab_disjoint(mb, ob, dx, dy)) continue;  // the sweep passes beside it
     }
     ContactResult r = contact_with<Indexed>(moving, obstacles[k], k, direction);
     if (r.status == ContactStatus::overlap_at_start) return r;
@@ -278,6 +292,16 @@ ContactResult translate_until_contact_brute(const Polygon& moving, std::span<con
 
 bool swept_polygon_overlaps(const Polygon& moving, const Vector& v, const Polygon& q) {
   if (v == CGAL::NULL_VECTOR) return interiors_overlap(moving, q);
+  // The sweep over t in [0, 1] stays in the box hull of the moving box at both
+  // ends: when that misses q's box (beyond a rounding slack), nothing overlaps.
+  const CGAL::Bbox_2 mb = moving.bbox(), qb = q.bbox();
+  const auto [vx_lo, vx_hi] = CGAL::to_interval(v.x());  // encloses v exactly (to_double may compute it exactly)
+  const auto [vy_lo, vy_hi] = CGAL::to_interval(v.y());
+  const double slack = 1e-9 * (std::abs(mb.xmin()) + std::abs(mb.xmax()) + std::abs(mb.ymin()) + std::abs(mb.ymax()) +
+                               std::abs(vx_lo) + std::abs(vx_hi) + std::abs(vy_lo) + std::abs(vy_hi) + 1.0);
+  const CGAL::Bbox_2 sweep(std::min(mb.xmin(), mb.xmin() + vx_lo) - slack, std::min(mb.ymin(), mb.ymin() + vy_lo) - slack,
+                           std::max(mb.xmax(), mb.xmax() + vx_hi) + slack, std::max(mb.ymax(), mb.ymax() + vy_hi) + slack);
+  if (!CGAL::do_overlap(sweep, qb)) return false;
   const ContactResult r = translate_until_contact(moving, std::span<const Polygon>(&q, 1), v);
   return r.status == ContactStatus::overlap_at_start || (r.status == ContactStatus::contact && r.t < 1);
 }

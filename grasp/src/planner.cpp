@@ -89,6 +89,8 @@ struct BodyState {
   Transform X;                 // current placement
   Polygon now;                 // X(base)
   std::uint64_t version = 0;   // unique per placement set (set_pose): keys caches of X-dependent values
+  std::vector<Vec2d> now_d;    // now's vertices in doubles [mm] (for the double filters)
+  CGAL::Bbox_2 now_box;        // encloses now exactly (from the coordinates' intervals)
 };
 
 struct Finger {
@@ -126,6 +128,8 @@ struct Planner {
   void set_pose(int i, const Transform& X) {
     bodies[i].X = X;
     bodies[i].now = X.apply(bodies[i].base);
+    bodies[i].now_d = bodies[i].now.to_doubles();
+    bodies[i].now_box = bodies[i].now.bbox();
     bodies[i].version = ++pose_versions;
   }
 
@@ -157,6 +161,7 @@ struct Planner {
     static constexpr double kSlack = 1e-6;  // [mm] per point (a pair's difference: 2 kSlack)
     static constexpr double kReach = 1e4;   // [mm] the filters only apply within this
     double c = 1, s = 0, tx = 0, ty = 0;
+    ApproxTransform() = default;  // the identity
     explicit ApproxTransform(const Transform& X) {
       const Pose2d P = X.to_pose();
       c = std::cos(P.theta), s = std::sin(P.theta), tx = P.tx, ty = P.ty;
@@ -239,26 +244,40 @@ struct Planner {
   }
 
   // Disk (finger) of radius r at c is clear of every body except `skip`.
+  // Box of the points within r of segment c0-c1 [mm] (r a bit above the disk
+  // tests' radius): a body whose box misses it is clear of the disk or capsule.
+  CGAL::Bbox_2 disk_box(Vec2d c0, Vec2d c1) const {
+    const double r = scene.gripper.finger_radius * (1 + 1e-9) + 1e-9;
+    return {std::min(c0.x, c1.x) - r, std::min(c0.y, c1.y) - r, std::max(c0.x, c1.x) + r, std::max(c0.y, c1.y) + r};
+  }
   bool disk_clear(Vec2d c, int skip) const {
     const FT r = FT(scene.gripper.finger_radius) - kTolFT;
+    const CGAL::Bbox_2 box = disk_box(c, c);
     for (std::size_t i = 0; i < bodies.size(); ++i)
-      if (static_cast<int>(i) != skip && disk_overlaps(bodies[i].now, to_exact(c), r)) return false;
+      if (static_cast<int>(i) != skip && CGAL::do_overlap(box, bodies[i].now_box) &&
+          disk_overlaps(bodies[i].now, to_exact(c), r))
+        return false;
     return true;
   }
   int capsule_blocker(Vec2d c0, Vec2d c1, int skip) const {
     const FT r = FT(scene.gripper.finger_radius) - kTolFT;
+    const CGAL::Bbox_2 box = disk_box(c0, c1);
     for (std::size_t i = 0; i < bodies.size(); ++i)
-      if (static_cast<int>(i) != skip && swept_disk_overlaps(bodies[i].now, to_exact(c0), to_exact(c1), r))
+      if (static_cast<int>(i) != skip && CGAL::do_overlap(box, bodies[i].now_box) &&
+          swept_disk_overlaps(bodies[i].now, to_exact(c0), to_exact(c1), r))
         return static_cast<int>(i);
     return -1;
   }
 
   // The first body (other than `skip`, and other than `exempt`) that polygon
   // p overlaps, or that p sweeps over when translated by v; -1 if none.
-  int polygon_blocker(const Polygon& p, const Vector& v, int skip, int exempt = -1) const {
+  // movable_only: the fixed bodies are known clear (the caller proved it).
+  int polygon_blocker(const Polygon& p, const Vector& v, int skip, int exempt = -1, bool movable_only = false) const {
+    const CGAL::Bbox_2 pb = p.bbox();
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const int k = static_cast<int>(i);
-      if (k == skip || k == exempt) continue;
+      if (k == skip || k == exempt || (movable_only && bodies[i].fixed)) continue;
+      if (v == CGAL::NULL_VECTOR && !CGAL::do_overlap(pb, bodies[i].now_box)) continue;  // boxes apart: no overlap
       if (v == CGAL::NULL_VECTOR ? interiors_overlap(p, bodies[i].now) : swept_polygon_overlaps(p, v, bodies[i].now))
         return k;
     }
@@ -664,6 +683,8 @@ struct Planner {
   }
 
   // The support move of S to X_S (after clearing what lies in the pair's way).
+  // Precondition: (X, slide) is a place_at placement (S's slide there is free
+  // of the fixed bodies).
   std::optional<std::vector<Move>> support_phase(Role role, const Transform& X, const Vector& slide, int support,
                                                  const Point& sX) {
     const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
@@ -689,8 +710,11 @@ struct Planner {
     for (int attempt = 0; attempt < sp.clear_attempts; ++attempt) {
       // Support move of S: pre, slide, and fingers.
       const Polygon s_pre = X_S_pre.apply(bodies[s].base);
-      int blocker = polygon_blocker(s_pre, CGAL::NULL_VECTOR, s);
-      if (blocker < 0) blocker = polygon_blocker(s_pre, slide, s);
+      // The fixed bodies are clear of S at pre and along the slide: place_at's
+      // slide of the same polygon (s_pre is its start) met them at the slide's
+      // end at the earliest, with no overlap at the start.
+      int blocker = polygon_blocker(s_pre, CGAL::NULL_VECTOR, s, -1, true);
+      if (blocker < 0) blocker = polygon_blocker(s_pre, slide, s, -1, true);
       std::optional<std::array<Vec2d, 2>> fingers;
       if (blocker < 0) {
         int finger_blocker = -1;
@@ -735,6 +759,7 @@ struct Planner {
   struct EdgeFrame {
     Vec2d n_e;           // unit outward normal of the edge
     Transform R;         // rotation of the pair about the origin
+    ApproxTransform R_d; // R in doubles
     Point Rs;            // R(support contact)
     Vector d;            // slide direction, towards the edge
     bool short_edge;     // shorter than short_edge_fingers finger radii: the middle only
@@ -745,6 +770,7 @@ struct Planner {
     f.n_e = unit(to_double(edge_outward_normal(sup.now, e)));
     const double theta = std::atan2(f.n_e.y, f.n_e.x) - std::atan2(g.n[2].y, g.n[2].x);
     f.R = Transform::from_pose({0, 0, theta});
+    f.R_d = ApproxTransform(f.R);
     f.Rs = f.R.apply(to_exact(g.p[2]));
     f.d = Vector(-f.n_e.x, -f.n_e.y);
     // positions_per_edge positions along a long edge; the middle only on a
@@ -800,10 +826,14 @@ struct Planner {
   bool arm_rejects_placement(const BodyState& sup, std::size_t e, const EdgeFrame& f, int pos, const Grasp3& g) const {
     if (!opt.arm) return false;
     const double u = f.short_edge ? 0.5 : sp.edge_positions[static_cast<std::size_t>(pos)];
-    const Vec2d a = to_double(sup.now.vertex(e)), b = to_double(sup.now.vertex(e + 1));
+    if (!f.R_d.covers(g.p[0], g.p[1]) || g.p[2].norm() >= ApproxTransform::kReach) return false;
+    const std::vector<Vec2d>& v = sup.now_d;
+    const std::size_t n = v.size();
+    const Vec2d a = v[e], b = v[(e + 1) % n];
     const Vec2d q = a + (b - a) * u;
-    const Vec2d shift = q - to_double(f.Rs);
-    const Vec2d c1 = to_double(f.R.apply(to_exact(g.p[0]))) + shift, c2 = to_double(f.R.apply(to_exact(g.p[1]))) + shift;
+    // Points, R and R(support contact) in doubles: within ApproxTransform::kSlack (in the slack below).
+    const Vec2d shift = q - f.R_d(g.p[2]);
+    const Vec2d c1 = f.R_d(g.p[0]) + shift, c2 = f.R_d(g.p[1]) + shift;
     // The sample ends on the normal segment q + delta n_e, delta in [0,
     // clearance], within kViableTolerance of the support's boundary. Edge e is
     // delta from it; when every other edge stays kNearEdge from the segment,
@@ -811,11 +841,11 @@ struct Planner {
     constexpr double kNearEdge = 1e-6;  // [mm] far above kViableTolerance and the doubles' rounding
     bool alone = true;
     const Vec2d top = q + f.n_e * scene.clearance;
-    for (std::size_t k = 0; k < sup.now.size() && alone; ++k)
-      if (k != e)
-        alone = segment_distance(q, top, to_double(sup.now.vertex(k)), to_double(sup.now.vertex(k + 1))) > 2 * kNearEdge;
-    const double slack = (alone ? kNearEdge : scene.clearance) + ApproxTransform::kSlack;
-    return arm_surely_fails(c1, c2, slack, 0.0);
+    for (std::size_t k = 0; k < n && alone; ++k)
+      if (k != e) alone = segment_distance(q, top, v[k], v[(k + 1) % n]) > 2 * kNearEdge;
+    // c1, c2 each within 2 kSlack of the exact (two points in doubles each).
+    const double slack = (alone ? kNearEdge : scene.clearance) + 2 * ApproxTransform::kSlack;
+    return arm_surely_fails(c1, c2, slack, 4 * ApproxTransform::kSlack);
   }
   // Distance between segments p0-p1 and q0-q1 [mm] (doubles; 0 when they cross).
   static double segment_distance(Vec2d p0, Vec2d p1, Vec2d q0, Vec2d q1) {
@@ -947,13 +977,17 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
   Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
-    BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0};
+    BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0, {}, {}};
     s.now = s.base;
+    s.now_d = s.now.to_doubles();
+    s.now_box = s.now.bbox();
     p.bodies.push_back(std::move(s));
   }
   for (const Body& b : scene.objects) {
-    BodyState s{b.id, false, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0};
+    BodyState s{b.id, false, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0, {}, {}};
     s.now = s.base;
+    s.now_d = s.now.to_doubles();
+    s.now_box = s.now.bbox();
     p.bodies.push_back(std::move(s));
   }
   const std::vector<BodyState> initial = p.bodies;
