@@ -197,6 +197,29 @@ TEST(Planner, TimeLimitGivesInfeasibleWithReason) {
   EXPECT_EQ(p.reason, "time limit");
 }
 
+// The planner's own tests (finger disks, sweeps, their box and slab filters)
+// against the independent checker: on every regression scene the first plan
+// the planner offers passes check_plan (no checker_rejections), so no filter
+// lets a colliding finger or sweep through. A filter that is too eager shows
+// here (a finger box shrunk to 0.3 r gave 97 rejections over the set).
+TEST(Planner, RegressionPlansPassTheCheckerFirstTime) {
+  int scenes = 0;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(JIG_DATASETS) + "/regression"))
+    if (e.path().extension() == ".json" && e.path().filename().string() != "manifest.json" &&
+        e.path().filename().string() != "expected.json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const Scene s = read_scene(f);
+    const Plan plan = plan_assembly(s, {});
+    ASSERT_TRUE(plan.solved) << f;
+    EXPECT_EQ(plan.stats.checker_rejections, 0) << f;
+    EXPECT_TRUE(check_plan(s, plan).valid()) << f;
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 60);
+}
+
 TEST(Planner, BruteForceEnumerationGivesAValidPlanToo) {
   PlannerOptions o;
   o.brute = true;

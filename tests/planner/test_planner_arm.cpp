@@ -118,6 +118,7 @@ TEST(PlannerArm, ArmFiltersChangeNoMove) {
     ref.arm_filters = false;
     const Plan a = plan_assembly(s, fast), b = plan_assembly(s, ref);
     ASSERT_EQ(a.solved, b.solved) << "scene " << i;
+    EXPECT_EQ(a.stats.checker_rejections, 0) << "scene " << i;  // the filters let nothing through the checker refuses
     EXPECT_EQ(a.reason, b.reason) << "scene " << i;
     EXPECT_EQ(a.stats.tried, b.stats.tried) << "scene " << i;
     EXPECT_LE(a.stats.backtracks, b.stats.backtracks) << "scene " << i;
