@@ -561,24 +561,16 @@ struct Planner {
                              const PlanContact& contact, InsertGeometry& ig) {
     const BodyState& hb = bodies[h];
     const double r = scene.gripper.finger_radius;
-    if (!ig.built) {
-      ig.goal = X_H.apply(hb.base);
-      const CGAL::Bbox_2 hb_box = ig.goal.bbox(), sb = bodies[s].now.bbox();
-      ig.far = FT(std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
-                  std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + sp.insert_start_margin);
-      ig.dirs = insertion_directions(ig.goal, bodies[s].now);
-      ig.per_dir.assign(ig.dirs.size(), std::nullopt);
-      ig.built = true;
-    }
+    // The arm's cheap tests first (the disk tests below are exact): at pick
+    // before anything is transformed (a support phase that cleared H out of
+    // the way leaves it where its fingers may be out of reach).
+    if (!arm_cheap_ok(h, MoveRole::insert, "pick", fingers[0], fingers[1])) return std::nullopt;
     const Transform carry = X_H.compose(hb.X.inverse());  // pick frame -> goal frame
     const Vec2d mid_pick = (fingers[0] + fingers[1]) * 0.5;
     const Vec2d mid_goal = to_double(carry.apply(to_exact(mid_pick)));
     const std::array<Vec2d, 2> f_goal{to_double(carry.apply(to_exact(fingers[0]))),
                                       to_double(carry.apply(to_exact(fingers[1])))};  // contacts at the goal
-    // The arm's cheap tests first (the disk tests below are exact).
-    if (!arm_cheap_ok(h, MoveRole::insert, "pick", fingers[0], fingers[1]) ||
-        !arm_cheap_ok(h, MoveRole::insert, "goal", f_goal[0], f_goal[1]))
-      return std::nullopt;
+    if (!arm_cheap_ok(h, MoveRole::insert, "goal", f_goal[0], f_goal[1])) return std::nullopt;
     std::array<Vec2d, 2> c_goal{};
     for (int f = 0; f < 2; ++f) {
       const Vec2d n_out = outward_normal(hb.now, fingers[f]);
@@ -589,6 +581,16 @@ struct Planner {
     if (!in_workspace(mid_pick) || !in_workspace(mid_goal)) {
       reach(Stage::unreachable);
       return std::nullopt;
+    }
+    // The insertion directions (exact) once per placement, when first needed.
+    if (!ig.built) {
+      ig.goal = X_H.apply(hb.base);
+      const CGAL::Bbox_2 hb_box = ig.goal.bbox(), sb = bodies[s].now.bbox();
+      ig.far = FT(std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
+                  std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + sp.insert_start_margin);
+      ig.dirs = insertion_directions(ig.goal, bodies[s].now);
+      ig.per_dir.assign(ig.dirs.size(), std::nullopt);
+      ig.built = true;
     }
     for (std::size_t k = 0; k < ig.dirs.size(); ++k) {
       if (expired()) return std::nullopt;
@@ -660,9 +662,20 @@ struct Planner {
     }
     if (!it->second.ok) return std::nullopt;
     bodies = it->second.after;
-    std::vector<Move> moves = it->second.moves;
     const int held_go = GraspProblem::held_object(role);
     const int h = index(gp.object_id(held_go));
+    // insert()'s first test, the arm at H's pick, in doubles first: a support
+    // phase that cleared H out of the way may have left it out of reach.
+    if (opt.arm && opt.arm_filters) {
+      const PickFrame& pf = pick_frame(moved_pick_frames[role_index(role)], role, h);
+      if (arm_filter_refuses(*pf.approx, g.p[0], g.p[1])) {
+        arm_cheap_ok(h, MoveRole::insert, "pick", (*pf.approx)(g.p[0]), (*pf.approx)(g.p[1]));
+        reach(Stage::blocked);  // as when insert() fails
+        bodies = initial;
+        return std::nullopt;
+      }
+    }
+    std::vector<Move> moves = it->second.moves;
     const Transform X_H = X.compose(Transform::from_pose(gp.pose(held_go)));
     const PlanContact contact{bodies[support].id, to_double(sX)};
     // Insert move of H with the grasp's fingers, mapped to H's pick pose.
@@ -870,14 +883,18 @@ struct Planner {
     std::optional<ApproxTransform> approx;  // X in doubles (for the arm's double filter)
   };
   std::array<PickFrame, 2> pick_frames;  // per role_index
-  bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
-    const int held_go = GraspProblem::held_object(role);
-    PickFrame& pf = pick_frames[role_index(role)];
+  // pf made current for H's pose (bodies[h].version).
+  const PickFrame& pick_frame(PickFrame& pf, Role role, int h) const {
     if (pf.version != bodies[h].version) {
-      pf.X = bodies[h].X.compose(Transform::from_pose(gp.pose(held_go)).inverse());
+      pf.X = bodies[h].X.compose(Transform::from_pose(gp.pose(GraspProblem::held_object(role))).inverse());
       pf.approx.emplace(pf.X);
       pf.version = bodies[h].version;
     }
+    return pf;
+  }
+  std::array<PickFrame, 2> moved_pick_frames;  // per role_index: H where a support phase left it
+  bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
+    const PickFrame& pf = pick_frame(pick_frames[role_index(role)], role, h);
     const Transform& pick = pf.X;
     // The arm's test in doubles first, as at the goal.
     if (opt.arm && opt.arm_filters && arm_filter_refuses(*pf.approx, g.p[0], g.p[1])) {
@@ -975,7 +992,7 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   const GraspProblem gp = GraspProblem::from_scene(scene, go);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0, {}, {}};
     s.now = s.base;
