@@ -252,3 +252,23 @@ TEST(DetectSteps, DetectorKeptBetweenFramesGivesDetectsResults) {
     for (std::size_t k = 0; k < kept.size(); ++k) expect_same_detection(kept[k], want[k], fmt::format("kept frame {}", k));
   }
 }
+
+// The row-run dilation and erosion by OpenCV's elliptic disks against cv::dilate / cv::erode,
+// on random masks (blobs, noise, all-inside, one-pixel rows and columns), radii 0..9 and one large.
+TEST(DetectSteps, DiskMorphologyMatchesOpenCV) {
+  std::mt19937 rng(20261224);
+  int checked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const cv::Mat m = random_mask(rng, i % 10 == 0 ? 6 : 90);
+    const int r = i % 50 == 0 ? 40 : i % 10;
+    cv::Mat fast(m.size(), CV_8U), ref;
+    vision::detail::dilate_disk(m, fast, r);
+    vision::detail::dilate_disk_reference(m, ref, r);
+    ASSERT_TRUE(same_mat(fast, ref)) << "dilate case " << i << " r " << r << " " << m.cols << "x" << m.rows;
+    vision::detail::erode_disk(m, fast, r);
+    vision::detail::erode_disk_reference(m, ref, r);
+    ASSERT_TRUE(same_mat(fast, ref)) << "erode case " << i << " r " << r << " " << m.cols << "x" << m.rows;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3000);
+}

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <random>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -35,7 +36,16 @@ double BackgroundModel::bin_value(int b, int g, int r) const {
 
 double BackgroundModel::value_threshold(double sigma) { return std::exp(-0.5 * sigma * sigma); }
 
+// The last table foreground_table() made, for its (sigma, shadow floor).
+struct BackgroundModel::TableCache {
+  std::mutex m;
+  bool valid = false;
+  double sigma = 0, shadow_floor = 0;
+  std::vector<unsigned char> fg;
+};
+
 void BackgroundModel::build_table() {
+  table_cache_ = std::make_shared<TableCache>();
   icov_ = cov_.inv(cv::DECOMP_CHOLESKY);
   table_.assign(static_cast<std::size_t>(bins_) * bins_ * bins_, 0.0);
   const double w = 256.0 / bins_;
@@ -396,6 +406,24 @@ double BackgroundModel::colour_distance(const cv::Vec3d& x, double floor) const 
 
 std::vector<unsigned char> BackgroundModel::foreground_table(double sigma, double shadow_floor) const {
   check_foreground_args(sigma, shadow_floor);
+  if (table_cache_) {
+    {
+      const std::lock_guard<std::mutex> lock(table_cache_->m);
+      if (table_cache_->valid && table_cache_->sigma == sigma && table_cache_->shadow_floor == shadow_floor)
+        return table_cache_->fg;
+    }
+    std::vector<unsigned char> fg = foreground_table_uncached(sigma, shadow_floor);
+    const std::lock_guard<std::mutex> lock(table_cache_->m);
+    table_cache_->valid = true;
+    table_cache_->sigma = sigma;
+    table_cache_->shadow_floor = shadow_floor;
+    table_cache_->fg = fg;
+    return fg;
+  }
+  return foreground_table_uncached(sigma, shadow_floor);
+}
+
+std::vector<unsigned char> BackgroundModel::foreground_table_uncached(double sigma, double shadow_floor) const {
   const double thr = value_threshold(sigma);
   std::vector<unsigned char> fg(table_.size());
   if (shadow_floor >= 1) {

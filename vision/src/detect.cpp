@@ -83,6 +83,13 @@ struct ObjectScratch {
   cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp, lab2;
 };
 
+// A detection's buffers: the image-sized ones (reused when the caller no longer holds the
+// last Detection's foreground and labels, see detail::reuse) and the objects' scratch.
+struct Buffers {
+  cv::Mat fg, tmp, labels;
+  ObjectScratch s;
+};
+
 // Largest external contour of a binary image.
 std::vector<cv::Point> largest_contour(const cv::Mat& bin) {
   std::vector<std::vector<cv::Point>> cs;
@@ -108,12 +115,13 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& comp, con
   const cv::Size sz = roi.size();
   cv::Mat inner = view(s.inner, sz, CV_8U), near = view(s.near, sz, CV_8U), far = view(s.far, sz, CV_8U),
           others_grown = view(s.grown, sz, CV_8U), allowed = view(s.allowed, sz, CV_8U), ring = view(s.ring, sz, CV_8U);
-  cv::erode(comp, inner, disk(kInnerErode));
+  // cv::erode / cv::dilate by disk(r), from the masks' row runs (detail::dilate_disk).
+  detail::erode_disk(comp, inner, kInnerErode);
   const cv::Mat& inner_used = cv::countNonZero(inner) < 5 ? comp : inner;
-  cv::dilate(comp, near, disk(kRingNear));
-  cv::dilate(comp, far, disk(kRingFar));
-  cv::dilate(others, others_grown, disk(1));
-  cv::dilate(comp, allowed, disk(kAllowedDilate));
+  detail::dilate_disk(comp, near, kRingNear);
+  detail::dilate_disk(comp, far, kRingFar);
+  detail::dilate_disk(others, others_grown, 1);
+  detail::dilate_disk(comp, allowed, kAllowedDilate);
   // The field where it is read: within `far` (the ring, the allowed region and one pixel
   // around it); everywhere for the raster reference, which samples around its band.
   cv::Mat f = view(s.f, sz, CV_32F);
@@ -333,11 +341,28 @@ struct Detector::Impl {
   bool region_from_model = false;
   cv::Mat near_outside;              // pixels next to the region's outside (8-neighbours)
   cv::Mat k_open, k_close;
-  cv::Mat fg, tmp, labels;           // image-sized buffers, reused
-  ObjectScratch s;
+  Buffers own;
+  // The Detector's own buffers; vision::detect()'s are its thread's (kept between calls: fresh
+  // image-sized buffers cost page faults on every call, and detail::reuse never overwrites a
+  // Detection the caller still holds).
+  Buffers& buf;
+  cv::Mat &fg, &tmp, &labels;
+  ObjectScratch& s;
+
+  static Buffers& thread_buffers() {
+    thread_local Buffers b;
+    return b;
+  }
 
   Impl(const BackgroundModel& m, const calib::Calibration* c, const DetectParams& params, bool copy)
-      : owned(copy ? std::optional<BackgroundModel>(m) : std::nullopt), model(copy ? *owned : m), p(params) {
+      : owned(copy ? std::optional<BackgroundModel>(m) : std::nullopt),
+        model(copy ? *owned : m),
+        p(params),
+        buf(copy ? own : thread_buffers()),
+        fg(buf.fg),
+        tmp(buf.tmp),
+        labels(buf.labels),
+        s(buf.s) {
     if (c) cal = *c;
     if (p.upsample < 1 || p.upsample > 8) throw InputError(fmt::format("upsample {} not in [1, 8]", p.upsample));
     if (!(p.threshold_sigma > 0 && p.threshold_sigma <= kMaxThresholdSigma))
@@ -489,7 +514,7 @@ void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& cloc
   bool merge_warned = false;
   {
     cv::Mat er = detail::view(s.tmp, sz, CV_8U);
-    cv::erode(comp, er, disk(kMergeErode));
+    detail::erode_disk(comp, er, kMergeErode);  // cv::erode by disk(kMergeErode)
     cv::Mat& lab2 = s.lab2;
     const int m = cv::connectedComponents(er, lab2, 8, CV_32S, cv::CCL_BBDT);
     std::vector<int> part_area(static_cast<std::size_t>(m), 0);

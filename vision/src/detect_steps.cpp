@@ -234,6 +234,101 @@ float masked_median(const cv::Mat& f, const cv::Mat& mask) {
   return from_ordered_bits(keys[0]);
 }
 
+namespace {
+
+// Half-widths of the rows of the disk kernel of radius r (row dy + r for dy in [-r, r]):
+// OpenCV's MORPH_ELLIPSE kernel, each of whose rows is one run centred on the anchor column.
+const std::vector<int>& disk_half_widths(int r) {
+  CV_Assert(r >= 0 && r <= 100);
+  thread_local std::vector<std::vector<int>> cache;
+  if (cache.size() <= static_cast<std::size_t>(r)) cache.resize(static_cast<std::size_t>(r) + 1);
+  std::vector<int>& w = cache[static_cast<std::size_t>(r)];
+  if (w.empty()) {
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1});
+    for (int y = 0; y < k.rows; ++y) {
+      const unsigned char* row = k.ptr<unsigned char>(y);
+      int first = -1, last = -1;
+      for (int x = 0; x < k.cols; ++x)
+        if (row[x]) {
+          if (first < 0) first = x;
+          last = x;
+        }
+      // One centred run a row (what the fill below assumes); checked, not hoped for.
+      CV_Assert(first >= 0 && first + last == 2 * r);
+      for (int x = first; x <= last; ++x) CV_Assert(row[x]);
+      w.push_back(r - first);
+    }
+  }
+  return w;
+}
+
+// dst = the dilation of {pixels of src whose (src != 0) differs from `invert`} (outside: none),
+// written as 255 (0 when inverted) on 0 (255 when inverted).
+void fill_runs(const cv::Mat& src, cv::Mat& dst, int r, bool invert) {
+  CV_Assert(src.type() == CV_8U && src.isContinuous());
+  CV_Assert(dst.type() == CV_8U && dst.size() == src.size() && dst.isContinuous() && dst.data != src.data);
+  const std::vector<int>& hw = disk_half_widths(r);
+  const int W = src.cols, H = src.rows;
+  // Runs [a, b) of each row: row y's in runs[start[y], start[y + 1]).
+  thread_local std::vector<std::pair<int, int>> runs;
+  thread_local std::vector<int> start;
+  runs.clear();
+  start.assign(static_cast<std::size_t>(H) + 1, 0);
+  const std::uint64_t skip = invert ? ~std::uint64_t{0} : 0;  // 8 pixels at a time where no run is
+  for (int y = 0; y < H; ++y) {
+    start[static_cast<std::size_t>(y)] = static_cast<int>(runs.size());
+    const unsigned char* p = src.ptr<unsigned char>(y);
+    int x = 0;
+    while (x < W) {
+      if (x + 8 <= W) {
+        std::uint64_t w;
+        std::memcpy(&w, p + x, 8);
+        if (w == skip) {
+          x += 8;
+          continue;
+        }
+      }
+      if ((p[x] != 0) == invert) {
+        ++x;
+        continue;
+      }
+      const int a = x;
+      while (x < W && (p[x] != 0) != invert) ++x;
+      runs.emplace_back(a, x);
+    }
+  }
+  start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
+  const unsigned char on = invert ? 0 : 255;
+  std::memset(dst.data, invert ? 255 : 0, static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
+  for (int y = 0; y < H; ++y) {  // source row y reaches the output rows y - dy
+    const int b0 = start[static_cast<std::size_t>(y)], b1 = start[static_cast<std::size_t>(y) + 1];
+    if (b0 == b1) continue;
+    for (int dy = -r; dy <= r; ++dy) {
+      const int Y = y - dy;
+      if (Y < 0 || Y >= H) continue;
+      const int w = hw[static_cast<std::size_t>(dy + r)];
+      unsigned char* o = dst.ptr<unsigned char>(Y);
+      for (int i = b0; i < b1; ++i) {
+        const int lo = std::max(0, runs[static_cast<std::size_t>(i)].first - w);
+        const int hi = std::min(W, runs[static_cast<std::size_t>(i)].second + w);
+        std::memset(o + lo, on, static_cast<std::size_t>(hi - lo));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) { fill_runs(src, dst, r, false); }
+void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) { fill_runs(src, dst, r, true); }
+
+void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r) {
+  cv::dilate(src, dst, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
+}
+void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r) {
+  cv::erode(src, dst, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
+}
+
 float masked_median_reference(const cv::Mat& f, const cv::Mat& mask) {
   std::vector<float> v;
   for (int y = 0; y < f.rows; ++y) {

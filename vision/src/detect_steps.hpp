@@ -43,4 +43,18 @@ float masked_median(const cv::Mat& f, const cv::Mat& mask);
 // Reference: std::nth_element.
 float masked_median_reference(const cv::Mat& f, const cv::Mat& mask);
 
+// cv::dilate / cv::erode of a 0/255 mask (CV_8U, continuous) by the disk
+// cv::getStructuringElement(cv::MORPH_ELLIPSE, {2r + 1, 2r + 1}), OpenCV's default border
+// (outside counts as 0 for the dilation, as 255 for the erosion), into `dst` (src's size,
+// CV_8U, continuous, not src), from the rows' runs: each run of a source row, widened by the
+// kernel's half-width on each kernel row, is filled into the output rows it reaches
+// (an erosion is the complement of the dilation of the complement). O(runs * (2r + 1)) fills
+// where OpenCV's general filter takes O(area * kernel pixels): an object's compact mask has
+// one or two runs a row. r in [0, 100].
+void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r);
+void erode_disk(const cv::Mat& src, cv::Mat& dst, int r);
+// References: cv::dilate / cv::erode with that kernel.
+void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
+void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
+
 }  // namespace jig::vision::detail

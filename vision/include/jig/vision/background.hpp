@@ -21,6 +21,7 @@
 // The model keeps the mask it was learnt with (the sheet's region in the
 // image): `jig scene` looks only there unless told otherwise.
 #include <filesystem>
+#include <memory>
 #include <opencv2/core/mat.hpp>
 #include <string>
 #include <vector>
@@ -108,6 +109,8 @@ class BackgroundModel {
   cv::Mat foreground(const cv::Mat& bgr, double sigma, double shadow_floor = 1.0) const;
   // The per-bin decisions foreground() looks up: bins()^3 bytes, index (b * bins + g) * bins + r
   // (bin indices), 255 where the bin is foreground. Same preconditions and throws as foreground().
+  // The last table made is kept (shared by the model's copies, behind a mutex): asking again for
+  // the same sigma and shadow floor copies it instead of computing it (what each detect() asks).
   std::vector<unsigned char> foreground_table(double sigma, double shadow_floor = 1.0) const;
   // foreground() with a table from this model's foreground_table(), into `out` (CV_8U, the image's
   // size; its memory is reused when it already has that size and type and is not shared).
@@ -126,6 +129,7 @@ class BackgroundModel {
 
  private:
   void build_table();
+  std::vector<unsigned char> foreground_table_uncached(double sigma, double shadow_floor) const;
   int bins_ = 32;
   cv::Vec3d mean_;
   cv::Matx33d cov_, icov_;
@@ -133,6 +137,8 @@ class BackgroundModel {
   cv::Mat mask_;
   std::vector<std::string> warnings_;
   double outlier_fraction_ = 0.0, bimodality_ = 0.0;
+  struct TableCache;  // the last foreground_table() (background.cpp)
+  std::shared_ptr<TableCache> table_cache_;  // made by build_table(): the model does not change after
   std::vector<double> table_;  // bins^3, index (b * bins + g) * bins + r (double: exp(-d^2/2) underflows float past 13 sigma)
 };
 
