@@ -272,3 +272,50 @@ TEST(DetectSteps, DiskMorphologyMatchesOpenCV) {
   }
   EXPECT_EQ(checked, 3000);
 }
+
+// The runs made once and filled several times (as detect() does) against cv::dilate / cv::erode;
+// masks with values other than 255 count as inside too (row_runs' byte-by-byte path).
+TEST(DetectSteps, RowRunsFilledMatchOpenCV) {
+  std::mt19937 rng(77);
+  for (int i = 0; i < 1000; ++i) {
+    cv::Mat m = random_mask(rng, 70);
+    if (i % 3 == 0)  // some inside pixels 1..254
+      for (auto it = m.begin<uchar>(); it != m.end<uchar>(); ++it)
+        if (*it && rng() % 3 == 0) *it = static_cast<uchar>(1 + rng() % 254);
+    vision::detail::RowRuns runs, gaps;
+    vision::detail::row_runs(m, runs);
+    vision::detail::complement_runs(runs, gaps);
+    const cv::Mat bin = m != 0;  // OpenCV's reference on the 0/255 mask
+    for (const int r : {1, 2, 3, 4, 6}) {
+      cv::Mat fast(m.size(), CV_8U), ref;
+      vision::detail::fill_dilation(runs, fast, r, false);
+      vision::detail::dilate_disk_reference(bin, ref, r);
+      ASSERT_TRUE(same_mat(fast, ref)) << "dilate case " << i << " r " << r;
+      vision::detail::fill_dilation(gaps, fast, r, true);
+      vision::detail::erode_disk_reference(bin, ref, r);
+      ASSERT_TRUE(same_mat(fast, ref)) << "erode case " << i << " r " << r;
+    }
+  }
+}
+
+// Frame-sized masks (where OpenCV's BBDT runs in parallel stripes with its default threads):
+// the run labels against cv::connectedComponents with 1 thread and with the default.
+TEST(DetectSteps, RunLabelsMatchBbdtOnFrameSizedMasks) {
+  std::mt19937 rng(1280800);
+  const int saved = cv::getNumThreads();
+  for (int k = 0; k < 60; ++k) {
+    cv::Mat fg = random_mask(rng, 1300);
+    for (int i = 0; i < 2000; ++i)  // specks everywhere: many components, many first blocks
+      fg.at<uchar>(static_cast<int>(rng() % static_cast<unsigned>(fg.rows)), static_cast<int>(rng() % static_cast<unsigned>(fg.cols))) = 255;
+    cv::Mat fast, ref;
+    std::vector<char> at_edge;
+    const auto stats = vision::detail::label_components(fg, fast, cv::Mat(), &at_edge);
+    for (const int threads : {1, saved}) {
+      cv::setNumThreads(threads);
+      const int n = cv::connectedComponents(fg, ref, 8, CV_32S, cv::CCL_BBDT);
+      EXPECT_EQ(static_cast<int>(stats.size()), n - 1) << "case " << k;
+      ASSERT_TRUE(same_mat(fast, ref)) << "case " << k << " threads " << threads << " " << fg.cols << "x" << fg.rows;
+    }
+    cv::setNumThreads(saved);
+  }
+}

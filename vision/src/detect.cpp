@@ -81,6 +81,7 @@ Vec2d inside_pixel(const cv::Mat& comp, const cv::Rect& roi, const cv::Rect& box
 // Scratch buffers of one object's steps (grown as needed, kept by the Detector).
 struct ObjectScratch {
   cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp, lab2;
+  detail::RowRuns comp_runs, comp_gaps;  // comp's row runs and their complement
 };
 
 // A detection's buffers: the image-sized ones (reused when the caller no longer holds the
@@ -115,13 +116,13 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& comp, con
   const cv::Size sz = roi.size();
   cv::Mat inner = view(s.inner, sz, CV_8U), near = view(s.near, sz, CV_8U), far = view(s.far, sz, CV_8U),
           others_grown = view(s.grown, sz, CV_8U), allowed = view(s.allowed, sz, CV_8U), ring = view(s.ring, sz, CV_8U);
-  // cv::erode / cv::dilate by disk(r), from the masks' row runs (detail::dilate_disk).
-  detail::erode_disk(comp, inner, kInnerErode);
+  // cv::erode / cv::dilate by disk(r), from the component's row runs (detail::dilate_disk).
+  detail::fill_dilation(s.comp_gaps, inner, kInnerErode, true);
   const cv::Mat& inner_used = cv::countNonZero(inner) < 5 ? comp : inner;
-  detail::dilate_disk(comp, near, kRingNear);
-  detail::dilate_disk(comp, far, kRingFar);
+  detail::fill_dilation(s.comp_runs, near, kRingNear, false);
+  detail::fill_dilation(s.comp_runs, far, kRingFar, false);
   detail::dilate_disk(others, others_grown, 1);
-  detail::dilate_disk(comp, allowed, kAllowedDilate);
+  detail::fill_dilation(s.comp_runs, allowed, kAllowedDilate, false);
   // The field where it is read: within `far` (the ring, the allowed region and one pixel
   // around it); everywhere for the raster reference, which samples around its band.
   cv::Mat f = view(s.f, sz, CV_32F);
@@ -481,6 +482,9 @@ void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& cloc
       b[x] = v == 0 ? 255 : 0;
     }
   }
+  // comp's row runs and their gaps: its dilations and erosions below (and in subpixel_contour) fill them.
+  detail::row_runs(comp, s.comp_runs);
+  detail::complement_runs(s.comp_runs, s.comp_gaps);
   const bool at_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
   std::string reason;
   if (area > max_area)
@@ -514,7 +518,7 @@ void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& cloc
   bool merge_warned = false;
   {
     cv::Mat er = detail::view(s.tmp, sz, CV_8U);
-    detail::erode_disk(comp, er, kMergeErode);  // cv::erode by disk(kMergeErode)
+    detail::fill_dilation(s.comp_gaps, er, kMergeErode, true);  // cv::erode by disk(kMergeErode)
     cv::Mat& lab2 = s.lab2;
     const int m = cv::connectedComponents(er, lab2, 8, CV_32S, cv::CCL_BBDT);
     std::vector<int> part_area(static_cast<std::size_t>(m), 0);

@@ -17,42 +17,89 @@ namespace jig::vision::detail {
 std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
                                              std::vector<char>* at_edge) {
   CV_Assert(fg.type() == CV_8U);
+  CV_Assert(edge.empty() || (edge.type() == CV_8U && edge.size() == fg.size()));
   reuse(labels, fg.size(), CV_32S);
-  const int n = cv::connectedComponents(fg, labels, 8, CV_32S, cv::CCL_BBDT);
+  // The foreground's row runs, joined (union-find, the smaller index the root) with the
+  // 8-connected runs of the row above.
+  thread_local RowRuns rr;
+  thread_local std::vector<int> parent;
+  row_runs(fg, rr);
+  const std::size_t nr = rr.runs.size();
+  parent.resize(nr);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int i) {
+    while (parent[static_cast<std::size_t>(i)] != i) {
+      parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+      i = parent[static_cast<std::size_t>(i)];
+    }
+    return i;
+  };
+  for (int y = 1; y < fg.rows; ++y) {
+    int j = rr.start[static_cast<std::size_t>(y) - 1];
+    const int j1 = rr.start[static_cast<std::size_t>(y)];
+    for (int i = j1; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
+      const auto [a, b] = rr.runs[static_cast<std::size_t>(i)];
+      while (j < j1 && rr.runs[static_cast<std::size_t>(j)].second < a) ++j;  // ends left of a - 1
+      for (int k = j; k < j1 && rr.runs[static_cast<std::size_t>(k)].first <= b; ++k) {  // [c, d) touches [a, b)
+        const int ra = find(i), rb = find(k);
+        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+      }
+    }
+  }
+  // cv::CCL_BBDT's numbering: components in the order of their first 2x2 block (pairs of rows,
+  // pairs of columns) in raster order, where BBDT makes each component's first provisional label.
+  thread_local std::vector<int> comp_of, order;
+  thread_local std::vector<std::pair<int, int>> first;  // per root: (block row, block column) of its first block
+  comp_of.assign(nr, -1);
+  first.clear();
+  order.clear();
+  for (int y = 0; y < fg.rows; ++y)
+    for (int i = rr.start[static_cast<std::size_t>(y)]; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
+      const int r = find(i);
+      const std::pair<int, int> key{y >> 1, rr.runs[static_cast<std::size_t>(i)].first >> 1};
+      if (comp_of[static_cast<std::size_t>(r)] < 0) {
+        comp_of[static_cast<std::size_t>(r)] = static_cast<int>(first.size());
+        first.push_back(key);
+      } else if (key < first[static_cast<std::size_t>(comp_of[static_cast<std::size_t>(r)])]) {
+        first[static_cast<std::size_t>(comp_of[static_cast<std::size_t>(r)])] = key;
+      }
+    }
+  const int n = static_cast<int>(first.size());
+  order.resize(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return first[static_cast<std::size_t>(a)] < first[static_cast<std::size_t>(b)]; });
+  thread_local std::vector<int> label_of;  // per component index: its label
+  label_of.resize(static_cast<std::size_t>(n));
+  for (int l = 0; l < n; ++l) label_of[static_cast<std::size_t>(order[static_cast<std::size_t>(l)])] = l + 1;
   struct Acc {
     int left = INT_MAX, top = INT_MAX, right = -1, bottom = -1, area = 0;
     std::uint64_t sx = 0, sy = 0;  // exact sums, as connectedComponentsWithStats' integrals
   };
-  std::vector<Acc> acc(static_cast<std::size_t>(std::max(0, n - 1)));
-  if (at_edge) at_edge->assign(static_cast<std::size_t>(std::max(1, n)), 0);
+  std::vector<Acc> acc(static_cast<std::size_t>(n));
+  if (at_edge) at_edge->assign(static_cast<std::size_t>(n) + 1, 0);
   for (int y = 0; y < fg.rows; ++y) {
-    const unsigned char* f = fg.ptr<unsigned char>(y);
-    const int* lab = labels.ptr<int>(y);
+    int* lab = labels.ptr<int>(y);
+    std::memset(lab, 0, sizeof(int) * static_cast<std::size_t>(fg.cols));
     const unsigned char* e = edge.empty() ? nullptr : edge.ptr<unsigned char>(y);
-    int x = 0;
-    while (x < fg.cols) {
-      // Background 8 pixels at a time (most of an image).
-      if (x + 8 <= fg.cols) {
-        std::uint64_t w;
-        std::memcpy(&w, f + x, 8);
-        if (w == 0) {
-          x += 8;
-          continue;
-        }
-      }
-      if (f[x]) {
-        const int l = lab[x];
-        Acc& a = acc[static_cast<std::size_t>(l - 1)];
-        a.left = std::min(a.left, x);
-        a.right = std::max(a.right, x);
-        a.top = std::min(a.top, y);
-        a.bottom = std::max(a.bottom, y);
-        ++a.area;
-        a.sx += static_cast<std::uint64_t>(x);
-        a.sy += static_cast<std::uint64_t>(y);
-        if (e && e[x]) (*at_edge)[static_cast<std::size_t>(l)] = 1;
-      }
-      ++x;
+    for (int i = rr.start[static_cast<std::size_t>(y)]; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
+      const auto [a, b] = rr.runs[static_cast<std::size_t>(i)];
+      const int l = label_of[static_cast<std::size_t>(comp_of[static_cast<std::size_t>(find(i))])];
+      std::fill(lab + a, lab + b, l);
+      Acc& s = acc[static_cast<std::size_t>(l - 1)];
+      s.left = std::min(s.left, a);
+      s.right = std::max(s.right, b - 1);
+      s.top = std::min(s.top, y);
+      s.bottom = std::max(s.bottom, y);
+      const int len = b - a;
+      s.area += len;
+      s.sx += static_cast<std::uint64_t>(a + b - 1) * static_cast<std::uint64_t>(len) / 2;  // a + ... + (b - 1)
+      s.sy += static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(len);
+      if (e && !(*at_edge)[static_cast<std::size_t>(l)])
+        for (int x = a; x < b; ++x)
+          if (e[x]) {
+            (*at_edge)[static_cast<std::size_t>(l)] = 1;
+            break;
+          }
     }
   }
   std::vector<ComponentStats> out(acc.size());
@@ -262,46 +309,60 @@ const std::vector<int>& disk_half_widths(int r) {
   return w;
 }
 
-// dst = the dilation of {pixels of src whose (src != 0) differs from `invert`} (outside: none),
-// written as 255 (0 when inverted) on 0 (255 when inverted).
-void fill_runs(const cv::Mat& src, cv::Mat& dst, int r, bool invert) {
-  CV_Assert(src.type() == CV_8U && src.isContinuous());
-  CV_Assert(dst.type() == CV_8U && dst.size() == src.size() && dst.isContinuous() && dst.data != src.data);
-  const std::vector<int>& hw = disk_half_widths(r);
+}  // namespace
+
+void row_runs(const cv::Mat& src, RowRuns& out) {
+  CV_Assert(src.type() == CV_8U);
   const int W = src.cols, H = src.rows;
-  // Runs [a, b) of each row: row y's in runs[start[y], start[y + 1]).
-  thread_local std::vector<std::pair<int, int>> runs;
-  thread_local std::vector<int> start;
-  runs.clear();
-  start.assign(static_cast<std::size_t>(H) + 1, 0);
-  const std::uint64_t skip = invert ? ~std::uint64_t{0} : 0;  // 8 pixels at a time where no run is
+  out.width = W;
+  out.height = H;
+  out.runs.clear();
+  out.start.assign(static_cast<std::size_t>(H) + 1, 0);
   for (int y = 0; y < H; ++y) {
-    start[static_cast<std::size_t>(y)] = static_cast<int>(runs.size());
+    out.start[static_cast<std::size_t>(y)] = static_cast<int>(out.runs.size());
     const unsigned char* p = src.ptr<unsigned char>(y);
     int x = 0;
     while (x < W) {
-      if (x + 8 <= W) {
-        std::uint64_t w;
-        std::memcpy(&w, p + x, 8);
-        if (w == skip) {
-          x += 8;
-          continue;
-        }
-      }
-      if ((p[x] != 0) == invert) {
-        ++x;
-        continue;
-      }
+      // Outside a run (0s) and inside one (255s), 8 pixels at a time where all are alike.
+      std::uint64_t w;
+      while (x + 8 <= W && (std::memcpy(&w, p + x, 8), w == 0)) x += 8;
+      while (x < W && !p[x]) ++x;
+      if (x == W) break;
       const int a = x;
-      while (x < W && (p[x] != 0) != invert) ++x;
-      runs.emplace_back(a, x);
+      while (x + 8 <= W && (std::memcpy(&w, p + x, 8), w == ~std::uint64_t{0})) x += 8;  // 255s (other values: byte by byte)
+      while (x < W && p[x]) ++x;
+      out.runs.emplace_back(a, x);
     }
   }
-  start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
+  out.start[static_cast<std::size_t>(H)] = static_cast<int>(out.runs.size());
+}
+
+void complement_runs(const RowRuns& in, RowRuns& out) {
+  out.width = in.width;
+  out.height = in.height;
+  out.runs.clear();
+  out.start.assign(static_cast<std::size_t>(in.height) + 1, 0);
+  for (int y = 0; y < in.height; ++y) {
+    out.start[static_cast<std::size_t>(y)] = static_cast<int>(out.runs.size());
+    int x = 0;
+    for (int i = in.start[static_cast<std::size_t>(y)]; i < in.start[static_cast<std::size_t>(y) + 1]; ++i) {
+      const auto [a, b] = in.runs[static_cast<std::size_t>(i)];
+      if (a > x) out.runs.emplace_back(x, a);
+      x = b;
+    }
+    if (x < in.width) out.runs.emplace_back(x, in.width);
+  }
+  out.start[static_cast<std::size_t>(in.height)] = static_cast<int>(out.runs.size());
+}
+
+void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert) {
+  const int W = runs.width, H = runs.height;
+  CV_Assert(dst.type() == CV_8U && dst.cols == W && dst.rows == H && dst.isContinuous());
+  const std::vector<int>& hw = disk_half_widths(r);
   const unsigned char on = invert ? 0 : 255;
   std::memset(dst.data, invert ? 255 : 0, static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
   for (int y = 0; y < H; ++y) {  // source row y reaches the output rows y - dy
-    const int b0 = start[static_cast<std::size_t>(y)], b1 = start[static_cast<std::size_t>(y) + 1];
+    const int b0 = runs.start[static_cast<std::size_t>(y)], b1 = runs.start[static_cast<std::size_t>(y) + 1];
     if (b0 == b1) continue;
     for (int dy = -r; dy <= r; ++dy) {
       const int Y = y - dy;
@@ -309,18 +370,27 @@ void fill_runs(const cv::Mat& src, cv::Mat& dst, int r, bool invert) {
       const int w = hw[static_cast<std::size_t>(dy + r)];
       unsigned char* o = dst.ptr<unsigned char>(Y);
       for (int i = b0; i < b1; ++i) {
-        const int lo = std::max(0, runs[static_cast<std::size_t>(i)].first - w);
-        const int hi = std::min(W, runs[static_cast<std::size_t>(i)].second + w);
+        const int lo = std::max(0, runs.runs[static_cast<std::size_t>(i)].first - w);
+        const int hi = std::min(W, runs.runs[static_cast<std::size_t>(i)].second + w);
         std::memset(o + lo, on, static_cast<std::size_t>(hi - lo));
       }
     }
   }
 }
 
-}  // namespace
-
-void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) { fill_runs(src, dst, r, false); }
-void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) { fill_runs(src, dst, r, true); }
+void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) {
+  thread_local RowRuns runs;
+  row_runs(src, runs);
+  CV_Assert(dst.data != src.data);
+  fill_dilation(runs, dst, r, false);
+}
+void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) {
+  thread_local RowRuns runs, gaps;
+  row_runs(src, runs);
+  complement_runs(runs, gaps);
+  CV_Assert(dst.data != src.data);
+  fill_dilation(gaps, dst, r, true);
+}
 
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r) {
   cv::dilate(src, dst, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));

@@ -4,6 +4,7 @@
 // reference on seeded random inputs).
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
+#include <utility>
 #include <vector>
 
 #include "jig/core/types.hpp"
@@ -18,10 +19,12 @@ struct ComponentStats {
 };
 
 // Labels (CV_32S, 8-connected, cv::CCL_BBDT's numbering) of `fg` (CV_8U) into `labels`
-// (reused), and each label's statistics (index l - 1 for label l): labels alone, then one
-// pass over the foreground pixels, where connectedComponentsWithStats updates statistics
-// at every pixel, label 0 included. With `edge` (CV_8U, fg's size, may be empty), the
-// flags per label (index l) of components with a pixel where edge is non-zero.
+// (reused), and each label's statistics (index l - 1 for label l), from the rows' runs of
+// foreground (8 pixels at a time through the background): runs joined by union-find with
+// the touching runs of the row above, numbered as BBDT numbers (by each component's first
+// 2x2 block in raster order), statistics and labels written per run. With `edge` (CV_8U,
+// fg's size, may be empty), the flags per label (index l) of components with a pixel where
+// edge is non-zero.
 std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
                                              std::vector<char>* at_edge);
 // Reference: cv::connectedComponentsWithStats(fg, labels, ..., 8, CV_32S, cv::CCL_BBDT).
@@ -53,6 +56,17 @@ float masked_median_reference(const cv::Mat& f, const cv::Mat& mask);
 // one or two runs a row. r in [0, 100].
 void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r);
 void erode_disk(const cv::Mat& src, cv::Mat& dst, int r);
+// The same from a mask's runs made once (several dilations of one mask): runs of the
+// non-zero pixels of each row; their complement (the erosion's); the dilation of the
+// runs (inverted: the erosion of the mask whose gaps they are) into dst (runs' size).
+struct RowRuns {
+  int width = 0, height = 0;
+  std::vector<std::pair<int, int>> runs;  // [a, b) of row y: runs[start[y] .. start[y + 1])
+  std::vector<int> start;
+};
+void row_runs(const cv::Mat& src, RowRuns& out);
+void complement_runs(const RowRuns& in, RowRuns& out);
+void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert);
 // References: cv::dilate / cv::erode with that kernel.
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
