@@ -14,6 +14,7 @@
 #include "detect_steps.hpp"  // vision/src
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
+#include "jig/vision/iso_contour.hpp"
 #include "jig/vision/render.hpp"
 #include "synthetic_cases.hpp"  // vision/tools
 
@@ -318,4 +319,39 @@ TEST(DetectSteps, RunLabelsMatchBbdtOnFrameSizedMasks) {
     }
     cv::setNumThreads(saved);
   }
+}
+
+// Marching squares skipping 8 cells at a time where all corners agree, against visiting
+// every cell: the same loops, point for point, on random fields (blurred masks: wide
+// all-inside and all-outside areas, and noise), levels and allowed masks.
+TEST(DetectSteps, IsoLoopsSkippingCellsAsEveryCell) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0, 1);
+  int loops = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const cv::Mat m = random_mask(rng, k % 10 == 0 ? 12 : 120);
+    cv::Mat f;
+    m.convertTo(f, CV_32F, 1.0 / 255.0);
+    if (u(rng) < 0.7) cv::GaussianBlur(f, f, {0, 0}, 0.5 + 2 * u(rng));
+    if (u(rng) < 0.3) {
+      cv::Mat noise(f.size(), CV_32F);
+      cv::randu(noise, -0.2, 0.2);
+      f += noise;
+    }
+    cv::Mat allowed;
+    if (u(rng) < 0.5) {
+      cv::resize(random_mask(rng, 120), allowed, f.size(), 0, 0, cv::INTER_NEAREST);
+    }
+    const float level = static_cast<float>(u(rng) < 0.2 ? 0.5 : u(rng));
+    const auto fast = iso_loops(f, level, allowed);
+    const auto ref = vision::detail::iso_loops_every_cell(f, level, allowed);
+    ASSERT_EQ(fast.size(), ref.size()) << "case " << k;
+    for (std::size_t i = 0; i < fast.size(); ++i) {
+      ASSERT_EQ(fast[i].size(), ref[i].size()) << "case " << k;
+      for (std::size_t j = 0; j < fast[i].size(); ++j)
+        ASSERT_TRUE(fast[i][j].x == ref[i][j].x && fast[i][j].y == ref[i][j].y) << "case " << k;
+    }
+    loops += static_cast<int>(fast.size());
+  }
+  EXPECT_GT(loops, 1500);
 }

@@ -71,4 +71,8 @@ void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert);
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 
+// iso_loops (iso_contour.hpp) visiting every cell, where iso_loops skips 8 cells at a time
+// whose corners are all inside or all outside: the reference of that skip.
+std::vector<std::vector<Vec2d>> iso_loops_every_cell(const cv::Mat& f, float level, const cv::Mat& allowed);
+
 }  // namespace jig::vision::detail

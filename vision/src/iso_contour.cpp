@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 #include "jig/core/assert.hpp"
+#include "detect_steps.hpp"
 
 namespace jig::vision {
 
@@ -41,6 +43,7 @@ struct Tracer {
   std::vector<std::int32_t> extra;  // per edge: index in `extras` of a point after its crossing, or -1
   std::vector<Vec2d> extras;        // where the outline follows a pixel edge inside the cell (a forced corner)
   std::vector<std::int32_t> starts; // edges with a successor, in scan order
+  std::vector<std::uint8_t> inside; // state == 1
 
   void reset(const cv::Mat& f, float level, const cv::Mat& allowed) {
     w = f.cols, h = f.rows, stride = w + 2;
@@ -62,11 +65,14 @@ struct Tracer {
       }
     }
     // The ring repeats the nearest sample (the clamped bilinear field of the reference).
-    for (int y = 0; y < h + 2; ++y)
-      for (int x = 0; x < w + 2; ++x)
-        if (x == 0 || y == 0 || x == w + 1 || y == h + 1)
-          v[static_cast<std::size_t>(y * stride + x)] =
-              v[static_cast<std::size_t>((std::clamp(y, 1, h)) * stride + std::clamp(x, 1, w))];
+    auto ring = [&](int x, int y) {
+      v[static_cast<std::size_t>(y * stride + x)] = v[static_cast<std::size_t>((std::clamp(y, 1, h)) * stride + std::clamp(x, 1, w))];
+    };
+    for (int y = 1; y <= h; ++y) ring(0, y), ring(w + 1, y);
+    for (int x = 0; x < w + 2; ++x) ring(x, 0), ring(x, h + 1);
+    // 1 where inside: trace_cells skips 8 cells at a time where all their corners agree.
+    inside.resize(n);
+    for (std::size_t i = 0; i < n; ++i) inside[i] = state[i] == 1;
   }
 
   Vec2d pos(int i) const { return {static_cast<double>(i % stride - 1), static_cast<double>(i / stride - 1)}; }
@@ -162,10 +168,24 @@ struct Tracer {
     extras.push_back(q);
   }
 
-  void trace_cells() {
+  // Every cell whose corners differ, in scan order; with `skip`, 8 cells at a time past
+  // those whose 18 corners are all inside or all outside (every_cell: the reference).
+  void trace_cells(bool skip) {
+    constexpr std::uint64_t kAllInside = 0x0101010101010101ull;
     for (int Y = -1; Y < h; ++Y)
       for (int X = -1; X < w; ++X) {
         const int a = (Y + 1) * stride + X + 1, b = a + 1, c = a + stride + 1, d = a + stride;
+        if (skip && X + 1 + 8 <= w + 1) {
+          std::uint64_t t0, t1, b0, b1;
+          std::memcpy(&t0, &inside[static_cast<std::size_t>(a)], 8);
+          std::memcpy(&t1, &inside[static_cast<std::size_t>(b)], 8);
+          std::memcpy(&b0, &inside[static_cast<std::size_t>(d)], 8);
+          std::memcpy(&b1, &inside[static_cast<std::size_t>(c)], 8);
+          if ((t0 | t1 | b0 | b1) == 0 || (t0 & t1 & b0 & b1) == kAllInside) {
+            X += 7;  // cells X .. X + 7 have no crossing
+            continue;
+          }
+        }
         const int corner[4] = {a, b, c, d};
         int code = 0;
         for (int k = 0; k < 4; ++k) code |= (state[static_cast<std::size_t>(corner[k])] == 1) << k;
@@ -228,14 +248,24 @@ struct Tracer {
 
 }  // namespace
 
-std::vector<Loop> iso_loops(const cv::Mat& f, float level, const cv::Mat& allowed) {
+namespace {
+std::vector<Loop> trace(const cv::Mat& f, float level, const cv::Mat& allowed, bool skip) {
   JIG_ASSERT(f.type() == CV_32F, "iso_loops: f must be CV_32F");
   JIG_ASSERT(allowed.empty() || (allowed.type() == CV_8U && allowed.size() == f.size()), "iso_loops: allowed CV_8U of f's size");
   thread_local Tracer t;
   t.reset(f, level, allowed);
-  t.trace_cells();
+  t.trace_cells(skip);
   return t.loops();
 }
+}  // namespace
+
+std::vector<Loop> iso_loops(const cv::Mat& f, float level, const cv::Mat& allowed) { return trace(f, level, allowed, true); }
+
+namespace detail {
+std::vector<Loop> iso_loops_every_cell(const cv::Mat& f, float level, const cv::Mat& allowed) {
+  return trace(f, level, allowed, false);
+}
+}  // namespace detail
 
 std::vector<Loop> iso_loops_raster(const cv::Mat& f, float level, const cv::Mat& allowed, int upsample) {
   JIG_ASSERT(f.type() == CV_32F && upsample >= 1, "iso_loops_raster: f CV_32F, upsample >= 1");
