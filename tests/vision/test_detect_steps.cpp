@@ -158,12 +158,14 @@ TEST(DetectSteps, MaskedMedianMatchesNthElement) {
   for (int k = 0; k < 3000; ++k) {
     const int w = 1 + static_cast<int>(u(rng) * 80), h = 1 + static_cast<int>(u(rng) * 80);
     cv::Mat f(h, w, CV_32F), mask(h, w, CV_8U);
-    const int kind = k % 4;
+    const int kind = k % 6;
     for (int i = 0; i < w * h; ++i) {
       float v = static_cast<float>(u(rng) * 30);
       if (kind == 1) v = static_cast<float>(std::floor(u(rng) * 5));  // many ties
       if (kind == 2) v = static_cast<float>((u(rng) - 0.5) * 1e6);    // negative values
       if (kind == 3) v = static_cast<float>(u(rng) * 1e-30);          // tiny
+      if (kind == 4) v = static_cast<float>(10 + u(rng) * 1e-3);      // a long common prefix of bits
+      if (kind == 5) v = u(rng) < 0.5 ? 7.0f : std::nextafter(7.0f, 8.0f);  // two neighbouring floats
       f.at<float>(i / w, i % w) = v;
       mask.at<uchar>(i / w, i % w) = u(rng) < 0.7 ? 255 : 0;
     }

@@ -168,54 +168,42 @@ cv::Point farthest_inside(const cv::Mat& inside) {
   });
   // The distance as cv::distanceTransform gives it: the float square root of the squared distance.
   auto key = [](long long d2) { return std::sqrt(static_cast<float>(d2)); };
-  // Exact squared distance along a row: the lower envelope of the parabolas (x - i)^2 + g(i)^2
-  // over the columns i and the two outside columns beyond the image (Felzenszwalb and
-  // Huttenlocher's algorithm), the row padded by one outside pixel on each side.
-  const int n = W + 2;
-  thread_local std::vector<double> f, z;
-  thread_local std::vector<int> v;
-  f.resize(static_cast<std::size_t>(n));
-  z.resize(static_cast<std::size_t>(n) + 1);
-  v.resize(static_cast<std::size_t>(n));
+  // The exact squared distance of pixel x of a row: min over the columns i of (x - i)^2 + g(i)^2,
+  // the two outside columns beyond the image (i = -1, W) included (what the lower envelope of
+  // those parabolas, Felzenszwalb and Huttenlocher's algorithm, gave for every pixel of the row).
+  // Only the pixels whose own bound p = min(g, horizontal distance) can still beat the best are
+  // evaluated, over the columns |x - i| < p (the others give at least p^2, which is at least the
+  // distance: the outside pixel p away gives p^2): along a long object every row's ridge holds
+  // nearly the best distance, so rows are not pruned, pixels are.
   float best_key = -1;
   int best_x = -1, best_y = -1;
+  thread_local std::vector<int> right;
+  right.resize(static_cast<std::size_t>(W));
   for (const int y : order) {
     const int u = ub[static_cast<std::size_t>(y)];
     if (u == 0) break;
     const float uk = key(static_cast<long long>(u) * u);
     if (uk < best_key || (uk == best_key && y > best_y)) break;  // the rows after have no larger bound
     const int* row = &G(0, y);
-    f[0] = 0;
-    f[static_cast<std::size_t>(n - 1)] = 0;
-    for (int x = 0; x < W; ++x) f[static_cast<std::size_t>(x + 1)] = static_cast<double>(row[x]) * row[x];
-    int k = 0;
-    v[0] = 0;
-    z[0] = -std::numeric_limits<double>::infinity();
-    z[1] = std::numeric_limits<double>::infinity();
-    for (int q = 1; q < n; ++q) {
-      double s;
-      for (;;) {
-        const int p = v[static_cast<std::size_t>(k)];
-        s = ((f[static_cast<std::size_t>(q)] + static_cast<double>(q) * q) - (f[static_cast<std::size_t>(p)] + static_cast<double>(p) * p)) /
-            (2.0 * (q - p));
-        if (s > z[static_cast<std::size_t>(k)] || k == 0) break;
-        --k;
+    int run = 0;
+    for (int x = 0; x < W; ++x) left[static_cast<std::size_t>(x)] = run = row[x] ? run + 1 : 0;
+    run = 0;
+    for (int x = W - 1; x >= 0; --x) right[static_cast<std::size_t>(x)] = run = row[x] ? run + 1 : 0;
+    for (int x = 0; x < W; ++x) {
+      if (!row[x]) continue;  // outside (g = 0)
+      const int p = std::min({row[x], left[static_cast<std::size_t>(x)], right[static_cast<std::size_t>(x)]});
+      const float pk = key(static_cast<long long>(p) * p);
+      if (pk < best_key || (pk == best_key && (y > best_y || (y == best_y && x > best_x)))) continue;  // cannot win
+      long long d2 = static_cast<long long>(p) * p;
+      const int i0 = std::max(0, x - p + 1), i1 = std::min(W - 1, x + p - 1);
+      for (int i = i0; i <= i1; ++i) {
+        const long long dx = x - i, gi = row[i];
+        d2 = std::min(d2, dx * dx + gi * gi);
       }
-      ++k;
-      v[static_cast<std::size_t>(k)] = q;
-      z[static_cast<std::size_t>(k)] = s;
-      z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
-    }
-    const unsigned char* m = inside.ptr<unsigned char>(y);
-    k = 0;
-    for (int q = 1; q <= W; ++q) {
-      while (z[static_cast<std::size_t>(k) + 1] < q) ++k;
-      if (!m[q - 1]) continue;
-      const long long dx = q - v[static_cast<std::size_t>(k)];
-      const long long d2 = dx * dx + static_cast<long long>(f[static_cast<std::size_t>(v[static_cast<std::size_t>(k)])]);
+      // (The columns beyond the image are at least p away: the runs count them as outside.)
       const float kq = key(d2);
-      if (kq > best_key || (kq == best_key && (y < best_y || (y == best_y && q - 1 < best_x))))
-        best_key = kq, best_x = q - 1, best_y = y;
+      if (kq > best_key || (kq == best_key && (y < best_y || (y == best_y && x < best_x))))
+        best_key = kq, best_x = x, best_y = y;
     }
   }
   return {best_x, best_y};
@@ -254,22 +242,29 @@ float masked_median(const cv::Mat& f, const cv::Mat& mask) {
   CV_Assert(f.type() == CV_32F && mask.type() == CV_8U && f.size() == mask.size());
   thread_local std::vector<std::uint32_t> keys;
   keys.clear();
+  std::uint32_t lo = ~std::uint32_t{0}, hi = 0;
   for (int y = 0; y < f.rows; ++y) {
     const float* a = f.ptr<float>(y);
     const unsigned char* m = mask.ptr<unsigned char>(y);
     for (int x = 0; x < f.cols; ++x)
-      if (m[x]) keys.push_back(ordered_bits(a[x]));
+      if (m[x]) {
+        const std::uint32_t k = ordered_bits(a[x]);
+        keys.push_back(k);
+        lo = std::min(lo, k);
+        hi = std::max(hi, k);
+      }
   }
   if (keys.empty()) return 0.0f;
   std::size_t k = keys.size() / 2, n = keys.size();
-  // Radix selection: 11, 11 and 10 bits, each pass keeping the bucket that holds rank k.
-  constexpr std::array<int, 3> kShift{21, 10, 0};
-  constexpr std::array<std::uint32_t, 3> kMask{2047, 2047, 1023};
+  // Radix selection on the bits below the keys' common prefix (bits above `top` are the same in
+  // all), 11 bits a pass from the top, each pass keeping the bucket that holds rank k, until
+  // one key or no bit is left (then the keys left are equal).
+  int top = lo == hi ? -1 : 31 - __builtin_clz(lo ^ hi);
   std::array<std::uint32_t, 2048> hist;
-  for (std::size_t pass = 0; pass < 3; ++pass) {
-    const int sh = kShift[pass];
-    const std::uint32_t mk = kMask[pass];
-    hist.fill(0);
+  while (top >= 0 && n > 1) {
+    const int sh = std::max(0, top - 10);
+    const std::uint32_t mk = (2u << (top - sh)) - 1;  // top - sh + 1 bits
+    std::fill(hist.begin(), hist.begin() + mk + 1, 0u);
     for (std::size_t i = 0; i < n; ++i) ++hist[(keys[i] >> sh) & mk];
     std::uint32_t b = 0;
     while (k >= hist[b]) k -= hist[b++];
@@ -277,8 +272,9 @@ float masked_median(const cv::Mat& f, const cv::Mat& mask) {
     for (std::size_t i = 0; i < n; ++i)
       if (((keys[i] >> sh) & mk) == b) keys[m++] = keys[i];
     n = m;
+    top = sh - 1;
   }
-  return from_ordered_bits(keys[0]);
+  return from_ordered_bits(keys[k]);
 }
 
 namespace {

@@ -32,8 +32,9 @@ std::vector<ComponentStats> label_components_reference(const cv::Mat& fg, cv::Ma
 
 // The pixel of a binary image (CV_8U, non-zero = inside) farthest from the outside, the
 // outside including everything beyond the image (exact Euclidean distance; among equal
-// distances the first in raster order); (-1, -1) when no pixel is inside. Row upper
-// bounds (the vertical and horizontal distances) leave the exact distance to a few rows.
+// distances the first in raster order); (-1, -1) when no pixel is inside. Upper bounds
+// (the vertical and horizontal distances), per row and per pixel, leave the exact distance
+// (min over the columns of dx^2 + the column's vertical distance^2) to a few pixels.
 cv::Point farthest_inside(const cv::Mat& inside);
 // Reference: cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE) of the image padded by
 // one outside pixel, cv::minMaxLoc's maximum.
