@@ -129,13 +129,17 @@ cv::Point farthest_inside(const cv::Mat& inside) {
   // g: vertical distance [px] to the nearest outside pixel in the column (beyond the
   // image is outside), by a downward and an upward pass.
   thread_local std::vector<int> g;
-  g.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0);
+  g.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
   auto G = [&](int x, int y) -> int& { return g[static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x)]; };
   for (int y = 0; y < H; ++y) {
     const unsigned char* m = inside.ptr<unsigned char>(y);
-    const int* above = y > 0 ? &G(0, y - 1) : nullptr;
     int* row = &G(0, y);
-    for (int x = 0; x < W; ++x) row[x] = m[x] ? (above ? above[x] : 0) + 1 : 0;
+    if (y == 0)
+      for (int x = 0; x < W; ++x) row[x] = m[x] ? 1 : 0;
+    else {
+      const int* above = &G(0, y - 1);
+      for (int x = 0; x < W; ++x) row[x] = m[x] ? above[x] + 1 : 0;
+    }
   }
   for (int x = 0; x < W; ++x) G(x, H - 1) = std::min(G(x, H - 1), 1);  // beyond the last row is outside
   for (int y = H - 2; y >= 0; --y) {
@@ -143,19 +147,20 @@ cv::Point farthest_inside(const cv::Mat& inside) {
     int* row = &G(0, y);
     for (int x = 0; x < W; ++x) row[x] = std::min(row[x], below[x] + 1);
   }
-  // Upper bound per row: max over x of min(g, h), h the horizontal distance to the outside.
-  thread_local std::vector<int> ub, left;
+  // The rows' runs of inside pixels: in run [a, b) the horizontal distance to the outside
+  // (beyond the image included) is min(x - a + 1, b - x).
+  thread_local RowRuns rr;
+  row_runs(inside, rr);
+  auto bound = [&](int x, int a, int b, const int* row) { return std::min({row[x], x - a + 1, b - x}); };
+  // Upper bound per row: max over x of min(g, horizontal distance).
+  thread_local std::vector<int> ub;
   ub.assign(static_cast<std::size_t>(H), 0);
-  left.resize(static_cast<std::size_t>(W));
   for (int y = 0; y < H; ++y) {
     const int* row = &G(0, y);
-    int run = 0;
-    for (int x = 0; x < W; ++x) left[static_cast<std::size_t>(x)] = run = row[x] ? run + 1 : 0;
-    run = 0;
     int best = 0;
-    for (int x = W - 1; x >= 0; --x) {
-      run = row[x] ? run + 1 : 0;
-      best = std::max(best, std::min({row[x], run, left[static_cast<std::size_t>(x)]}));
+    for (int i = rr.start[static_cast<std::size_t>(y)]; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
+      const auto [a, b] = rr.runs[static_cast<std::size_t>(i)];
+      for (int x = a; x < b; ++x) best = std::max(best, bound(x, a, b, row));
     }
     ub[static_cast<std::size_t>(y)] = best;
   }
@@ -173,37 +178,37 @@ cv::Point farthest_inside(const cv::Mat& inside) {
   // those parabolas, Felzenszwalb and Huttenlocher's algorithm, gave for every pixel of the row).
   // Only the pixels whose own bound p = min(g, horizontal distance) can still beat the best are
   // evaluated, over the columns |x - i| < p (the others give at least p^2, which is at least the
-  // distance: the outside pixel p away gives p^2): along a long object every row's ridge holds
-  // nearly the best distance, so rows are not pruned, pixels are.
+  // distance: the outside pixel p away gives p^2; the columns beyond the image are at least p
+  // away): along a long object every row's ridge holds nearly the best distance, so rows are not
+  // pruned, pixels are.
   float best_key = -1;
-  int best_x = -1, best_y = -1;
-  thread_local std::vector<int> right;
-  right.resize(static_cast<std::size_t>(W));
+  int best_x = -1, best_y = -1, p_min = 0;
   for (const int y : order) {
     const int u = ub[static_cast<std::size_t>(y)];
     if (u == 0) break;
     const float uk = key(static_cast<long long>(u) * u);
     if (uk < best_key || (uk == best_key && y > best_y)) break;  // the rows after have no larger bound
     const int* row = &G(0, y);
-    int run = 0;
-    for (int x = 0; x < W; ++x) left[static_cast<std::size_t>(x)] = run = row[x] ? run + 1 : 0;
-    run = 0;
-    for (int x = W - 1; x >= 0; --x) right[static_cast<std::size_t>(x)] = run = row[x] ? run + 1 : 0;
-    for (int x = 0; x < W; ++x) {
-      if (!row[x]) continue;  // outside (g = 0)
-      const int p = std::min({row[x], left[static_cast<std::size_t>(x)], right[static_cast<std::size_t>(x)]});
-      const float pk = key(static_cast<long long>(p) * p);
-      if (pk < best_key || (pk == best_key && (y > best_y || (y == best_y && x > best_x)))) continue;  // cannot win
-      long long d2 = static_cast<long long>(p) * p;
-      const int i0 = std::max(0, x - p + 1), i1 = std::min(W - 1, x + p - 1);
-      for (int i = i0; i <= i1; ++i) {
-        const long long dx = x - i, gi = row[i];
-        d2 = std::min(d2, dx * dx + gi * gi);
+    for (int r = rr.start[static_cast<std::size_t>(y)]; r < rr.start[static_cast<std::size_t>(y) + 1]; ++r) {
+      const auto [a, b] = rr.runs[static_cast<std::size_t>(r)];
+      for (int x = a; x < b; ++x) {
+        const int p = bound(x, a, b, row);
+        if (p < p_min) continue;  // key(p^2) < best_key
+        const float pk = key(static_cast<long long>(p) * p);
+        if (pk < best_key || (pk == best_key && (y > best_y || (y == best_y && x > best_x)))) continue;  // cannot win
+        long long d2 = static_cast<long long>(p) * p;
+        const int i0 = std::max(0, x - p + 1), i1 = std::min(W - 1, x + p - 1);
+        for (int i = i0; i <= i1; ++i) {
+          const long long dx = x - i, gi = row[i];
+          d2 = std::min(d2, dx * dx + gi * gi);
+        }
+        const float kq = key(d2);
+        if (kq > best_key || (kq == best_key && (y < best_y || (y == best_y && x < best_x)))) {
+          best_key = kq, best_x = x, best_y = y;
+          p_min = std::max(0, static_cast<int>(best_key) - 1);  // the least p with key(p^2) >= best_key
+          while (key(static_cast<long long>(p_min) * p_min) < best_key) ++p_min;
+        }
       }
-      // (The columns beyond the image are at least p away: the runs count them as outside.)
-      const float kq = key(d2);
-      if (kq > best_key || (kq == best_key && (y < best_y || (y == best_y && x < best_x))))
-        best_key = kq, best_x = x, best_y = y;
     }
   }
   return {best_x, best_y};
