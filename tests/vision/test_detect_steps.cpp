@@ -357,3 +357,18 @@ TEST(DetectSteps, IsoLoopsSkippingCellsAsEveryCell) {
   }
   EXPECT_GT(loops, 1500);
 }
+
+// Component areas by runs (the merge check's) against cv::connectedComponents' labels counted.
+TEST(DetectSteps, ComponentAreasMatchConnectedComponents) {
+  std::mt19937 rng(31);
+  int parts = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const cv::Mat m = random_mask(rng, 120);
+    std::vector<int> a = vision::detail::component_areas(m), b = vision::detail::component_areas_reference(m);
+    std::sort(a.begin(), a.end());  // the merge check counts the large ones: order does not matter
+    std::sort(b.begin(), b.end());
+    ASSERT_EQ(a, b) << "case " << k;
+    parts += static_cast<int>(a.size());
+  }
+  EXPECT_GT(parts, 3000);
+}

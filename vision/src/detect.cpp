@@ -80,7 +80,7 @@ Vec2d inside_pixel(const cv::Mat& comp, const cv::Rect& roi, const cv::Rect& box
 
 // Scratch buffers of one object's steps (grown as needed, kept by the Detector).
 struct ObjectScratch {
-  cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp, lab2;
+  cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp;
   detail::RowRuns comp_runs, comp_gaps;  // comp's row runs and their complement
 };
 
@@ -519,16 +519,10 @@ void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& cloc
   {
     cv::Mat er = detail::view(s.tmp, sz, CV_8U);
     detail::fill_dilation(s.comp_gaps, er, kMergeErode, true);  // cv::erode by disk(kMergeErode)
-    cv::Mat& lab2 = s.lab2;
-    const int m = cv::connectedComponents(er, lab2, 8, CV_32S, cv::CCL_BBDT);
-    std::vector<int> part_area(static_cast<std::size_t>(m), 0);
-    for (int y = 0; y < lab2.rows; ++y) {
-      const int* r = lab2.ptr<int>(y);
-      for (int x = 0; x < lab2.cols; ++x) ++part_area[static_cast<std::size_t>(r[x])];
-    }
+    const std::vector<int> part_area = detail::component_areas(er);  // 8-connected, by row runs
     int big = 0;  // parts of comparable size (thin appendages such as straps do not count)
-    for (int j = 1; j < m; ++j)
-      if (part_area[static_cast<std::size_t>(j)] >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
+    for (const int a : part_area)
+      if (a >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
     merge_warned = big >= 2;
     if (big >= 2) {
       det.warnings.push_back(fmt::format(

@@ -14,6 +14,60 @@
 
 namespace jig::vision::detail {
 
+namespace {
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+// Union-find over the runs (the smaller index the root): each run joined with the
+// 8-connected runs of the row above ([c, d) touches [a, b) when c <= b and d >= a).
+void join_runs(const RowRuns& rr, std::vector<int>& parent) {
+  parent.resize(rr.runs.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int y = 1; y < rr.height; ++y) {
+    int j = rr.start[static_cast<std::size_t>(y) - 1];
+    const int j1 = rr.start[static_cast<std::size_t>(y)];
+    for (int i = j1; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
+      const auto [a, b] = rr.runs[static_cast<std::size_t>(i)];
+      while (j < j1 && rr.runs[static_cast<std::size_t>(j)].second < a) ++j;  // ends left of a - 1
+      for (int k = j; k < j1 && rr.runs[static_cast<std::size_t>(k)].first <= b; ++k) {
+        const int ra = find_root(parent, i), rb = find_root(parent, k);
+        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<int> component_areas(const cv::Mat& mask) {
+  thread_local RowRuns rr;
+  thread_local std::vector<int> parent, area_of_root;
+  row_runs(mask, rr);
+  join_runs(rr, parent);
+  area_of_root.assign(rr.runs.size(), 0);
+  for (std::size_t i = 0; i < rr.runs.size(); ++i)
+    area_of_root[static_cast<std::size_t>(find_root(parent, static_cast<int>(i)))] += rr.runs[i].second - rr.runs[i].first;
+  std::vector<int> out;
+  for (std::size_t i = 0; i < rr.runs.size(); ++i)
+    if (parent[i] == static_cast<int>(i)) out.push_back(area_of_root[i]);
+  return out;
+}
+
+std::vector<int> component_areas_reference(const cv::Mat& mask) {
+  cv::Mat lab;
+  const int m = cv::connectedComponents(mask, lab, 8, CV_32S, cv::CCL_BBDT);
+  std::vector<int> area(static_cast<std::size_t>(std::max(1, m)), 0);
+  for (int y = 0; y < lab.rows; ++y)
+    for (int x = 0; x < lab.cols; ++x) ++area[static_cast<std::size_t>(lab.at<int>(y, x))];
+  return {area.begin() + 1, area.end()};
+}
+
 std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
                                              std::vector<char>* at_edge) {
   CV_Assert(fg.type() == CV_8U);
@@ -25,27 +79,8 @@ std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels,
   thread_local std::vector<int> parent;
   row_runs(fg, rr);
   const std::size_t nr = rr.runs.size();
-  parent.resize(nr);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[static_cast<std::size_t>(i)] != i) {
-      parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-      i = parent[static_cast<std::size_t>(i)];
-    }
-    return i;
-  };
-  for (int y = 1; y < fg.rows; ++y) {
-    int j = rr.start[static_cast<std::size_t>(y) - 1];
-    const int j1 = rr.start[static_cast<std::size_t>(y)];
-    for (int i = j1; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
-      const auto [a, b] = rr.runs[static_cast<std::size_t>(i)];
-      while (j < j1 && rr.runs[static_cast<std::size_t>(j)].second < a) ++j;  // ends left of a - 1
-      for (int k = j; k < j1 && rr.runs[static_cast<std::size_t>(k)].first <= b; ++k) {  // [c, d) touches [a, b)
-        const int ra = find(i), rb = find(k);
-        if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
-      }
-    }
-  }
+  join_runs(rr, parent);
+  auto find = [&](int i) { return find_root(parent, i); };
   // cv::CCL_BBDT's numbering: components in the order of their first 2x2 block (pairs of rows,
   // pairs of columns) in raster order, where BBDT makes each component's first provisional label.
   thread_local std::vector<int> comp_of, order;

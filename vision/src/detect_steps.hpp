@@ -72,6 +72,12 @@ void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert);
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 
+// The pixel counts of the 8-connected components of a mask (CV_8U, non-zero inside), in
+// the order of their first run (raster order), by union-find over the rows' runs.
+std::vector<int> component_areas(const cv::Mat& mask);
+// Reference: cv::connectedComponents' labels counted (label order).
+std::vector<int> component_areas_reference(const cv::Mat& mask);
+
 // iso_loops (iso_contour.hpp) visiting every cell, where iso_loops skips 8 cells at a time
 // whose corners are all inside or all outside: the reference of that skip.
 std::vector<std::vector<Vec2d>> iso_loops_every_cell(const cv::Mat& f, float level, const cv::Mat& allowed);
