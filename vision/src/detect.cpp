@@ -56,7 +56,6 @@ constexpr double kIsoCoverage = 0.85;   // the iso-region's main piece must hold
 constexpr double kPreDecimatePx = 0.05; // [px] at least this decimation before CGAL ...
 constexpr double kPreDecimateFraction = 0.5;  // ... or this fraction of the mm tolerance
 
-cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
 Vec2d centroid_of(const std::vector<Vec2d>& p) {
   double a = 0, cx = 0, cy = 0;
@@ -341,7 +340,6 @@ struct Detector::Impl {
   cv::Mat region;                    // CV_8U 255/0, or empty
   bool region_from_model = false;
   cv::Mat near_outside;              // pixels next to the region's outside (8-neighbours)
-  cv::Mat k_open, k_close;
   Buffers own;
   // The Detector's own buffers; vision::detect()'s are its thread's (kept between calls: fresh
   // image-sized buffers cost page faults on every call, and detail::reuse never overwrites a
@@ -393,8 +391,6 @@ struct Detector::Impl {
       region_from_model = true;
     }
     if (!region.empty()) cv::dilate(region == 0, near_outside, cv::Mat());
-    if (p.open_radius > 0) k_open = disk(p.open_radius);
-    if (p.close_radius > 0) k_close = disk(p.close_radius);
     p.region.release();  // kept as `region`
   }
 
@@ -418,16 +414,17 @@ Detection Detector::Impl::run(const cv::Mat& bgr_in) {
   model.foreground(bgr, table, fg);
   clock.lap("foreground");
   if (!region.empty()) cv::bitwise_and(fg, region, fg);
-  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode, into kept buffers).
+  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode by disk(r), into
+  // kept buffers), from the rows' runs (detail::erode_disk, dilate_disk: the foreground is sparse).
   if (p.open_radius > 0) {
     detail::reuse(tmp, fg.size(), CV_8U);
-    cv::erode(fg, tmp, k_open);
-    cv::dilate(tmp, fg, k_open);
+    detail::erode_disk(fg, tmp, p.open_radius);
+    detail::dilate_disk(tmp, fg, p.open_radius);
   }
   if (p.close_radius > 0) {
     detail::reuse(tmp, fg.size(), CV_8U);
-    cv::dilate(fg, tmp, k_close);
-    cv::erode(tmp, fg, k_close);
+    detail::dilate_disk(fg, tmp, p.close_radius);
+    detail::erode_disk(tmp, fg, p.close_radius);
   }
   if (!region.empty()) cv::bitwise_and(fg, region, fg);  // closing may reach past the region's edge
   if (p.fill_holes) {

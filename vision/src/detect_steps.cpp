@@ -420,12 +420,57 @@ void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) {
   CV_Assert(dst.data != src.data);
   fill_dilation(runs, dst, r, false);
 }
+void erode_runs(const RowRuns& rr, cv::Mat& dst, int r) {
+  const int W = rr.width, H = rr.height;
+  CV_Assert(dst.type() == CV_8U && dst.cols == W && dst.rows == H);
+  const std::vector<int>& hw = disk_half_widths(r);
+  // Outside the image counts as inside: a run reaching the left or right edge goes on beyond it.
+  constexpr int kFar = INT_MAX / 4;
+  thread_local std::vector<std::pair<int, int>> cur, next;
+  for (int Y = 0; Y < H; ++Y) {
+    unsigned char* o = dst.ptr<unsigned char>(Y);
+    std::memset(o, 0, static_cast<std::size_t>(W));
+    // The row's runs shrunk by the kernel's middle half-width, then intersected with each other
+    // kernel row's runs shrunk by its half-width (rows beyond the image: all inside).
+    cur.clear();
+    for (int dy = -r; dy <= r; ++dy) {
+      const int y = Y + dy;
+      if (y < 0 || y >= H) continue;
+      const int w = hw[static_cast<std::size_t>(dy + r)];
+      next.clear();
+      std::size_t j = 0;
+      const bool first = dy == -r || Y + dy == std::max(0, Y - r);
+      for (int i = rr.start[static_cast<std::size_t>(y)]; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
+        int a = rr.runs[static_cast<std::size_t>(i)].first, b = rr.runs[static_cast<std::size_t>(i)].second;
+        a = a == 0 ? -kFar : a + w;
+        b = b == W ? kFar : b - w;
+        if (a >= b) continue;
+        if (first) {
+          next.emplace_back(a, b);
+          continue;
+        }
+        // Intersect [a, b) with the sorted disjoint intervals of cur.
+        while (j < cur.size() && cur[j].second <= a) ++j;
+        for (std::size_t k = j; k < cur.size() && cur[k].first < b; ++k) {
+          const int lo = std::max(a, cur[k].first), hi = std::min(b, cur[k].second);
+          if (lo < hi) next.emplace_back(lo, hi);
+        }
+      }
+      std::swap(cur, next);
+      if (cur.empty()) break;
+    }
+    for (const auto& [a, b] : cur) {
+      const int lo = std::max(0, a), hi = std::min(W, b);
+      if (lo < hi) std::memset(o + lo, 255, static_cast<std::size_t>(hi - lo));
+    }
+  }
+}
+
 void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) {
-  thread_local RowRuns runs, gaps;
+  thread_local RowRuns runs;
   row_runs(src, runs);
-  complement_runs(runs, gaps);
   CV_Assert(dst.data != src.data);
-  fill_dilation(gaps, dst, r, true);
+  erode_runs(runs, dst, r);
 }
 
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r) {

@@ -68,6 +68,10 @@ struct RowRuns {
 void row_runs(const cv::Mat& src, RowRuns& out);
 void complement_runs(const RowRuns& in, RowRuns& out);
 void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert);
+// The erosion of the mask of `runs` by the disk of radius r into dst (runs' size) by
+// intersecting each output row's kernel rows' runs, each shrunk by its half-width: work in
+// proportion to the runs, for a sparse frame (fill_dilation of the gaps fills the background).
+void erode_runs(const RowRuns& runs, cv::Mat& dst, int r);
 // References: cv::dilate / cv::erode with that kernel.
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
