@@ -286,13 +286,22 @@ float masked_median(const cv::Mat& f, const cv::Mat& mask) {
   for (int y = 0; y < f.rows; ++y) {
     const float* a = f.ptr<float>(y);
     const unsigned char* m = mask.ptr<unsigned char>(y);
-    for (int x = 0; x < f.cols; ++x)
+    for (int x = 0; x < f.cols; ++x) {
+      if (x + 8 <= f.cols) {  // 8 mask pixels at a time where none is set (a ring is thin)
+        std::uint64_t w;
+        std::memcpy(&w, m + x, 8);
+        if (w == 0) {
+          x += 7;
+          continue;
+        }
+      }
       if (m[x]) {
         const std::uint32_t k = ordered_bits(a[x]);
         keys.push_back(k);
         lo = std::min(lo, k);
         hi = std::max(hi, k);
       }
+    }
   }
   if (keys.empty()) return 0.0f;
   std::size_t k = keys.size() / 2, n = keys.size();

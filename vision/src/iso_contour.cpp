@@ -49,6 +49,7 @@ struct Tracer {
     w = f.cols, h = f.rows, stride = w + 2;
     const std::size_t n = static_cast<std::size_t>(stride) * static_cast<std::size_t>(h + 2);
     state.assign(n, 2);
+    inside.assign(n, 0);  // 1 where inside: trace_cells skips 8 cells at a time where all their corners agree
     v.resize(n);
     succ.resize(2 * n);   // written before read: only the edges in `starts` are read
     extra.resize(2 * n);  // likewise (link() sets it for each start)
@@ -59,9 +60,11 @@ struct Tracer {
       const std::uint8_t* ar = allowed.empty() ? nullptr : allowed.ptr<std::uint8_t>(y);
       std::uint8_t* s = &state[static_cast<std::size_t>((y + 1) * stride + 1)];
       float* vr = &v[static_cast<std::size_t>((y + 1) * stride + 1)];
+      std::uint8_t* in = &inside[static_cast<std::size_t>((y + 1) * stride + 1)];
       for (int x = 0; x < w; ++x) {
         vr[x] = fr[x] - level;  // also where not allowed: the interpolation up to the pixel edge uses it
         s[x] = (ar && !ar[x]) ? 2 : vr[x] > 0 ? 1 : 0;
+        in[x] = s[x] == 1;
       }
     }
     // The ring repeats the nearest sample (the clamped bilinear field of the reference).
@@ -70,9 +73,6 @@ struct Tracer {
     };
     for (int y = 1; y <= h; ++y) ring(0, y), ring(w + 1, y);
     for (int x = 0; x < w + 2; ++x) ring(x, 0), ring(x, h + 1);
-    // 1 where inside: trace_cells skips 8 cells at a time where all their corners agree.
-    inside.resize(n);
-    for (std::size_t i = 0; i < n; ++i) inside[i] = state[i] == 1;
   }
 
   Vec2d pos(int i) const { return {static_cast<double>(i % stride - 1), static_cast<double>(i / stride - 1)}; }
