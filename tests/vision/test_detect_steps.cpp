@@ -372,3 +372,23 @@ TEST(DetectSteps, ComponentAreasMatchConnectedComponents) {
   }
   EXPECT_GT(parts, 3000);
 }
+
+// detect()'s opening then closing on runs (erode_runs, dilate_runs, written once) against
+// cv::erode / cv::dilate in sequence, radii 1..3, on random masks.
+TEST(DetectSteps, OpeningAndClosingOnRunsAsOpenCV) {
+  std::mt19937 rng(99);
+  for (int k = 0; k < 1500; ++k) {
+    const cv::Mat m = random_mask(rng, k % 10 == 0 ? 8 : 150);
+    const int ro = static_cast<int>(rng() % 4), rc = static_cast<int>(rng() % 4);
+    vision::detail::RowRuns a, b;
+    vision::detail::row_runs(m, a);
+    if (ro > 0) vision::detail::erode_runs(a, ro, b), vision::detail::dilate_runs(b, ro, a);
+    if (rc > 0) vision::detail::dilate_runs(a, rc, b), vision::detail::erode_runs(b, rc, a);
+    cv::Mat fast(m.size(), CV_8U);
+    vision::detail::fill_dilation(a, fast, 0, false);
+    cv::Mat ref = m.clone(), t;
+    if (ro > 0) vision::detail::erode_disk_reference(ref, t, ro), vision::detail::dilate_disk_reference(t, ref, ro);
+    if (rc > 0) vision::detail::dilate_disk_reference(ref, t, rc), vision::detail::erode_disk_reference(t, ref, rc);
+    ASSERT_TRUE(same_mat(fast, ref)) << "case " << k << " open " << ro << " close " << rc;
+  }
+}

@@ -87,6 +87,7 @@ struct ObjectScratch {
 // last Detection's foreground and labels, see detail::reuse) and the objects' scratch.
 struct Buffers {
   cv::Mat fg, tmp, labels;
+  detail::RowRuns runs, runs2;  // the foreground's row runs
   ObjectScratch s;
 };
 
@@ -414,20 +415,27 @@ Detection Detector::Impl::run(const cv::Mat& bgr_in) {
   model.foreground(bgr, table, fg);
   clock.lap("foreground");
   if (!region.empty()) cv::bitwise_and(fg, region, fg);
-  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode by disk(r), into
-  // kept buffers), from the rows' runs (detail::erode_disk, dilate_disk: the foreground is sparse).
-  if (p.open_radius > 0) {
-    detail::reuse(tmp, fg.size(), CV_8U);
-    detail::erode_disk(fg, tmp, p.open_radius);
-    detail::dilate_disk(tmp, fg, p.open_radius);
+  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode by disk(r)) on the
+  // foreground's row runs (detail::erode_runs, dilate_runs: the foreground is sparse), written once.
+  detail::RowRuns& runs = buf.runs;
+  bool runs_are_fg = false;  // runs still describe fg (then the labelling reuses them)
+  if (p.open_radius > 0 || p.close_radius > 0) {
+    detail::RowRuns& other = buf.runs2;
+    detail::row_runs(fg, runs);
+    if (p.open_radius > 0) {
+      detail::erode_runs(runs, p.open_radius, other);
+      detail::dilate_runs(other, p.open_radius, runs);
+    }
+    if (p.close_radius > 0) {
+      detail::dilate_runs(runs, p.close_radius, other);
+      detail::erode_runs(other, p.close_radius, runs);
+    }
+    detail::fill_dilation(runs, fg, 0, false);
+    runs_are_fg = true;
   }
-  if (p.close_radius > 0) {
-    detail::reuse(tmp, fg.size(), CV_8U);
-    detail::dilate_disk(fg, tmp, p.close_radius);
-    detail::erode_disk(tmp, fg, p.close_radius);
-  }
-  if (!region.empty()) cv::bitwise_and(fg, region, fg);  // closing may reach past the region's edge
+  if (!region.empty()) cv::bitwise_and(fg, region, fg), runs_are_fg = false;  // closing may reach past the region's edge
   if (p.fill_holes) {
+    runs_are_fg = false;
     // Background reachable from the border stays; everything else is object.
     cv::Mat pad;
     cv::copyMakeBorder(fg, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
@@ -438,7 +446,8 @@ Detection Detector::Impl::run(const cv::Mat& bgr_in) {
   clock.lap("morphology");
   // Components touching the region's outside (8-neighbours) are flagged in the same pass.
   std::vector<char> at_region_edge;
-  const std::vector<detail::ComponentStats> stats = detail::label_components(fg, labels, near_outside, &at_region_edge);
+  const std::vector<detail::ComponentStats> stats =
+      detail::label_components(fg, labels, near_outside, &at_region_edge, runs_are_fg ? &runs : nullptr);
   det.labels = labels;
   clock.lap("components");
   if (stats.empty()) {

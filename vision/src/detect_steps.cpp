@@ -12,6 +12,10 @@
 
 #include "buffers.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace jig::vision::detail {
 
 namespace {
@@ -69,15 +73,17 @@ std::vector<int> component_areas_reference(const cv::Mat& mask) {
 }
 
 std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
-                                             std::vector<char>* at_edge) {
+                                             std::vector<char>* at_edge, const RowRuns* fg_runs) {
   CV_Assert(fg.type() == CV_8U);
   CV_Assert(edge.empty() || (edge.type() == CV_8U && edge.size() == fg.size()));
   reuse(labels, fg.size(), CV_32S);
   // The foreground's row runs, joined (union-find, the smaller index the root) with the
   // 8-connected runs of the row above.
-  thread_local RowRuns rr;
+  thread_local RowRuns own;
   thread_local std::vector<int> parent;
-  row_runs(fg, rr);
+  if (!fg_runs) row_runs(fg, own);
+  const RowRuns& rr = fg_runs ? *fg_runs : own;
+  CV_Assert(rr.width == fg.cols && rr.height == fg.rows);
   const std::size_t nr = rr.runs.size();
   join_runs(rr, parent);
   auto find = [&](int i) { return find_root(parent, i); };
@@ -356,6 +362,25 @@ const std::vector<int>& disk_half_widths(int r) {
 
 }  // namespace
 
+namespace {
+
+// The first x in [x, W) where (p[x] != 0) == set, else W: 16 pixels at a time (SSE2).
+inline int next_with(const unsigned char* p, int x, int W, bool set) {
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  for (; x + 16 <= W; x += 16) {
+    const unsigned zeros = static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x)), zero)));
+    const unsigned hit = set ? zeros ^ 0xffffu : zeros;
+    if (hit) return x + __builtin_ctz(hit);
+  }
+#endif
+  while (x < W && (p[x] != 0) != set) ++x;
+  return x;
+}
+
+}  // namespace
+
 void row_runs(const cv::Mat& src, RowRuns& out) {
   CV_Assert(src.type() == CV_8U);
   const int W = src.cols, H = src.rows;
@@ -366,16 +391,9 @@ void row_runs(const cv::Mat& src, RowRuns& out) {
   for (int y = 0; y < H; ++y) {
     out.start[static_cast<std::size_t>(y)] = static_cast<int>(out.runs.size());
     const unsigned char* p = src.ptr<unsigned char>(y);
-    int x = 0;
-    while (x < W) {
-      // Outside a run (0s) and inside one (255s), 8 pixels at a time where all are alike.
-      std::uint64_t w;
-      while (x + 8 <= W && (std::memcpy(&w, p + x, 8), w == 0)) x += 8;
-      while (x < W && !p[x]) ++x;
-      if (x == W) break;
+    for (int x = next_with(p, 0, W, true); x < W; x = next_with(p, x, W, true)) {
       const int a = x;
-      while (x + 8 <= W && (std::memcpy(&w, p + x, 8), w == ~std::uint64_t{0})) x += 8;  // 255s (other values: byte by byte)
-      while (x < W && p[x]) ++x;
+      x = next_with(p, x, W, false);
       out.runs.emplace_back(a, x);
     }
   }
@@ -423,38 +441,32 @@ void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert) {
   }
 }
 
-void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) {
-  thread_local RowRuns runs;
-  row_runs(src, runs);
-  CV_Assert(dst.data != src.data);
-  fill_dilation(runs, dst, r, false);
-}
-void erode_runs(const RowRuns& rr, cv::Mat& dst, int r) {
+void erode_runs(const RowRuns& rr, int r, RowRuns& out) {
   const int W = rr.width, H = rr.height;
-  CV_Assert(dst.type() == CV_8U && dst.cols == W && dst.rows == H);
   const std::vector<int>& hw = disk_half_widths(r);
+  out.width = W;
+  out.height = H;
+  out.runs.clear();
+  out.start.assign(static_cast<std::size_t>(H) + 1, 0);
   // Outside the image counts as inside: a run reaching the left or right edge goes on beyond it.
   constexpr int kFar = INT_MAX / 4;
   thread_local std::vector<std::pair<int, int>> cur, next;
   for (int Y = 0; Y < H; ++Y) {
-    unsigned char* o = dst.ptr<unsigned char>(Y);
-    std::memset(o, 0, static_cast<std::size_t>(W));
-    // The row's runs shrunk by the kernel's middle half-width, then intersected with each other
-    // kernel row's runs shrunk by its half-width (rows beyond the image: all inside).
+    out.start[static_cast<std::size_t>(Y)] = static_cast<int>(out.runs.size());
+    // The row's kernel rows' runs, each shrunk by its half-width, intersected (rows beyond
+    // the image: all inside).
     cur.clear();
-    for (int dy = -r; dy <= r; ++dy) {
-      const int y = Y + dy;
-      if (y < 0 || y >= H) continue;
-      const int w = hw[static_cast<std::size_t>(dy + r)];
+    const int y0 = std::max(0, Y - r), y1 = std::min(H - 1, Y + r);
+    for (int y = y0; y <= y1; ++y) {
+      const int w = hw[static_cast<std::size_t>(y - Y + r)];
       next.clear();
       std::size_t j = 0;
-      const bool first = dy == -r || Y + dy == std::max(0, Y - r);
       for (int i = rr.start[static_cast<std::size_t>(y)]; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i) {
         int a = rr.runs[static_cast<std::size_t>(i)].first, b = rr.runs[static_cast<std::size_t>(i)].second;
         a = a == 0 ? -kFar : a + w;
         b = b == W ? kFar : b - w;
         if (a >= b) continue;
-        if (first) {
+        if (y == y0) {
           next.emplace_back(a, b);
           continue;
         }
@@ -470,16 +482,55 @@ void erode_runs(const RowRuns& rr, cv::Mat& dst, int r) {
     }
     for (const auto& [a, b] : cur) {
       const int lo = std::max(0, a), hi = std::min(W, b);
-      if (lo < hi) std::memset(o + lo, 255, static_cast<std::size_t>(hi - lo));
+      if (lo < hi) out.runs.emplace_back(lo, hi);
     }
   }
+  out.start[static_cast<std::size_t>(H)] = static_cast<int>(out.runs.size());
+}
+
+void dilate_runs(const RowRuns& rr, int r, RowRuns& out) {
+  const int W = rr.width, H = rr.height;
+  const std::vector<int>& hw = disk_half_widths(r);
+  out.width = W;
+  out.height = H;
+  out.runs.clear();
+  out.start.assign(static_cast<std::size_t>(H) + 1, 0);
+  thread_local std::vector<std::pair<int, int>> cur;
+  for (int Y = 0; Y < H; ++Y) {
+    out.start[static_cast<std::size_t>(Y)] = static_cast<int>(out.runs.size());
+    // The kernel rows' runs widened by their half-widths, sorted and merged where they touch.
+    cur.clear();
+    for (int y = std::max(0, Y - r); y <= std::min(H - 1, Y + r); ++y) {
+      const int w = hw[static_cast<std::size_t>(y - Y + r)];
+      for (int i = rr.start[static_cast<std::size_t>(y)]; i < rr.start[static_cast<std::size_t>(y) + 1]; ++i)
+        cur.emplace_back(std::max(0, rr.runs[static_cast<std::size_t>(i)].first - w),
+                         std::min(W, rr.runs[static_cast<std::size_t>(i)].second + w));
+    }
+    std::sort(cur.begin(), cur.end());
+    for (const auto& [a, b] : cur) {
+      if (out.runs.size() > static_cast<std::size_t>(out.start[static_cast<std::size_t>(Y)]) && a <= out.runs.back().second)
+        out.runs.back().second = std::max(out.runs.back().second, b);
+      else
+        out.runs.emplace_back(a, b);
+    }
+  }
+  out.start[static_cast<std::size_t>(H)] = static_cast<int>(out.runs.size());
+}
+
+void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) {
+  thread_local RowRuns runs, grown;
+  row_runs(src, runs);
+  CV_Assert(dst.data != src.data);
+  dilate_runs(runs, r, grown);
+  fill_dilation(grown, dst, 0, false);
 }
 
 void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) {
-  thread_local RowRuns runs;
+  thread_local RowRuns runs, shrunk;
   row_runs(src, runs);
   CV_Assert(dst.data != src.data);
-  erode_runs(runs, dst, r);
+  erode_runs(runs, r, shrunk);
+  fill_dilation(shrunk, dst, 0, false);
 }
 
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r) {

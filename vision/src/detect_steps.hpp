@@ -20,13 +20,14 @@ struct ComponentStats {
 
 // Labels (CV_32S, 8-connected, cv::CCL_BBDT's numbering) of `fg` (CV_8U) into `labels`
 // (reused), and each label's statistics (index l - 1 for label l), from the rows' runs of
-// foreground (8 pixels at a time through the background): runs joined by union-find with
+// foreground (16 pixels at a time through the background): runs joined by union-find with
 // the touching runs of the row above, numbered as BBDT numbers (by each component's first
 // 2x2 block in raster order), statistics and labels written per run. With `edge` (CV_8U,
 // fg's size, may be empty), the flags per label (index l) of components with a pixel where
-// edge is non-zero.
+// edge is non-zero. With `fg_runs`, fg's row runs (row_runs(fg)) made already.
+struct RowRuns;
 std::vector<ComponentStats> label_components(const cv::Mat& fg, cv::Mat& labels, const cv::Mat& edge,
-                                             std::vector<char>* at_edge);
+                                             std::vector<char>* at_edge, const RowRuns* fg_runs = nullptr);
 // Reference: cv::connectedComponentsWithStats(fg, labels, ..., 8, CV_32S, cv::CCL_BBDT).
 std::vector<ComponentStats> label_components_reference(const cv::Mat& fg, cv::Mat& labels);
 
@@ -52,7 +53,7 @@ float masked_median_reference(const cv::Mat& f, const cv::Mat& mask);
 // (outside counts as 0 for the dilation, as 255 for the erosion), into `dst` (src's size,
 // CV_8U, continuous, not src), from the rows' runs: each run of a source row, widened by the
 // kernel's half-width on each kernel row, is filled into the output rows it reaches
-// (an erosion is the complement of the dilation of the complement). O(runs * (2r + 1)) fills
+// (erode_runs / dilate_runs below, then written). O(runs * (2r + 1)) fills
 // where OpenCV's general filter takes O(area * kernel pixels): an object's compact mask has
 // one or two runs a row. r in [0, 100].
 void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r);
@@ -68,10 +69,12 @@ struct RowRuns {
 void row_runs(const cv::Mat& src, RowRuns& out);
 void complement_runs(const RowRuns& in, RowRuns& out);
 void fill_dilation(const RowRuns& runs, cv::Mat& dst, int r, bool invert);
-// The erosion of the mask of `runs` by the disk of radius r into dst (runs' size) by
-// intersecting each output row's kernel rows' runs, each shrunk by its half-width: work in
-// proportion to the runs, for a sparse frame (fill_dilation of the gaps fills the background).
-void erode_runs(const RowRuns& runs, cv::Mat& dst, int r);
+// The erosion and the dilation by the disk of radius r of the mask of `runs`, as runs (a
+// frame's opening and closing without writing the image between): each output row's kernel
+// rows' runs shrunk by their half-widths and intersected (outside the image counts as inside),
+// or widened, sorted and merged. Work in proportion to the runs (a sparse frame).
+void erode_runs(const RowRuns& runs, int r, RowRuns& out);
+void dilate_runs(const RowRuns& runs, int r, RowRuns& out);
 // References: cv::dilate / cv::erode with that kernel.
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
 void erode_disk_reference(const cv::Mat& src, cv::Mat& dst, int r);
