@@ -304,7 +304,11 @@ std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& c, const cv::Mat& m
   if (n < 3) return out;
   if (source == NormalSource::mask_gradient) {
     CV_Assert(mask.type() == CV_8U);
-    cv::Mat m, gx, gy;
+    // The smoothed mask and its gradients on the thread's pools (a component's ROI each call:
+    // fresh buffers of that size cost page faults every time).
+    thread_local cv::Mat pool_m, pool_gx, pool_gy;
+    cv::Mat m = detail::view(pool_m, mask.size(), CV_32F), gx = detail::view(pool_gx, mask.size(), CV_32F),
+            gy = detail::view(pool_gy, mask.size(), CV_32F);
     mask.convertTo(m, CV_32F, 1.0 / 255.0);
     cv::GaussianBlur(m, m, {0, 0}, 1.5);
     cv::Sobel(m, gx, CV_32F, 1, 0, 3);
