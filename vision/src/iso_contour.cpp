@@ -220,7 +220,10 @@ struct Tracer {
 
   static constexpr double kSamePoint = 1e-9;  // [px] consecutive points closer are one
   static void push(Loop& loop, Vec2d p) {
-    if (loop.empty() || (p - loop.back()).norm() >= kSamePoint) loop.push_back(p);
+    if (loop.empty()) return loop.push_back(p);
+    const Vec2d d = p - loop.back();
+    // hypot >= max(|dx|, |dy|) (faithfully rounded): the norm only for the rare short step.
+    if (std::abs(d.x) >= kSamePoint || std::abs(d.y) >= kSamePoint || d.norm() >= kSamePoint) loop.push_back(p);
   }
 
   std::vector<Loop> loops() {
