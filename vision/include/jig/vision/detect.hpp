@@ -111,6 +111,8 @@ struct Detection {
 // Throws InputError when params.region or the model's mask has the wrong size or
 // params are out of range.
 // An image without foreground gives no objects and a warning.
+// The image-sized buffers are kept per thread between calls (as a Detector keeps its own;
+// a Detection the caller still holds is never overwritten).
 Detection detect(const cv::Mat& bgr, const BackgroundModel& model, const calib::Calibration* calib,
                  const DetectParams& params = {});
 
