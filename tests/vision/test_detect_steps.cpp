@@ -1,7 +1,10 @@
 // detect()'s fast steps against their brute-force references (the old path of each) on
-// seeded random inputs: labels and statistics, the farthest inside pixel, the masked
-// median, the per-bin foreground table, the distance field; and a Detector kept
-// between frames against detect() on each frame.
+// seeded random inputs: labels and statistics (union-find over row runs against OpenCV's
+// BBDT, also on frame-sized masks with 1 and 2 threads), the farthest inside pixel, the
+// masked median, the per-bin foreground table (and the table the model keeps), the distance
+// field, the disk dilations/erosions and the opening/closing on row runs against cv::dilate /
+// cv::erode, the merge check's part areas, marching squares skipping cells against visiting
+// every cell; and a Detector kept between frames against detect() on each frame.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +15,7 @@
 #include <random>
 
 #include "detect_steps.hpp"  // vision/src
+#include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
 #include "jig/vision/iso_contour.hpp"
@@ -391,4 +395,24 @@ TEST(DetectSteps, OpeningAndClosingOnRunsAsOpenCV) {
     if (rc > 0) vision::detail::dilate_disk_reference(ref, t, rc), vision::detail::erode_disk_reference(t, ref, rc);
     ASSERT_TRUE(same_mat(fast, ref)) << "case " << k << " open " << ro << " close " << rc;
   }
+}
+
+// The model keeps its last foreground table: asked again (also through a copy, and after other
+// parameters) it gives what a freshly learnt model computes; other parameters, another table.
+TEST(DetectSteps, KeptForegroundTableAsFreshlyComputed) {
+  RenderParams p;
+  p.seed = 5;
+  const cv::Mat bg = render({}, p);
+  const BackgroundModel m = BackgroundModel::learn({bg}, {});
+  const auto a = m.foreground_table(4.0, 0.35);
+  const auto b = m.foreground_table(2.0, 1.0);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(m.foreground_table(4.0, 0.35), a);
+  const BackgroundModel copy = m;
+  EXPECT_EQ(copy.foreground_table(2.0, 1.0), b);
+  EXPECT_EQ(copy.foreground_table(4.0, 0.35), a);
+  const BackgroundModel fresh = BackgroundModel::learn({bg}, {});
+  EXPECT_EQ(fresh.foreground_table(2.0, 1.0), b);
+  EXPECT_EQ(BackgroundModel::learn({bg}, {}).foreground_table(4.0, 0.35), a);
+  EXPECT_THROW(m.foreground_table(0.0, 1.0), InputError);  // checked before the kept table is looked at
 }
