@@ -1,7 +1,10 @@
 // detect()'s fast steps against their brute-force references (the old path of each) on
-// seeded random inputs: labels and statistics, the farthest inside pixel, the masked
-// median, the per-bin foreground table, the distance field; and a Detector kept
-// between frames against detect() on each frame.
+// seeded random inputs: labels and statistics (union-find over row runs against OpenCV's
+// BBDT, also on frame-sized masks with 1 and 2 threads), the farthest inside pixel, the
+// masked median, the per-bin foreground table (and the table the model keeps), the distance
+// field, the disk dilations/erosions and the opening/closing on row runs against cv::dilate /
+// cv::erode, the merge check's part areas, marching squares skipping cells against visiting
+// every cell; and a Detector kept between frames against detect() on each frame.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -12,8 +15,10 @@
 #include <random>
 
 #include "detect_steps.hpp"  // vision/src
+#include "jig/core/error.hpp"
 #include "jig/vision/background.hpp"
 #include "jig/vision/detect.hpp"
+#include "jig/vision/iso_contour.hpp"
 #include "jig/vision/render.hpp"
 #include "synthetic_cases.hpp"  // vision/tools
 
@@ -157,12 +162,14 @@ TEST(DetectSteps, MaskedMedianMatchesNthElement) {
   for (int k = 0; k < 3000; ++k) {
     const int w = 1 + static_cast<int>(u(rng) * 80), h = 1 + static_cast<int>(u(rng) * 80);
     cv::Mat f(h, w, CV_32F), mask(h, w, CV_8U);
-    const int kind = k % 4;
+    const int kind = k % 6;
     for (int i = 0; i < w * h; ++i) {
       float v = static_cast<float>(u(rng) * 30);
       if (kind == 1) v = static_cast<float>(std::floor(u(rng) * 5));  // many ties
       if (kind == 2) v = static_cast<float>((u(rng) - 0.5) * 1e6);    // negative values
       if (kind == 3) v = static_cast<float>(u(rng) * 1e-30);          // tiny
+      if (kind == 4) v = static_cast<float>(10 + u(rng) * 1e-3);      // a long common prefix of bits
+      if (kind == 5) v = u(rng) < 0.5 ? 7.0f : std::nextafter(7.0f, 8.0f);  // two neighbouring floats
       f.at<float>(i / w, i % w) = v;
       mask.at<uchar>(i / w, i % w) = u(rng) < 0.7 ? 255 : 0;
     }
@@ -251,4 +258,161 @@ TEST(DetectSteps, DetectorKeptBetweenFramesGivesDetectsResults) {
     }
     for (std::size_t k = 0; k < kept.size(); ++k) expect_same_detection(kept[k], want[k], fmt::format("kept frame {}", k));
   }
+}
+
+// The row-run dilation and erosion by OpenCV's elliptic disks against cv::dilate / cv::erode,
+// on random masks (blobs, noise, all-inside, one-pixel rows and columns), radii 0..9 and one large.
+TEST(DetectSteps, DiskMorphologyMatchesOpenCV) {
+  std::mt19937 rng(20261224);
+  int checked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const cv::Mat m = random_mask(rng, i % 10 == 0 ? 6 : 90);
+    const int r = i % 50 == 0 ? 40 : i % 10;
+    cv::Mat fast(m.size(), CV_8U), ref;
+    vision::detail::dilate_disk(m, fast, r);
+    vision::detail::dilate_disk_reference(m, ref, r);
+    ASSERT_TRUE(same_mat(fast, ref)) << "dilate case " << i << " r " << r << " " << m.cols << "x" << m.rows;
+    vision::detail::erode_disk(m, fast, r);
+    vision::detail::erode_disk_reference(m, ref, r);
+    ASSERT_TRUE(same_mat(fast, ref)) << "erode case " << i << " r " << r << " " << m.cols << "x" << m.rows;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3000);
+}
+
+// The runs made once and filled several times (as detect() does) against cv::dilate / cv::erode;
+// masks with values other than 255 count as inside too (row_runs' byte-by-byte path).
+TEST(DetectSteps, RowRunsFilledMatchOpenCV) {
+  std::mt19937 rng(77);
+  for (int i = 0; i < 1000; ++i) {
+    cv::Mat m = random_mask(rng, 70);
+    if (i % 3 == 0)  // some inside pixels 1..254
+      for (auto it = m.begin<uchar>(); it != m.end<uchar>(); ++it)
+        if (*it && rng() % 3 == 0) *it = static_cast<uchar>(1 + rng() % 254);
+    vision::detail::RowRuns runs, gaps;
+    vision::detail::row_runs(m, runs);
+    vision::detail::complement_runs(runs, gaps);
+    const cv::Mat bin = m != 0;  // OpenCV's reference on the 0/255 mask
+    for (const int r : {1, 2, 3, 4, 6}) {
+      cv::Mat fast(m.size(), CV_8U), ref;
+      vision::detail::fill_dilation(runs, fast, r, false);
+      vision::detail::dilate_disk_reference(bin, ref, r);
+      ASSERT_TRUE(same_mat(fast, ref)) << "dilate case " << i << " r " << r;
+      vision::detail::fill_dilation(gaps, fast, r, true);
+      vision::detail::erode_disk_reference(bin, ref, r);
+      ASSERT_TRUE(same_mat(fast, ref)) << "erode case " << i << " r " << r;
+    }
+  }
+}
+
+// Frame-sized masks (where OpenCV's BBDT runs in parallel stripes with its default threads):
+// the run labels against cv::connectedComponents with 1 thread and with the default.
+TEST(DetectSteps, RunLabelsMatchBbdtOnFrameSizedMasks) {
+  std::mt19937 rng(1280800);
+  const int saved = cv::getNumThreads();
+  for (int k = 0; k < 60; ++k) {
+    cv::Mat fg = random_mask(rng, 1300);
+    for (int i = 0; i < 2000; ++i)  // specks everywhere: many components, many first blocks
+      fg.at<uchar>(static_cast<int>(rng() % static_cast<unsigned>(fg.rows)), static_cast<int>(rng() % static_cast<unsigned>(fg.cols))) = 255;
+    cv::Mat fast, ref;
+    std::vector<char> at_edge;
+    const auto stats = vision::detail::label_components(fg, fast, cv::Mat(), &at_edge);
+    for (const int threads : {1, saved}) {
+      cv::setNumThreads(threads);
+      const int n = cv::connectedComponents(fg, ref, 8, CV_32S, cv::CCL_BBDT);
+      EXPECT_EQ(static_cast<int>(stats.size()), n - 1) << "case " << k;
+      ASSERT_TRUE(same_mat(fast, ref)) << "case " << k << " threads " << threads << " " << fg.cols << "x" << fg.rows;
+    }
+    cv::setNumThreads(saved);
+  }
+}
+
+// Marching squares skipping 8 cells at a time where all corners agree, against visiting
+// every cell: the same loops, point for point, on random fields (blurred masks: wide
+// all-inside and all-outside areas, and noise), levels and allowed masks.
+TEST(DetectSteps, IsoLoopsSkippingCellsAsEveryCell) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0, 1);
+  int loops = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const cv::Mat m = random_mask(rng, k % 10 == 0 ? 12 : 120);
+    cv::Mat f;
+    m.convertTo(f, CV_32F, 1.0 / 255.0);
+    if (u(rng) < 0.7) cv::GaussianBlur(f, f, {0, 0}, 0.5 + 2 * u(rng));
+    if (u(rng) < 0.3) {
+      cv::Mat noise(f.size(), CV_32F);
+      cv::randu(noise, -0.2, 0.2);
+      f += noise;
+    }
+    cv::Mat allowed;
+    if (u(rng) < 0.5) {
+      cv::resize(random_mask(rng, 120), allowed, f.size(), 0, 0, cv::INTER_NEAREST);
+    }
+    const float level = static_cast<float>(u(rng) < 0.2 ? 0.5 : u(rng));
+    const auto fast = iso_loops(f, level, allowed);
+    const auto ref = vision::detail::iso_loops_every_cell(f, level, allowed);
+    ASSERT_EQ(fast.size(), ref.size()) << "case " << k;
+    for (std::size_t i = 0; i < fast.size(); ++i) {
+      ASSERT_EQ(fast[i].size(), ref[i].size()) << "case " << k;
+      for (std::size_t j = 0; j < fast[i].size(); ++j)
+        ASSERT_TRUE(fast[i][j].x == ref[i][j].x && fast[i][j].y == ref[i][j].y) << "case " << k;
+    }
+    loops += static_cast<int>(fast.size());
+  }
+  EXPECT_GT(loops, 1500);
+}
+
+// Component areas by runs (the merge check's) against cv::connectedComponents' labels counted.
+TEST(DetectSteps, ComponentAreasMatchConnectedComponents) {
+  std::mt19937 rng(31);
+  int parts = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const cv::Mat m = random_mask(rng, 120);
+    std::vector<int> a = vision::detail::component_areas(m), b = vision::detail::component_areas_reference(m);
+    std::sort(a.begin(), a.end());  // the merge check counts the large ones: order does not matter
+    std::sort(b.begin(), b.end());
+    ASSERT_EQ(a, b) << "case " << k;
+    parts += static_cast<int>(a.size());
+  }
+  EXPECT_GT(parts, 3000);
+}
+
+// detect()'s opening then closing on runs (erode_runs, dilate_runs, written once) against
+// cv::erode / cv::dilate in sequence, radii 1..3, on random masks.
+TEST(DetectSteps, OpeningAndClosingOnRunsAsOpenCV) {
+  std::mt19937 rng(99);
+  for (int k = 0; k < 1500; ++k) {
+    const cv::Mat m = random_mask(rng, k % 10 == 0 ? 8 : 150);
+    const int ro = static_cast<int>(rng() % 4), rc = static_cast<int>(rng() % 4);
+    vision::detail::RowRuns a, b;
+    vision::detail::row_runs(m, a);
+    if (ro > 0) vision::detail::erode_runs(a, ro, b), vision::detail::dilate_runs(b, ro, a);
+    if (rc > 0) vision::detail::dilate_runs(a, rc, b), vision::detail::erode_runs(b, rc, a);
+    cv::Mat fast(m.size(), CV_8U);
+    vision::detail::fill_dilation(a, fast, 0, false);
+    cv::Mat ref = m.clone(), t;
+    if (ro > 0) vision::detail::erode_disk_reference(ref, t, ro), vision::detail::dilate_disk_reference(t, ref, ro);
+    if (rc > 0) vision::detail::dilate_disk_reference(ref, t, rc), vision::detail::erode_disk_reference(t, ref, rc);
+    ASSERT_TRUE(same_mat(fast, ref)) << "case " << k << " open " << ro << " close " << rc;
+  }
+}
+
+// The model keeps its last foreground table: asked again (also through a copy, and after other
+// parameters) it gives what a freshly learnt model computes; other parameters, another table.
+TEST(DetectSteps, KeptForegroundTableAsFreshlyComputed) {
+  RenderParams p;
+  p.seed = 5;
+  const cv::Mat bg = render({}, p);
+  const BackgroundModel m = BackgroundModel::learn({bg}, {});
+  const auto a = m.foreground_table(4.0, 0.35);
+  const auto b = m.foreground_table(2.0, 1.0);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(m.foreground_table(4.0, 0.35), a);
+  const BackgroundModel copy = m;
+  EXPECT_EQ(copy.foreground_table(2.0, 1.0), b);
+  EXPECT_EQ(copy.foreground_table(4.0, 0.35), a);
+  const BackgroundModel fresh = BackgroundModel::learn({bg}, {});
+  EXPECT_EQ(fresh.foreground_table(2.0, 1.0), b);
+  EXPECT_EQ(BackgroundModel::learn({bg}, {}).foreground_table(4.0, 0.35), a);
+  EXPECT_THROW(m.foreground_table(0.0, 1.0), InputError);  // checked before the kept table is looked at
 }

@@ -56,7 +56,6 @@ constexpr double kIsoCoverage = 0.85;   // the iso-region's main piece must hold
 constexpr double kPreDecimatePx = 0.05; // [px] at least this decimation before CGAL ...
 constexpr double kPreDecimateFraction = 0.5;  // ... or this fraction of the mm tolerance
 
-cv::Mat disk(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
 Vec2d centroid_of(const std::vector<Vec2d>& p) {
   double a = 0, cx = 0, cy = 0;
@@ -80,7 +79,16 @@ Vec2d inside_pixel(const cv::Mat& comp, const cv::Rect& roi, const cv::Rect& box
 
 // Scratch buffers of one object's steps (grown as needed, kept by the Detector).
 struct ObjectScratch {
-  cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp, lab2;
+  cv::Mat comp, others, bg, f, inner, near, far, grown, allowed, ring, tmp;
+  detail::RowRuns comp_runs, comp_gaps;  // comp's row runs and their complement
+};
+
+// A detection's buffers: the image-sized ones (reused when the caller no longer holds the
+// last Detection's foreground and labels, see detail::reuse) and the objects' scratch.
+struct Buffers {
+  cv::Mat fg, tmp, labels;
+  detail::RowRuns runs, runs2;  // the foreground's row runs
+  ObjectScratch s;
 };
 
 // Largest external contour of a binary image.
@@ -108,12 +116,13 @@ std::vector<Vec2d> subpixel_contour(const cv::Mat& bgr, const cv::Mat& comp, con
   const cv::Size sz = roi.size();
   cv::Mat inner = view(s.inner, sz, CV_8U), near = view(s.near, sz, CV_8U), far = view(s.far, sz, CV_8U),
           others_grown = view(s.grown, sz, CV_8U), allowed = view(s.allowed, sz, CV_8U), ring = view(s.ring, sz, CV_8U);
-  cv::erode(comp, inner, disk(kInnerErode));
+  // cv::erode / cv::dilate by disk(r), from the component's row runs (detail::dilate_disk).
+  detail::fill_dilation(s.comp_gaps, inner, kInnerErode, true);
   const cv::Mat& inner_used = cv::countNonZero(inner) < 5 ? comp : inner;
-  cv::dilate(comp, near, disk(kRingNear));
-  cv::dilate(comp, far, disk(kRingFar));
-  cv::dilate(others, others_grown, disk(1));
-  cv::dilate(comp, allowed, disk(kAllowedDilate));
+  detail::fill_dilation(s.comp_runs, near, kRingNear, false);
+  detail::fill_dilation(s.comp_runs, far, kRingFar, false);
+  detail::dilate_disk(others, others_grown, 1);
+  detail::fill_dilation(s.comp_runs, allowed, kAllowedDilate, false);
   // The field where it is read: within `far` (the ring, the allowed region and one pixel
   // around it); everywhere for the raster reference, which samples around its band.
   cv::Mat f = view(s.f, sz, CV_32F);
@@ -295,7 +304,11 @@ std::vector<Vec2d> contour_normals(const std::vector<Vec2d>& c, const cv::Mat& m
   if (n < 3) return out;
   if (source == NormalSource::mask_gradient) {
     CV_Assert(mask.type() == CV_8U);
-    cv::Mat m, gx, gy;
+    // The smoothed mask and its gradients on the thread's pools (a component's ROI each call:
+    // fresh buffers of that size cost page faults every time).
+    thread_local cv::Mat pool_m, pool_gx, pool_gy;
+    cv::Mat m = detail::view(pool_m, mask.size(), CV_32F), gx = detail::view(pool_gx, mask.size(), CV_32F),
+            gy = detail::view(pool_gy, mask.size(), CV_32F);
     mask.convertTo(m, CV_32F, 1.0 / 255.0);
     cv::GaussianBlur(m, m, {0, 0}, 1.5);
     cv::Sobel(m, gx, CV_32F, 1, 0, 3);
@@ -332,12 +345,28 @@ struct Detector::Impl {
   cv::Mat region;                    // CV_8U 255/0, or empty
   bool region_from_model = false;
   cv::Mat near_outside;              // pixels next to the region's outside (8-neighbours)
-  cv::Mat k_open, k_close;
-  cv::Mat fg, tmp, labels;           // image-sized buffers, reused
-  ObjectScratch s;
+  Buffers own;
+  // The Detector's own buffers; vision::detect()'s are its thread's (kept between calls: fresh
+  // image-sized buffers cost page faults on every call, and detail::reuse never overwrites a
+  // Detection the caller still holds).
+  Buffers& buf;
+  cv::Mat &fg, &tmp, &labels;
+  ObjectScratch& s;
+
+  static Buffers& thread_buffers() {
+    thread_local Buffers b;
+    return b;
+  }
 
   Impl(const BackgroundModel& m, const calib::Calibration* c, const DetectParams& params, bool copy)
-      : owned(copy ? std::optional<BackgroundModel>(m) : std::nullopt), model(copy ? *owned : m), p(params) {
+      : owned(copy ? std::optional<BackgroundModel>(m) : std::nullopt),
+        model(copy ? *owned : m),
+        p(params),
+        buf(copy ? own : thread_buffers()),
+        fg(buf.fg),
+        tmp(buf.tmp),
+        labels(buf.labels),
+        s(buf.s) {
     if (c) cal = *c;
     if (p.upsample < 1 || p.upsample > 8) throw InputError(fmt::format("upsample {} not in [1, 8]", p.upsample));
     if (!(p.threshold_sigma > 0 && p.threshold_sigma <= kMaxThresholdSigma))
@@ -367,8 +396,6 @@ struct Detector::Impl {
       region_from_model = true;
     }
     if (!region.empty()) cv::dilate(region == 0, near_outside, cv::Mat());
-    if (p.open_radius > 0) k_open = disk(p.open_radius);
-    if (p.close_radius > 0) k_close = disk(p.close_radius);
     p.region.release();  // kept as `region`
   }
 
@@ -392,19 +419,27 @@ Detection Detector::Impl::run(const cv::Mat& bgr_in) {
   model.foreground(bgr, table, fg);
   clock.lap("foreground");
   if (!region.empty()) cv::bitwise_and(fg, region, fg);
-  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode, into kept buffers).
-  if (p.open_radius > 0) {
-    detail::reuse(tmp, fg.size(), CV_8U);
-    cv::erode(fg, tmp, k_open);
-    cv::dilate(tmp, fg, k_open);
+  // Opening then closing (cv::morphologyEx's erode-dilate and dilate-erode by disk(r)) on the
+  // foreground's row runs (detail::erode_runs, dilate_runs: the foreground is sparse), written once.
+  detail::RowRuns& runs = buf.runs;
+  bool runs_are_fg = false;  // runs still describe fg (then the labelling reuses them)
+  if (p.open_radius > 0 || p.close_radius > 0) {
+    detail::RowRuns& other = buf.runs2;
+    detail::row_runs(fg, runs);
+    if (p.open_radius > 0) {
+      detail::erode_runs(runs, p.open_radius, other);
+      detail::dilate_runs(other, p.open_radius, runs);
+    }
+    if (p.close_radius > 0) {
+      detail::dilate_runs(runs, p.close_radius, other);
+      detail::erode_runs(other, p.close_radius, runs);
+    }
+    detail::fill_dilation(runs, fg, 0, false);
+    runs_are_fg = true;
   }
-  if (p.close_radius > 0) {
-    detail::reuse(tmp, fg.size(), CV_8U);
-    cv::dilate(fg, tmp, k_close);
-    cv::erode(tmp, fg, k_close);
-  }
-  if (!region.empty()) cv::bitwise_and(fg, region, fg);  // closing may reach past the region's edge
+  if (!region.empty()) cv::bitwise_and(fg, region, fg), runs_are_fg = false;  // closing may reach past the region's edge
   if (p.fill_holes) {
+    runs_are_fg = false;
     // Background reachable from the border stays; everything else is object.
     cv::Mat pad;
     cv::copyMakeBorder(fg, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
@@ -415,7 +450,8 @@ Detection Detector::Impl::run(const cv::Mat& bgr_in) {
   clock.lap("morphology");
   // Components touching the region's outside (8-neighbours) are flagged in the same pass.
   std::vector<char> at_region_edge;
-  const std::vector<detail::ComponentStats> stats = detail::label_components(fg, labels, near_outside, &at_region_edge);
+  const std::vector<detail::ComponentStats> stats =
+      detail::label_components(fg, labels, near_outside, &at_region_edge, runs_are_fg ? &runs : nullptr);
   det.labels = labels;
   clock.lap("components");
   if (stats.empty()) {
@@ -456,6 +492,9 @@ void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& cloc
       b[x] = v == 0 ? 255 : 0;
     }
   }
+  // comp's row runs and their gaps: its dilations and erosions below (and in subpixel_contour) fill them.
+  detail::row_runs(comp, s.comp_runs);
+  detail::complement_runs(s.comp_runs, s.comp_gaps);
   const bool at_border = box.x == 0 || box.y == 0 || box.x + box.width == bgr.cols || box.y + box.height == bgr.rows;
   std::string reason;
   if (area > max_area)
@@ -489,17 +528,11 @@ void Detector::Impl::object(const cv::Mat& bgr, Detection& det, PhaseClock& cloc
   bool merge_warned = false;
   {
     cv::Mat er = detail::view(s.tmp, sz, CV_8U);
-    cv::erode(comp, er, disk(kMergeErode));
-    cv::Mat& lab2 = s.lab2;
-    const int m = cv::connectedComponents(er, lab2, 8, CV_32S, cv::CCL_BBDT);
-    std::vector<int> part_area(static_cast<std::size_t>(m), 0);
-    for (int y = 0; y < lab2.rows; ++y) {
-      const int* r = lab2.ptr<int>(y);
-      for (int x = 0; x < lab2.cols; ++x) ++part_area[static_cast<std::size_t>(r[x])];
-    }
+    detail::fill_dilation(s.comp_gaps, er, kMergeErode, true);  // cv::erode by disk(kMergeErode)
+    const std::vector<int> part_area = detail::component_areas(er);  // 8-connected, by row runs
     int big = 0;  // parts of comparable size (thin appendages such as straps do not count)
-    for (int j = 1; j < m; ++j)
-      if (part_area[static_cast<std::size_t>(j)] >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
+    for (const int a : part_area)
+      if (a >= std::max({20.0, 0.25 * p.min_area_px, kMergePartFraction * area})) ++big;
     merge_warned = big >= 2;
     if (big >= 2) {
       det.warnings.push_back(fmt::format(
