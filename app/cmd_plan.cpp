@@ -8,7 +8,8 @@
 // scene's "physics" object) and rejects those that fail, so the search
 // backtracks to the next grasp; with `--physics-trials N` a plan must also
 // succeed in at least `--physics-rate` of N noisy replays. The rejections are
-// counted ("physics_rejections" in --json). `--friction-margin M` plans on a
+// counted ("physics_rejections" in --json); the noisy replays of a plan stop
+// at the first that decides its verdict (physics::passes_trials). `--friction-margin M` plans on a
 // copy of the scene whose gripper and support frictions are multiplied by M
 // (<= 1): a grasp closed with less friction is closed with more (the friction
 // cones only widen), so the plan is also checked, and must pass, against the
@@ -27,6 +28,7 @@
 #include <unistd.h>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <atomic>
 #include <mutex>
@@ -61,6 +63,8 @@ struct Options {
   double physics_rate = 0.9; // their least success rate
   std::uint64_t physics_seed = 1;
   double friction_margin = 1.0;  // plan with the gripper's and support's frictions times this
+  double insert_cone = 0;        // PlannerOptions::insert_cone_margin (0: off)
+  double push_arm = std::numeric_limits<double>::infinity();  // PlannerOptions::insert_push_arm [mm] (inf: off)
   // Search (defaults: PlannerOptions / SearchParams).
   int max_grasps = jig::grasp::PlannerOptions{}.max_grasps_per_role;
   int positions_per_edge = jig::grasp::SearchParams{}.positions_per_edge;
@@ -215,6 +219,14 @@ const bool registered = jig::app::add_command(
                      "Plan as if the gripper's and support's frictions were this fraction of the scene's (the plan is "
                      "checked against the real scene): grasps away from the friction cones' edges")
           ->capture_default_str()->check(jig::app::finite_in(0.05, 1.0));
+      sub.add_option("--insert-cone", o->insert_cone,
+                     "Insert only along directions within atan(M * support_friction) of the support's inward normal at "
+                     "the support contact, that normal first (0: off): the push presses the supported object into its support")
+          ->capture_default_str()->check(jig::app::finite_in(0.0, 1.0));
+      sub.add_option("--insert-push-arm", o->push_arm,
+                     "Insert only along lines through the held object's finger midpoint that pass within this distance "
+                     "of the support contact: a small moment about it [mm] (default: off)")
+          ->check(jig::app::finite_in(0.0, jig::kMaxCoordinate));
       return [o]() {
         // --time-limit bounds the whole command, from the start of the process
         // (loading its shared libraries counts) through reading the scene.
@@ -234,6 +246,8 @@ const bool registered = jig::app::add_command(
         po.ranker = o->ranker;
         po.seed = o->seed;
         po.brute = o->brute;
+        po.insert_cone_margin = o->insert_cone;
+        po.insert_push_arm = o->push_arm;
         po.grasp.sampling.spacing = o->spacing;
         if (arm) po.arm = jig::app::arm_rule(*arm);
         // --time-limit bounds the whole command, reading included. The planner
@@ -270,9 +284,11 @@ const bool registered = jig::app::add_command(
               if (real && !real(plan)) return false;
               const jig::physics::Params& params = *physics_params;
               bool ok = jig::physics::replay(scene, plan, params).success;
+              // The noisy trials stop as soon as the verdict is known (most
+              // rejected plans fail early): the same verdict as all N.
               if (ok && o->physics_trials > 0)
-                ok = jig::physics::replay_trials(scene, plan, params, o->physics_trials, true, o->physics_seed)
-                         .success_rate >= o->physics_rate;
+                ok = jig::physics::passes_trials(scene, plan, params, o->physics_trials, o->physics_rate,
+                                                 o->physics_seed);
               if (!ok) ++*physics_rejections;
               return ok;
             };

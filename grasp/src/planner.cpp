@@ -487,7 +487,18 @@ struct Planner {
   }
 
   // Candidate insertion directions (unit) for H at X_H towards S at X_S.
-  std::vector<Vec2d> insertion_directions(const Polygon& h, const Polygon& s) const {
+  // With PlannerOptions::insert_cone_margin > 0 and `support_in` (the
+  // support's inward unit normal at the support contact): that normal first,
+  // and only the directions inside the support's friction cone narrowed by
+  // the margin (in_insert_cone).
+  std::vector<Vec2d> insertion_directions(const Polygon& h, const Polygon& s,
+                                          const std::optional<Vec2d>& support_in = std::nullopt) const {
+    if (opt.insert_cone_margin > 0 && support_in) {
+      std::vector<Vec2d> dirs{*support_in};
+      for (const Vec2d& d : insertion_directions(h, s))
+        if (in_insert_cone(d, *support_in)) dirs.push_back(d);
+      return dirs;
+    }
     std::vector<Vec2d> dirs;
     auto centroid = [](const Polygon& p) {
       Vec2d c{0, 0};
@@ -510,6 +521,23 @@ struct Planner {
     const int n = sp.insert_directions;
     for (int k = 0; k < n; ++k) dirs.push_back({std::cos(k * (2 * kPi) / n), std::sin(k * (2 * kPi) / n)});
     return dirs;
+  }
+
+  // Whether pushing the supported object along unit d presses it into the
+  // support inside the support contact's friction cone narrowed by
+  // insert_cone_margin: angle(d, support_in) <= atan(margin * support_friction).
+  bool in_insert_cone(Vec2d d, Vec2d support_in) const {
+    const double half = std::atan(opt.insert_cone_margin * scene.support_friction);
+    return d.dot(support_in) >= std::cos(half) - kConeSlack;
+  }
+  static constexpr double kConeSlack = 1e-12;  // [cos] so that the inward normal itself always passes
+
+  // The moment arm of the push about the support contact: the distance from
+  // `contact` to the line through the fingers' midpoint `mid` along unit d
+  // (where the palm pushes the held object, and through it the pair) [mm].
+  static double push_arm(Vec2d mid, Vec2d d, Vec2d contact) {
+    const Vec2d r = contact - mid;
+    return std::abs(d.x * r.y - d.y * r.x);
   }
 
   // What insert() computes at one placement that does not depend on the
@@ -588,7 +616,11 @@ struct Planner {
       const CGAL::Bbox_2 hb_box = ig.goal.bbox(), sb = bodies[s].now.bbox();
       ig.far = FT(std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
                   std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + sp.insert_start_margin);
-      ig.dirs = insertion_directions(ig.goal, bodies[s].now);
+      std::optional<Vec2d> support_in;
+      if (opt.insert_cone_margin > 0)
+        if (const int sup = index(contact.body); sup >= 0)
+          support_in = outward_normal(bodies[static_cast<std::size_t>(sup)].now, contact.point) * -1.0;
+      ig.dirs = insertion_directions(ig.goal, bodies[s].now, support_in);
       ig.per_dir.assign(ig.dirs.size(), std::nullopt);
       ig.built = true;
     }
@@ -597,6 +629,7 @@ struct Planner {
       if (!ig.per_dir[k]) ig.per_dir[k] = insert_dir(h, s, ig, ig.dirs[k]);
       InsertDir& dir = *ig.per_dir[k];
       if (!dir.usable) continue;
+      if (push_arm(mid_goal, ig.dirs[k], contact.point) > opt.insert_push_arm) continue;
       const Vector& v = dir.v;
       // With an arm: the fingers reach pre, and keep their yaw at pre too (the
       // slide's other end, the goal, was checked above).
@@ -1064,6 +1097,10 @@ Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
   validate(options.search);
   if (!(options.time_limit_s > 0) || !std::isfinite(options.time_limit_s) || options.time_limit_s > 1e9)
     throw InputError(fmt::format("planner time_limit_s must be in (0, 1e9] s (got {})", options.time_limit_s));
+  if (!(options.insert_cone_margin >= 0 && options.insert_cone_margin <= 1))
+    throw InputError(fmt::format("planner insert_cone_margin must be in [0, 1] (got {})", options.insert_cone_margin));
+  if (!(options.insert_push_arm >= 0))
+    throw InputError(fmt::format("planner insert_push_arm must be >= 0 mm (got {})", options.insert_push_arm));
   // The limit also holds inside the long steps (sampling, enumeration): they
   // poll the deadline and unwind with DeadlineExceeded.
   const Deadline deadline = Deadline::after(options.time_limit_s, start);

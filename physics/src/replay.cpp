@@ -377,4 +377,33 @@ TrialsResult replay_trials(const Scene& scene, const Plan& plan, const Params& p
   return t;
 }
 
+bool passes_trials(const Scene& scene, const Plan& plan, const Params& params, int trials, double min_rate,
+                   std::uint64_t seed, int* replays, const ReplayOptions& options, const NoiseModel& model) {
+  JIG_ASSERT(trials >= 1, "passes_trials: trials < 1");
+  ReplayOptions o = options;
+  o.record_frames = false;
+  // The verdict replay_trials' caller draws: successes / trials >= min_rate,
+  // in the same double arithmetic, decided once every outcome of the trials
+  // left gives the same answer.
+  const auto rate_ok = [&](int successes) { return static_cast<double>(successes) / trials >= min_rate; };
+  int successes = 0, run = 0;
+  bool answer = rate_ok(0);
+  for (int i = 0; i < trials; ++i) {
+    if (rate_ok(successes)) {
+      answer = true;  // reached already: more successes only keep it
+      break;
+    }
+    if (!rate_ok(successes + (trials - i))) {
+      answer = false;  // not reachable even if every trial left succeeds
+      break;
+    }
+    ++run;
+    if (replay(scene, plan, params, o, draw_perturbation(scene, model, seed + static_cast<std::uint64_t>(i))).success)
+      ++successes;
+    answer = rate_ok(successes);
+  }
+  if (replays) *replays = run;
+  return answer;
+}
+
 }  // namespace jig::physics

@@ -386,6 +386,42 @@ TEST(Replay, SameSeedSameResult) {
   EXPECT_LE(q1.grip_force, 1.3);
 }
 
+// passes_trials (jig plan --physics --physics-trials: the noisy trials stop
+// once the verdict is known) against the full replay_trials' rate, for every
+// count and rate, on a noise large enough that the cap-pen plan fails some
+// trials. The reference's per-trial outcomes give the least number of replays
+// in closed form: the first prefix after which every continuation agrees.
+TEST(Replay, PassesTrialsStopsEarlyWithTheFullRunsVerdict) {
+  const Scene s = cap_pen_scene();
+  const Plan p = cap_pen_plan();
+  NoiseModel big;
+  big.pose_mm = 1.0;
+  big.pose_rad = 1.5 * kDeg;
+  constexpr int kMaxTrials = 8;
+  constexpr std::uint64_t kSeed = 31;
+  const TrialsResult all = replay_trials(s, p, Params{}, kMaxTrials, true, kSeed, {}, big);
+  ASSERT_GT(all.successes, 0);
+  ASSERT_LT(all.successes, kMaxTrials) << "the noise must make some trials fail for the test to mean anything";
+  std::vector<bool> ok;
+  for (const std::string& r : all.reasons) ok.push_back(r == "assembled");
+  for (int n = 1; n <= kMaxTrials; ++n)
+    for (const double rate : {0.0, 0.2, 0.5, 2.0 / 3.0, 0.8, 0.9, 1.0}) {
+      // Trial i uses seed + i whatever n is: the first n outcomes are the reference's.
+      int succ = 0;
+      for (int i = 0; i < n; ++i) succ += ok[static_cast<std::size_t>(i)] ? 1 : 0;
+      const bool expected = static_cast<double>(succ) / n >= rate;
+      int least = n;  // the fewest replays after which the verdict is settled
+      for (int k = 0, sk = 0; k <= n; sk += k < n && ok[static_cast<std::size_t>(k)] ? 1 : 0, ++k)
+        if (static_cast<double>(sk) / n >= rate || static_cast<double>(sk + (n - k)) / n < rate) {
+          least = k;
+          break;
+        }
+      int replays = -1;
+      EXPECT_EQ(passes_trials(s, p, Params{}, n, rate, kSeed, &replays, {}, big), expected) << n << " " << rate;
+      EXPECT_EQ(replays, least) << n << " " << rate;
+    }
+}
+
 TEST(Params, DefaultsAndErrors) {
   const Params d = parse_params(R"({"format": "jig-scene/1"})", "s.json");
   EXPECT_EQ(d.grip_force, 10.0);

@@ -2,9 +2,11 @@
 // the independent checker. Also the `jig plan` exit codes and plan files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <sys/wait.h>
 #include <nlohmann/json.hpp>
@@ -187,6 +189,107 @@ TEST(PlannerSearchParams, AnInvalidValueIsRejectedByName) {
   o = {};
   o.search.clear_ring_step = 0;
   EXPECT_NE(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }).find("clear_ring_step"), std::string::npos);
+}
+
+TEST(PlannerInsertRules, BadValuesAreRejectedByName) {
+  const Scene s = load("l_corner.json");
+  PlannerOptions o;
+  o.insert_cone_margin = 1.5;
+  EXPECT_EQ(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }),
+            "planner insert_cone_margin must be in [0, 1] (got 1.5)");
+  o = {};
+  o.insert_push_arm = -2;
+  EXPECT_EQ(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }),
+            "planner insert_push_arm must be >= 0 mm (got -2)");
+}
+
+// The insertion rules (physics, issue 16) on the regression scenes, checked in
+// closed form from the plan and the scene alone: with insert_cone_margin M
+// every insert slide lies within atan(M * support_friction) of the support's
+// inward normal at the plan's support contact (the normal of the support edge
+// the contact lies on, found here by brute force over the edges); with
+// insert_push_arm L the line through the fingers' midpoint at the goal along
+// the slide passes within L of the contact. Without the rules some plans break
+// both (so the check can fail).
+TEST(PlannerInsertRules, SlidesInsideTheSupportConeAndNearTheContact) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(std::string(JIG_REGRESSION_DATA)))
+    if (e.path().extension() == ".json" && e.path().filename() != "manifest.json" &&
+        e.path().filename() != "expected.json")
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  files.resize(std::min<std::size_t>(files.size(), 12));
+  // The inward unit normal of the support at point c: the edge of the support
+  // body nearest c (an interior point of it: a vertex contact is skipped).
+  const auto inward = [](const Scene& sc, const PlanContact& pc) -> std::optional<Vec2d> {
+    for (const Body& b : sc.fixed) {
+      if (b.id != pc.body) continue;
+      double best = 1e9;
+      std::optional<Vec2d> n;
+      const std::size_t k = b.polygon.size();
+      double area2 = 0;  // twice the signed area: > 0 counter-clockwise
+      for (std::size_t i = 0; i < k; ++i) {
+        const Vec2d p0 = b.polygon[i], p1 = b.polygon[(i + 1) % k];
+        area2 += p0.x * p1.y - p1.x * p0.y;
+      }
+      const double side = area2 > 0 ? 1.0 : -1.0;
+      for (std::size_t i = 0; i < k; ++i) {
+        const Vec2d a = b.polygon[i], e = b.polygon[(i + 1) % k] - a;
+        const double t = (pc.point - a).dot(e) / e.dot(e);
+        if (t < 1e-6 || t > 1 - 1e-6) continue;
+        const double d = (pc.point - (a + e * t)).norm();
+        // A counter-clockwise polygon's outward normal of e is (e.y, -e.x); inward the opposite.
+        if (d < best) best = d, n = Vec2d{-e.y, e.x} * (side / e.norm());
+      }
+      if (best < 1e-6) return n;
+    }
+    return std::nullopt;
+  };
+  const auto worst = [&](const Scene& sc, const Plan& p, double& cone_cos, double& arm) {
+    for (const Move& m : p.moves) {
+      if (m.role != MoveRole::insert || !m.contact) continue;
+      const Vec2d mid = (m.fingers[0] + m.fingers[1]) * 0.5;
+      // The fingers' midpoint carried from pick (m.from) to the goal (m.to).
+      const Vec2d goal_mid = m.to.apply(m.from.inverse().apply(mid));
+      const Vec2d r = m.contact->point - goal_mid;
+      arm = std::max(arm, std::abs(m.direction.x * r.y - m.direction.y * r.x));
+      if (const auto n = inward(sc, *m.contact)) cone_cos = std::min(cone_cos, m.direction.dot(*n));
+    }
+  };
+  constexpr double kMargin = 0.7, kArm = 15.0;
+  int solved_cone = 0, solved_arm = 0;
+  double free_cos = 1, free_arm = 0;
+  for (const fs::path& f : files) {
+    const Scene sc = read_scene(f.string());
+    const Plan base = plan_checked(sc);
+    double c0 = 1, a0 = 0;
+    if (base.solved) worst(sc, base, c0, a0);
+    free_cos = std::min(free_cos, c0), free_arm = std::max(free_arm, a0);
+    PlannerOptions o;
+    o.insert_cone_margin = kMargin;
+    const Plan pc = plan_checked(sc, o);
+    if (pc.solved) {
+      ++solved_cone;
+      double c = 1, a = 0;
+      worst(sc, pc, c, a);
+      EXPECT_GE(c, std::cos(std::atan(kMargin * sc.support_friction)) - 1e-9) << f;
+    }
+    o = {};
+    o.insert_push_arm = kArm;
+    const Plan pa = plan_checked(sc, o);
+    if (pa.solved) {
+      ++solved_arm;
+      double c = 1, a = 0;
+      worst(sc, pa, c, a);
+      EXPECT_LE(a, kArm + 1e-6) << f;
+    }
+  }
+  EXPECT_GT(solved_cone, 0);
+  EXPECT_GT(solved_arm, 0);
+  // Unfiltered, some slide leaves the cone and some push line passes far from the contact.
+  EXPECT_LT(free_cos, std::cos(std::atan(kMargin * 0.4)));
+  EXPECT_GT(free_arm, kArm);
 }
 
 TEST(Planner, TimeLimitGivesInfeasibleWithReason) {

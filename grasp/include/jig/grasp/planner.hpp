@@ -92,6 +92,19 @@ struct PlannerOptions {
   // it and the search goes on with the next grasp (e.g. jig plan --physics:
   // the plan failed its physics replay). Called on the planner's thread.
   std::function<bool(const Plan&)> accept;
+  // Insertion inside the support's friction cone (physics, issue 16: the
+  // supported object pushed off along the support): when > 0, the held
+  // object's slide direction d must lie within atan(insert_cone_margin *
+  // scene.support_friction) of the support's inward normal at the support
+  // contact, and that normal is tried first. In [0, 1]; 0: off (the paper's
+  // directions, unfiltered).
+  double insert_cone_margin = 0;
+  // A small moment of the push about the support contact (physics: the
+  // supported object rotated off its support): an insert direction d is used
+  // only when the line through the held object's finger midpoint at the goal
+  // along d passes within insert_push_arm of the support contact [mm, >= 0].
+  // Infinity: off.
+  double insert_push_arm = std::numeric_limits<double>::infinity();
 };
 
 // Plans the scene's goal. Always returns a plan: `solved`, or infeasible with

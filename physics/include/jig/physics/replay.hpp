@@ -121,4 +121,14 @@ struct TrialsResult {
 TrialsResult replay_trials(const Scene& scene, const Plan& plan, const Params& params, int trials, bool noise,
                            std::uint64_t seed, const ReplayOptions& options = {}, const NoiseModel& model = {});
 
+// Whether replay_trials(scene, plan, params, trials, true, seed, options,
+// model).success_rate >= min_rate, with the fewest replays: the trials run in
+// the same order and stop as soon as the answer is known (enough successes, or
+// too many failures for min_rate to be reached; with min_rate 1, the first
+// failure). The same answer as the full run (a test compares them); `replays`,
+// when given, receives the number of replays run. Precondition: trials >= 1.
+bool passes_trials(const Scene& scene, const Plan& plan, const Params& params, int trials, double min_rate,
+                   std::uint64_t seed, int* replays = nullptr, const ReplayOptions& options = {},
+                   const NoiseModel& model = {});
+
 }  // namespace jig::physics
