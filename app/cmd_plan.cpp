@@ -28,7 +28,6 @@
 #include <unistd.h>
 #include <exception>
 #include <functional>
-#include <limits>
 #include <memory>
 #include <atomic>
 #include <mutex>
@@ -64,7 +63,6 @@ struct Options {
   std::uint64_t physics_seed = 1;
   double friction_margin = 1.0;  // plan with the gripper's and support's frictions times this
   double insert_cone = 0;        // PlannerOptions::insert_cone_margin (0: off)
-  double push_arm = std::numeric_limits<double>::infinity();  // PlannerOptions::insert_push_arm [mm] (inf: off)
   // Search (defaults: PlannerOptions / SearchParams).
   int max_grasps = jig::grasp::PlannerOptions{}.max_grasps_per_role;
   int positions_per_edge = jig::grasp::SearchParams{}.positions_per_edge;
@@ -223,10 +221,6 @@ const bool registered = jig::app::add_command(
                      "Insert only along directions within atan(M * support_friction) of the support's inward normal at "
                      "the support contact, that normal first (0: off): the push presses the supported object into its support")
           ->capture_default_str()->check(jig::app::finite_in(0.0, 1.0));
-      sub.add_option("--insert-push-arm", o->push_arm,
-                     "Insert only along lines through the held object's finger midpoint that pass within this distance "
-                     "of the support contact: a small moment about it [mm] (default: off)")
-          ->check(jig::app::finite_in(0.0, jig::kMaxCoordinate));
       return [o]() {
         // --time-limit bounds the whole command, from the start of the process
         // (loading its shared libraries counts) through reading the scene.
@@ -247,7 +241,6 @@ const bool registered = jig::app::add_command(
         po.seed = o->seed;
         po.brute = o->brute;
         po.insert_cone_margin = o->insert_cone;
-        po.insert_push_arm = o->push_arm;
         po.grasp.sampling.spacing = o->spacing;
         if (arm) po.arm = jig::app::arm_rule(*arm);
         // --time-limit bounds the whole command, reading included. The planner

@@ -10,7 +10,10 @@ median replay vs planning time) and the command.
 
     replay_set.py JIG OUT.json DIR_OR_SCENE... [--trials N] [--jobs J] [--plans DIR] [--ranker R]
                   [--physics] [--physics-trials N] [--physics-rate R] [--seed S]
-                  [--friction-margin M] [--first N]
+                  [--friction-margin M] [--insert-cone M] [--first N]
+
+--insert-cone M plans with `jig plan --insert-cone M` (the insert slide
+inside the support's friction cone narrowed by M).
 
 --friction-margin M plans with `jig plan --friction-margin M` (frictions of
 the gripper and support scaled by M for planning); every solved plan is also
@@ -90,6 +93,7 @@ def main():
     ap.add_argument("--plans", default=None)
     ap.add_argument("--ranker", default="quality")
     ap.add_argument("--friction-margin", type=float, default=None, help="jig plan --friction-margin M")
+    ap.add_argument("--insert-cone", type=float, default=None, help="jig plan --insert-cone M")
     ap.add_argument("--first", type=int, default=None, help="only the first N scenes of each folder")
     a = ap.parse_args()
     scenes = []
@@ -107,6 +111,8 @@ def main():
         plan_args += ["--time-limit", str(a.time_limit)]
     if a.friction_margin is not None:
         plan_args += ["--friction-margin", str(a.friction_margin)]
+    if a.insert_cone is not None:
+        plan_args += ["--insert-cone", str(a.insert_cone)]
     if a.physics:
         plan_args += ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
     records = []

@@ -532,14 +532,6 @@ struct Planner {
   }
   static constexpr double kConeSlack = 1e-12;  // [cos] so that the inward normal itself always passes
 
-  // The moment arm of the push about the support contact: the distance from
-  // `contact` to the line through the fingers' midpoint `mid` along unit d
-  // (where the palm pushes the held object, and through it the pair) [mm].
-  static double push_arm(Vec2d mid, Vec2d d, Vec2d contact) {
-    const Vec2d r = contact - mid;
-    return std::abs(d.x * r.y - d.y * r.x);
-  }
-
   // What insert() computes at one placement that does not depend on the
   // grasp's fingers: H's goal polygon, the insertion directions and, per
   // direction (when first reached), the slide and the body tests of its
@@ -629,7 +621,6 @@ struct Planner {
       if (!ig.per_dir[k]) ig.per_dir[k] = insert_dir(h, s, ig, ig.dirs[k]);
       InsertDir& dir = *ig.per_dir[k];
       if (!dir.usable) continue;
-      if (push_arm(mid_goal, ig.dirs[k], contact.point) > opt.insert_push_arm) continue;
       const Vector& v = dir.v;
       // With an arm: the fingers reach pre, and keep their yaw at pre too (the
       // slide's other end, the goal, was checked above).
@@ -1099,8 +1090,6 @@ Plan plan_assembly(const Scene& scene, const PlannerOptions& options) {
     throw InputError(fmt::format("planner time_limit_s must be in (0, 1e9] s (got {})", options.time_limit_s));
   if (!(options.insert_cone_margin >= 0 && options.insert_cone_margin <= 1))
     throw InputError(fmt::format("planner insert_cone_margin must be in [0, 1] (got {})", options.insert_cone_margin));
-  if (!(options.insert_push_arm >= 0))
-    throw InputError(fmt::format("planner insert_push_arm must be >= 0 mm (got {})", options.insert_push_arm));
   // The limit also holds inside the long steps (sampling, enumeration): they
   // poll the deadline and unwind with DeadlineExceeded.
   const Deadline deadline = Deadline::after(options.time_limit_s, start);

@@ -1156,10 +1156,6 @@ std::vector<Case> argument_cases() {
   a("plan_insert_cone_above_one", with(plan, {"--insert-cone", "1.5"}), {"--insert-cone"});
   a("plan_insert_cone_nan", with(plan, {"--insert-cone", "nan"}), {"--insert-cone"});
   a("plan_insert_cone_text", with(plan, {"--insert-cone", "wide"}), {"--insert-cone"});
-  a("plan_insert_push_arm_negative", with(plan, {"--insert-push-arm", "-1"}), {"--insert-push-arm"});
-  a("plan_insert_push_arm_nan", with(plan, {"--insert-push-arm", "nan"}), {"--insert-push-arm"});
-  a("plan_insert_push_arm_inf", with(plan, {"--insert-push-arm", "inf"}), {"--insert-push-arm"});
-  a("plan_insert_push_arm_text", with(plan, {"--insert-push-arm", "short"}), {"--insert-push-arm"});
   const std::vector<std::string> grasps{"grasps", "scene.json"};
   a("grasps_spacing_tiny", with(grasps, {"--spacing", "1e-9"}), {"spacing"});
   a("grasps_spacing_zero", with(grasps, {"--spacing", "0"}), {"--spacing"});

@@ -197,21 +197,19 @@ TEST(PlannerInsertRules, BadValuesAreRejectedByName) {
   o.insert_cone_margin = 1.5;
   EXPECT_EQ(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }),
             "planner insert_cone_margin must be in [0, 1] (got 1.5)");
-  o = {};
-  o.insert_push_arm = -2;
+  o.insert_cone_margin = -0.5;
   EXPECT_EQ(test::error_of<InputError>([&] { (void)plan_assembly(s, o); }),
-            "planner insert_push_arm must be >= 0 mm (got -2)");
+            "planner insert_cone_margin must be in [0, 1] (got -0.5)");
 }
 
-// The insertion rules (physics, issue 16) on the regression scenes, checked in
-// closed form from the plan and the scene alone: with insert_cone_margin M
-// every insert slide lies within atan(M * support_friction) of the support's
-// inward normal at the plan's support contact (the normal of the support edge
-// the contact lies on, found here by brute force over the edges); with
-// insert_push_arm L the line through the fingers' midpoint at the goal along
-// the slide passes within L of the contact. Without the rules some plans break
-// both (so the check can fail).
-TEST(PlannerInsertRules, SlidesInsideTheSupportConeAndNearTheContact) {
+// The insertion cone (physics, issue 16: the supported object pushed off along
+// its support) on the regression scenes, checked in closed form from the plan
+// and the scene alone: with insert_cone_margin M every insert slide lies
+// within atan(M * support_friction) of the support's inward normal at the
+// plan's support contact (the normal of the support edge the contact lies on,
+// found here by brute force over the edges). Without the rule some plan's
+// slide leaves the cone (so the check can fail).
+TEST(PlannerInsertRules, SlidesInsideTheSupportsFrictionCone) {
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(std::string(JIG_REGRESSION_DATA)))
@@ -246,50 +244,35 @@ TEST(PlannerInsertRules, SlidesInsideTheSupportConeAndNearTheContact) {
     }
     return std::nullopt;
   };
-  const auto worst = [&](const Scene& sc, const Plan& p, double& cone_cos, double& arm) {
+  // The least cosine between an insert slide and the inward normal (1: none measured).
+  const auto worst_cos = [&](const Scene& sc, const Plan& p) {
+    double c = 1;
+    int measured = 0;
     for (const Move& m : p.moves) {
       if (m.role != MoveRole::insert || !m.contact) continue;
-      const Vec2d mid = (m.fingers[0] + m.fingers[1]) * 0.5;
-      // The fingers' midpoint carried from pick (m.from) to the goal (m.to).
-      const Vec2d goal_mid = m.to.apply(m.from.inverse().apply(mid));
-      const Vec2d r = m.contact->point - goal_mid;
-      arm = std::max(arm, std::abs(m.direction.x * r.y - m.direction.y * r.x));
-      if (const auto n = inward(sc, *m.contact)) cone_cos = std::min(cone_cos, m.direction.dot(*n));
+      const auto n = inward(sc, *m.contact);
+      EXPECT_TRUE(n.has_value()) << "the support contact lies on no support edge";
+      if (n) c = std::min(c, m.direction.dot(*n)), ++measured;
     }
+    EXPECT_LE(measured, 1);
+    return c;
   };
-  constexpr double kMargin = 0.7, kArm = 15.0;
-  int solved_cone = 0, solved_arm = 0;
-  double free_cos = 1, free_arm = 0;
+  constexpr double kMargin = 0.7;
+  int solved = 0, base_solved = 0, outside = 0;
   for (const fs::path& f : files) {
     const Scene sc = read_scene(f.string());
+    const double cone = std::cos(std::atan(kMargin * sc.support_friction));
     const Plan base = plan_checked(sc);
-    double c0 = 1, a0 = 0;
-    if (base.solved) worst(sc, base, c0, a0);
-    free_cos = std::min(free_cos, c0), free_arm = std::max(free_arm, a0);
+    if (base.solved) ++base_solved, outside += worst_cos(sc, base) < cone ? 1 : 0;
     PlannerOptions o;
     o.insert_cone_margin = kMargin;
     const Plan pc = plan_checked(sc, o);
-    if (pc.solved) {
-      ++solved_cone;
-      double c = 1, a = 0;
-      worst(sc, pc, c, a);
-      EXPECT_GE(c, std::cos(std::atan(kMargin * sc.support_friction)) - 1e-9) << f;
-    }
-    o = {};
-    o.insert_push_arm = kArm;
-    const Plan pa = plan_checked(sc, o);
-    if (pa.solved) {
-      ++solved_arm;
-      double c = 1, a = 0;
-      worst(sc, pa, c, a);
-      EXPECT_LE(a, kArm + 1e-6) << f;
-    }
+    if (!pc.solved) continue;
+    ++solved;
+    EXPECT_GE(worst_cos(sc, pc), cone - 1e-9) << f;
   }
-  EXPECT_GT(solved_cone, 0);
-  EXPECT_GT(solved_arm, 0);
-  // Unfiltered, some slide leaves the cone and some push line passes far from the contact.
-  EXPECT_LT(free_cos, std::cos(std::atan(kMargin * 0.4)));
-  EXPECT_GT(free_arm, kArm);
+  EXPECT_GE(solved, base_solved - 2);  // the rule costs few instances here
+  EXPECT_GT(outside, 0);                // unfiltered, some slide leaves the cone
 }
 
 TEST(Planner, TimeLimitGivesInfeasibleWithReason) {

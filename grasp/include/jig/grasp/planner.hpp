@@ -99,12 +99,6 @@ struct PlannerOptions {
   // contact, and that normal is tried first. In [0, 1]; 0: off (the paper's
   // directions, unfiltered).
   double insert_cone_margin = 0;
-  // A small moment of the push about the support contact (physics: the
-  // supported object rotated off its support): an insert direction d is used
-  // only when the line through the held object's finger midpoint at the goal
-  // along d passes within insert_push_arm of the support contact [mm, >= 0].
-  // Infinity: off.
-  double insert_push_arm = std::numeric_limits<double>::infinity();
 };
 
 // Plans the scene's goal. Always returns a plan: `solved`, or infeasible with
