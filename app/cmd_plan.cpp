@@ -8,8 +8,9 @@
 // scene's "physics" object) and rejects those that fail, so the search
 // backtracks to the next grasp; with `--physics-trials N` a plan must also
 // succeed in at least `--physics-rate` of N noisy replays. The rejections are
-// counted ("physics_rejections" in --json); the noisy replays of a plan stop
-// at the first that decides its verdict (physics::passes_trials). `--friction-margin M` plans on a
+// counted ("physics_rejections" in --json, with "physics_replays" run); the
+// noisy replays of a plan stop at the first that decides its verdict
+// (physics::passes_trials). `--friction-margin M` plans on a
 // copy of the scene whose gripper and support frictions are multiplied by M
 // (<= 1): a grasp closed with less friction is closed with more (the friction
 // cones only widen), so the plan is also checked, and must pass, against the
@@ -253,6 +254,7 @@ const bool registered = jig::app::add_command(
         // rejections are counted on the planner's thread, read after it is done.
         auto physics_params = std::make_shared<jig::physics::Params>();
         auto physics_rejections = std::make_shared<std::atomic<long long>>(0);
+        auto physics_replays = std::make_shared<std::atomic<long long>>(0);  // replays run, noisy ones included
         const auto read = [o, physics_params] {
           std::vector<std::string> warnings;
           jig::InputLimits limits;
@@ -263,7 +265,8 @@ const bool registered = jig::app::add_command(
           for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
           return scene;
         };
-        const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections](const jig::Scene& scene) {
+        const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections,
+                              physics_replays](const jig::Scene& scene) {
           jig::grasp::PlannerOptions p = po;
           // --friction-margin: the planner sees lower frictions; every plan it
           // finishes is checked against the real scene as well.
@@ -273,15 +276,20 @@ const bool registered = jig::app::add_command(
           if (o->friction_margin < 1.0)
             p.accept = [&scene](const jig::Plan& plan) { return jig::check_plan(scene, plan).valid(); };
           if (o->physics)
-            p.accept = [&scene, o, physics_params, physics_rejections, real = p.accept](const jig::Plan& plan) {
+            p.accept = [&scene, o, physics_params, physics_rejections, physics_replays,
+                        real = p.accept](const jig::Plan& plan) {
               if (real && !real(plan)) return false;
               const jig::physics::Params& params = *physics_params;
               bool ok = jig::physics::replay(scene, plan, params).success;
+              ++*physics_replays;
               // The noisy trials stop as soon as the verdict is known (most
               // rejected plans fail early): the same verdict as all N.
-              if (ok && o->physics_trials > 0)
+              if (ok && o->physics_trials > 0) {
+                int run = 0;
                 ok = jig::physics::passes_trials(scene, plan, params, o->physics_trials, o->physics_rate,
-                                                 o->physics_seed);
+                                                 o->physics_seed, &run);
+                *physics_replays += run;
+              }
               if (!ok) ++*physics_rejections;
               return ok;
             };
@@ -348,7 +356,10 @@ const bool registered = jig::app::add_command(
                            {"backtracks", plan.stats.backtracks},
                            {"checker_rejections", plan.stats.checker_rejections},
                            {"arm_rejections", plan.stats.arm_rejections}};
-          if (o->physics) j["physics_rejections"] = physics_rejections->load();
+          if (o->physics) {
+            j["physics_rejections"] = physics_rejections->load();
+            j["physics_replays"] = physics_replays->load();
+          }
           if (plan.reason) j["reason"] = *plan.reason;
           if (plan.detail) j["detail"] = *plan.detail;
           fmt::print("{}\n", j.dump());

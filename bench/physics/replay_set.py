@@ -48,6 +48,7 @@ def one(jig, scene, plans, trials, seed, ranker, plan_args):
                        capture_output=True, text=True)
     try:
         rec["physics_rejections"] = json.loads(r.stdout).get("physics_rejections")
+        rec["physics_replays"] = json.loads(r.stdout).get("physics_replays")
     except ValueError:
         pass
     rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000
@@ -159,6 +160,7 @@ def summarise(records, a):
         "median_replay_ms": statistics.median(r["replay_ms"] for r in solved) if solved else None,
         "median_planning_ms": statistics.median(r["planning_ms"] for r in solved) if solved else None,
         "physics_rejections": sum(r.get("physics_rejections") or 0 for r in records) if a.physics else None,
+        "physics_replays": sum(r.get("physics_replays") or 0 for r in records) if a.physics else None,
         "check_failed": sum(1 for r in solved if not r.get("check_ok", True)),
         "noise_plans_at_least_95": sum(1 for r in noise if r["noise_success_rate"] >= 0.95),
     }

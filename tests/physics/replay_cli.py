@@ -89,6 +89,18 @@ r = run("plan", scene15, "-o", phys, "--json", "--physics")
 out = json.loads(r.stdout) if r.returncode == 0 else {}
 check(out.get("status") == "solved" and out.get("physics_rejections", 0) >= 1, f"plan --physics: {r.stdout} {r.stderr}")
 check("plans rejected" in r.stderr, f"plan --physics stderr: {r.stderr!r}")
+# Without noisy trials, one replay per plan the checker accepted: the rejected ones and the kept one.
+check(out.get("physics_replays") == out.get("physics_rejections", -9) + 1, f"plan --physics replays: {r.stdout}")
+# With --physics-trials N the noisy trials of a plan stop once its verdict is known
+# (rate 1: at its first failure), so a run needs at most 1 + N replays per plan, and
+# the kept plan replays assembled in all N (jig replay, the same seeds 1..N).
+r = run("plan", scene15, "-o", phys, "--json", "--physics", "--physics-trials", "4", "--physics-rate", "1")
+out = json.loads(r.stdout) if r.returncode == 0 else {}
+rej = out.get("physics_rejections", -9)
+check(out.get("status") == "solved" and rej + 5 <= out.get("physics_replays", -1) <= 5 * (rej + 1),
+      f"plan --physics-trials 4: {r.stdout} {r.stderr}")
+r = run("replay", scene15, phys, "--json", "--trials", "4", "--noise", "--seed", "1")
+check(r.returncode == 0 and json.loads(r.stdout)["success_rate"] == 1.0, f"kept plan under its own noise: {r.stdout}")
 r = run("replay", scene15, phys)
 check(r.returncode == 0, f"plan --physics replays with exit {r.returncode}: {r.stderr}")
 r = run("plan", scene15, "-o", phys, "--physics", "--physics-rate", "2")
