@@ -10,7 +10,9 @@
 // succeed in at least `--physics-rate` of N noisy replays. The rejections are
 // counted ("physics_rejections" in --json, with "physics_replays" run); the
 // noisy replays of a plan stop at the first that decides its verdict
-// (physics::passes_trials). `--friction-margin M` plans on a
+// (physics::passes_trials). `--physics-fallback`: when no plan passes the
+// noisy trials (time limit, or the search exhausted), the first plan that
+// passed its unperturbed replay is kept (a ladder: robust when found in time). `--friction-margin M` plans on a
 // copy of the scene whose gripper and support frictions are multiplied by M
 // (<= 1): a grasp closed with less friction is closed with more (the friction
 // cones only widen), so the plan is also checked, and must pass, against the
@@ -62,6 +64,7 @@ struct Options {
   int physics_trials = 0;    // noisy replays a plan must also pass (0: the unperturbed one only)
   double physics_rate = 0.9; // their least success rate
   std::uint64_t physics_seed = 1;
+  bool physics_fallback = false;  // keep the first plan that passed its unperturbed replay when none passes the trials
   double friction_margin = 1.0;  // plan with the gripper's and support's frictions times this
   double insert_cone = 0;        // PlannerOptions::insert_cone_margin (0: off)
   // Search (defaults: PlannerOptions / SearchParams).
@@ -214,6 +217,9 @@ const bool registered = jig::app::add_command(
           ->capture_default_str()->check(jig::app::finite_in(0.0, 1.0));
       sub.add_option("--physics-seed", o->physics_seed, "--physics: seed of the noise (trial i uses seed + i)")
           ->capture_default_str()->check(jig::app::decimal_digits());
+      sub.add_flag("--physics-fallback", o->physics_fallback,
+                   "--physics-trials: when no plan passes the noisy replays (time limit, or the search exhausted), keep "
+                   "the first plan that passed its unperturbed replay (\"physics_fallback\" in --json)");
       sub.add_option("--friction-margin", o->friction_margin,
                      "Plan as if the gripper's and support's frictions were this fraction of the scene's (the plan is "
                      "checked against the real scene): grasps away from the friction cones' edges")
@@ -234,6 +240,8 @@ const bool registered = jig::app::add_command(
         po.search.insert_directions = checked("--insert-directions", o->insert_directions, 0, kMax);
         po.search.max_finger_pairs = checked("--finger-pairs", o->finger_pairs, 1, kMax);
         po.search.clear_attempts = checked("--clear-attempts", o->clear_attempts, 1, kMax);
+        if (o->physics_fallback && (!o->physics || o->physics_trials < 1))
+          throw jig::InputError("--physics-fallback needs --physics with --physics-trials N >= 1");
         if (o->json && jig::is_stdio(o->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
         jig::app::check_plan_outputs(o->out, o->svg, o->png, o->geojson);  // a typo costs nothing
         std::optional<jig::arm::ArmConfig> arm;
@@ -265,8 +273,11 @@ const bool registered = jig::app::add_command(
           for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
           return scene;
         };
-        const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections,
-                              physics_replays](const jig::Scene& scene) {
+        // --physics-fallback: the first plan that passed its unperturbed replay (planner thread only).
+        auto fallback = std::make_shared<std::optional<jig::Plan>>();
+        auto fell_back = std::make_shared<bool>(false);  // the plan returned is the fallback
+        const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections, physics_replays, fallback,
+                              fell_back](const jig::Scene& scene) {
           jig::grasp::PlannerOptions p = po;
           // --friction-margin: the planner sees lower frictions; every plan it
           // finishes is checked against the real scene as well.
@@ -276,7 +287,7 @@ const bool registered = jig::app::add_command(
           if (o->friction_margin < 1.0)
             p.accept = [&scene](const jig::Plan& plan) { return jig::check_plan(scene, plan).valid(); };
           if (o->physics)
-            p.accept = [&scene, o, physics_params, physics_rejections, physics_replays,
+            p.accept = [&scene, o, physics_params, physics_rejections, physics_replays, fallback,
                         real = p.accept](const jig::Plan& plan) {
               if (real && !real(plan)) return false;
               const jig::physics::Params& params = *physics_params;
@@ -285,6 +296,7 @@ const bool registered = jig::app::add_command(
               // The noisy trials stop as soon as the verdict is known (most
               // rejected plans fail early): the same verdict as all N.
               if (ok && o->physics_trials > 0) {
+                if (o->physics_fallback && !*fallback) *fallback = plan;
                 int run = 0;
                 ok = jig::physics::passes_trials(scene, plan, params, o->physics_trials, o->physics_rate,
                                                  o->physics_seed, &run);
@@ -300,7 +312,19 @@ const bool registered = jig::app::add_command(
             for (const jig::Body& b : *list) vertices += b.polygon.size();
           const double draw_s = o->svg.empty() && o->png.empty() ? 0.0 : kDrawSecondsPerVertex * static_cast<double>(vertices);
           p.time_limit_s = std::max(1e-3, o->time_limit - read_s - reserve - draw_s);
-          return jig::grasp::plan_assembly(planning, p);
+          jig::Plan result = jig::grasp::plan_assembly(planning, p);
+          if (!result.solved && *fallback) {
+            // No plan passed the noisy trials (time limit or search exhausted):
+            // the first that passed its unperturbed replay, with the search's stats.
+            jig::Plan kept = **fallback;
+            kept.stats = result.stats;
+            kept.solved = true;
+            kept.reason.reset();
+            kept.detail.reset();
+            *fell_back = true;
+            return kept;
+          }
+          return result;
         };
         const auto until = end - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                      std::chrono::duration<double>(reserve / 2));
@@ -313,6 +337,8 @@ const bool registered = jig::app::add_command(
           result = work->plan;
         }
         const bool abandoned = !result;
+        // The planner thread is done (or abandoned: then it never read the fallback).
+        const bool used_fallback = !abandoned && *fell_back;
         if (abandoned) {
           jig::Plan timed_out;
           timed_out.solved = false;
@@ -357,6 +383,7 @@ const bool registered = jig::app::add_command(
                            {"checker_rejections", plan.stats.checker_rejections},
                            {"arm_rejections", plan.stats.arm_rejections}};
           if (o->physics) {
+            if (o->physics_fallback) j["physics_fallback"] = used_fallback;
             j["physics_rejections"] = physics_rejections->load();
             j["physics_replays"] = physics_replays->load();
           }

@@ -1156,6 +1156,8 @@ std::vector<Case> argument_cases() {
   a("plan_insert_cone_above_one", with(plan, {"--insert-cone", "1.5"}), {"--insert-cone"});
   a("plan_insert_cone_nan", with(plan, {"--insert-cone", "nan"}), {"--insert-cone"});
   a("plan_insert_cone_text", with(plan, {"--insert-cone", "wide"}), {"--insert-cone"});
+  a("plan_physics_fallback_without_physics", with(plan, {"--physics-fallback"}), {"--physics-fallback"});
+  a("plan_physics_fallback_without_trials", with(plan, {"--physics", "--physics-fallback"}), {"--physics-fallback"});
   const std::vector<std::string> grasps{"grasps", "scene.json"};
   a("grasps_spacing_tiny", with(grasps, {"--spacing", "1e-9"}), {"spacing"});
   a("grasps_spacing_zero", with(grasps, {"--spacing", "0"}), {"--spacing"});

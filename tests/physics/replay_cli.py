@@ -103,6 +103,22 @@ r = run("replay", scene15, phys, "--json", "--trials", "4", "--noise", "--seed",
 check(r.returncode == 0 and json.loads(r.stdout)["success_rate"] == 1.0, f"kept plan under its own noise: {r.stdout}")
 r = run("replay", scene15, phys)
 check(r.returncode == 0, f"plan --physics replays with exit {r.returncode}: {r.stderr}")
+# --physics-fallback: 0001's first grasp per role (--max-grasps 1) gives no plan that passes
+# 10 noisy replays; without the fallback the plan is infeasible, with it the command keeps
+# the first plan that passed its unperturbed replay: the plan of plain --physics.
+scene01 = os.path.join(regression, "0001-star9-peg-post.json")
+fb, ph1 = os.path.join(work, "fb01.json"), os.path.join(work, "ph01.json")
+strict = ["--physics", "--physics-trials", "10", "--physics-rate", "1", "--max-grasps", "1"]
+r = run("plan", scene01, "-o", fb, "--json", *strict)
+check(r.returncode == 1 and json.loads(r.stdout)["status"] == "infeasible", f"0001 strict trials: {r.stdout} {r.stderr}")
+r = run("plan", scene01, "-o", fb, "--json", *strict, "--physics-fallback")
+out = json.loads(r.stdout) if r.returncode == 0 else {}
+check(out.get("status") == "solved" and out.get("physics_fallback") is True, f"0001 fallback: {r.stdout} {r.stderr}")
+r = run("plan", scene01, "-o", ph1, "--physics", "--max-grasps", "1")
+with open(fb) as f1, open(ph1) as f2:
+    check(json.load(f1)["moves"] == json.load(f2)["moves"], "the fallback is the plain --physics plan")
+r = run("check", scene01, fb)
+check(r.returncode == 0, f"the fallback plan passes jig check: {r.stderr}")
 r = run("plan", scene15, "-o", phys, "--physics", "--physics-rate", "2")
 check(r.returncode == 2 and "--physics-rate" in r.stderr, f"bad --physics-rate: exit {r.returncode}: {r.stderr!r}")
 
