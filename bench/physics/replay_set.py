@@ -9,7 +9,7 @@ success rate). Writes one JSON with the per-instance records, the summary
 median replay vs planning time) and the command.
 
     replay_set.py JIG OUT.json DIR_OR_SCENE... [--trials N] [--jobs J] [--plans DIR] [--ranker R]
-                  [--physics] [--physics-trials N] [--physics-rate R] [--seed S]
+                  [--physics] [--physics-trials N] [--physics-rate R] [--physics-fallback] [--seed S]
                   [--friction-margin M] [--insert-cone M] [--first N]
 
 --insert-cone M plans with `jig plan --insert-cone M` (the insert slide
@@ -24,7 +24,8 @@ the ranker's first grasp) and the figures per folder.
 
 --physics plans with `jig plan --physics` (plans that fail their replay, or
 with --physics-trials N succeed in under R of N noisy replays seeded 1..N, are
-rejected and the search backtracks); the evaluation's noisy replays use seeds
+rejected and the search backtracks; --physics-fallback keeps the first plan
+that passed its unperturbed replay when none passes the trials); the evaluation's noisy replays use seeds
 S.. (default 1001), apart from the ones the planner selected with.
 """
 import argparse
@@ -49,6 +50,7 @@ def one(jig, scene, plans, trials, seed, ranker, plan_args):
     try:
         rec["physics_rejections"] = json.loads(r.stdout).get("physics_rejections")
         rec["physics_replays"] = json.loads(r.stdout).get("physics_replays")
+        rec["physics_fallback"] = json.loads(r.stdout).get("physics_fallback")
     except ValueError:
         pass
     rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000
@@ -89,6 +91,7 @@ def main():
     ap.add_argument("--physics", action="store_true")
     ap.add_argument("--physics-trials", type=int, default=0)
     ap.add_argument("--physics-rate", type=float, default=0.9)
+    ap.add_argument("--physics-fallback", action="store_true", help="jig plan --physics-fallback")
     ap.add_argument("--time-limit", type=float, default=None, help="jig plan --time-limit [s]")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--plans", default=None)
@@ -116,6 +119,8 @@ def main():
         plan_args += ["--insert-cone", str(a.insert_cone)]
     if a.physics:
         plan_args += ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
+        if a.physics_fallback:
+            plan_args += ["--physics-fallback"]
     records = []
     with cf.ThreadPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker, plan_args) for s in scenes]
@@ -161,6 +166,7 @@ def summarise(records, a):
         "median_planning_ms": statistics.median(r["planning_ms"] for r in solved) if solved else None,
         "physics_rejections": sum(r.get("physics_rejections") or 0 for r in records) if a.physics else None,
         "physics_replays": sum(r.get("physics_replays") or 0 for r in records) if a.physics else None,
+        "physics_fallbacks": sum(1 for r in solved if r.get("physics_fallback")) if a.physics else None,
         "check_failed": sum(1 for r in solved if not r.get("check_ok", True)),
         "noise_plans_at_least_95": sum(1 for r in noise if r["noise_success_rate"] >= 0.95),
     }
