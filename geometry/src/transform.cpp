@@ -62,12 +62,29 @@ std::pair<FT, FT> rational_rotation(double theta, double tol) {
   // Tangent half-angle substitution: q = tan(phi/2) in [-1, 1]; d(angle)/dq <= 2,
   // so |q - tan(phi/2)| <= tol/4 keeps the angle within tol/2 (+ rounding of tan).
   const auto [p, q] = rational_approx(std::tan(phi / 2), tol / 4);
-  const FT pp = FT(static_cast<double>(p)), qq = FT(static_cast<double>(q));
-  const FT den = qq * qq + pp * pp;
-  FT c = (qq * qq - pp * pp) / den, s = (2 * pp * qq) / den;
+  // In the exact number type, then as leaves: the lazy kernel then never
+  // re-evaluates this little expression tree (each lazy node's first exact
+  // evaluation costs a once-flag and a futex call), and c, s get the tight
+  // interval of their exact values. The same rationals as the lazy expression.
+  using ET = FT::ET;
+  const ET pp(static_cast<double>(p)), qq(static_cast<double>(q));  // |p|, |q| < 2^53: exact
+  const ET den = qq * qq + pp * pp;
+  ET c = (qq * qq - pp * pp) / den, s = (2 * pp * qq) / den;
   if (half_turn) { c = -c; s = -s; }
-  return {c, s};
+  return {FT(c), FT(s)};
 }
+
+namespace {
+// Whether (c, s) is exactly the identity rotation, decided on the intervals
+// alone (a point interval is the exact value): then compose, apply and
+// inverse skip the multiplications by 1 and 0, which would only add lazy
+// nodes (the same exact values either way).
+bool is_identity_rotation(const FT& c, const FT& s) {
+  const auto& ci = c.approx();
+  const auto& si = s.approx();
+  return ci.inf() == 1 && ci.sup() == 1 && si.inf() == 0 && si.sup() == 0;
+}
+}  // namespace
 
 Transform Transform::from_pose(const Pose2d& pose) {
   if (!std::isfinite(pose.tx) || !std::isfinite(pose.ty) || !std::isfinite(pose.theta))
@@ -85,9 +102,15 @@ Transform Transform::translation(const Vector& v) {
   return t;
 }
 
-Vector Transform::apply(const Vector& v) const { return Vector(c_ * v.x() - s_ * v.y(), s_ * v.x() + c_ * v.y()); }
+Vector Transform::apply(const Vector& v) const {
+  if (is_identity_rotation(c_, s_)) return v;
+  return Vector(c_ * v.x() - s_ * v.y(), s_ * v.x() + c_ * v.y());
+}
 
-Point Transform::apply(const Point& p) const { return Point(c_ * p.x() - s_ * p.y() + t_.x(), s_ * p.x() + c_ * p.y() + t_.y()); }
+Point Transform::apply(const Point& p) const {
+  if (is_identity_rotation(c_, s_)) return p + t_;
+  return Point(c_ * p.x() - s_ * p.y() + t_.x(), s_ * p.x() + c_ * p.y() + t_.y());
+}
 
 Polygon Transform::apply(const Polygon& poly) const {
   std::vector<Point> v;
@@ -98,9 +121,19 @@ Polygon Transform::apply(const Polygon& poly) const {
 
 Transform Transform::compose(const Transform& o) const {
   Transform r;
-  r.c_ = c_ * o.c_ - s_ * o.s_;
-  r.s_ = s_ * o.c_ + c_ * o.s_;
-  r.t_ = apply(o.t_) + t_;
+  if (is_identity_rotation(c_, s_)) {  // a translation after o
+    r.c_ = o.c_;
+    r.s_ = o.s_;
+    r.t_ = o.t_ + t_;
+  } else if (is_identity_rotation(o.c_, o.s_)) {  // o a translation
+    r.c_ = c_;
+    r.s_ = s_;
+    r.t_ = apply(o.t_) + t_;
+  } else {
+    r.c_ = c_ * o.c_ - s_ * o.s_;
+    r.s_ = s_ * o.c_ + c_ * o.s_;
+    r.t_ = apply(o.t_) + t_;
+  }
   r.theta_ = theta_ + o.theta_;
   return r;
 }
@@ -109,7 +142,7 @@ Transform Transform::inverse() const {
   Transform r;
   r.c_ = c_;
   r.s_ = -s_;
-  r.t_ = -r.apply(t_);
+  r.t_ = is_identity_rotation(c_, s_) ? -t_ : -r.apply(t_);
   r.theta_ = -theta_;
   return r;
 }
