@@ -124,6 +124,13 @@ struct Planner {
       if (bodies[i].id == id) return static_cast<int>(i);
     return -1;
   }
+  // The grasp problem's pose of its object go (0 or 1) as a Transform, made once.
+  mutable std::array<std::optional<Transform>, 2> asm_poses;
+  const Transform& asm_pose(int go) const {
+    auto& t = asm_poses[static_cast<std::size_t>(go)];
+    if (!t) t = Transform::from_pose(gp.pose(go));
+    return *t;
+  }
   std::uint64_t pose_versions = 0;  // set_pose's counter (BodyState::version)
   void set_pose(int i, const Transform& X) {
     bodies[i].X = X;
@@ -308,7 +315,7 @@ struct Planner {
     auto& pairs = fp.pairs;
     // Candidate contacts in the body frame (scene coordinates at identity).
     if (go >= 0) {
-      const Transform asm_inv = Transform::from_pose(gp.pose(go)).inverse();
+      const Transform asm_inv = asm_pose(go).inverse();
       const auto& s = gp.samples(go);
       for (const ContactSample& c : s) {
         pts.push_back(to_double(asm_inv.apply(to_exact(c.point))));
@@ -700,7 +707,7 @@ struct Planner {
       }
     }
     std::vector<Move> moves = it->second.moves;
-    const Transform X_H = X.compose(Transform::from_pose(gp.pose(held_go)));
+    const Transform X_H = X.compose(asm_pose(held_go));
     const PlanContact contact{bodies[support].id, to_double(sX)};
     // Insert move of H with the grasp's fingers, mapped to H's pick pose.
     const Transform pick = bodies[h].X.compose(X_H.inverse());  // goal frame -> pick frame
@@ -726,8 +733,8 @@ struct Planner {
                                                  const Point& sX) {
     const int held_go = GraspProblem::held_object(role), sup_go = GraspProblem::supported_object(role);
     const int h = index(gp.object_id(held_go)), s = index(gp.object_id(sup_go));
-    const Transform X_S = X.compose(Transform::from_pose(gp.pose(sup_go)));
-    const Transform X_H = X.compose(Transform::from_pose(gp.pose(held_go)));
+    const Transform X_S = X.compose(asm_pose(sup_go));
+    const Transform X_H = X.compose(asm_pose(held_go));
     const Transform X_S_pre = Transform::translation(-slide).compose(X_S);
     const std::vector<BodyState> saved = bodies;
     std::vector<Move> moves;
@@ -910,7 +917,7 @@ struct Planner {
   // pf made current for H's pose (bodies[h].version).
   const PickFrame& pick_frame(PickFrame& pf, Role role, int h) const {
     if (pf.version != bodies[h].version) {
-      pf.X = bodies[h].X.compose(Transform::from_pose(gp.pose(GraspProblem::held_object(role))).inverse());
+      pf.X = bodies[h].X.compose(asm_pose(GraspProblem::held_object(role)).inverse());
       pf.approx.emplace(pf.X);
       pf.version = bodies[h].version;
     }
@@ -937,8 +944,8 @@ struct Planner {
   std::array<std::optional<PairShape>, 2> pair_shape_cache;  // per role_index
   PairShape pair_shape(Role role, int h, int s) const {
     PairShape pair;
-    pair.h_asm = Transform::from_pose(gp.pose(GraspProblem::held_object(role))).apply(bodies[h].base);
-    pair.s_asm = Transform::from_pose(gp.pose(GraspProblem::supported_object(role))).apply(bodies[s].base);
+    pair.h_asm = asm_pose(GraspProblem::held_object(role)).apply(bodies[h].base);
+    pair.s_asm = asm_pose(GraspProblem::supported_object(role)).apply(bodies[s].base);
     for (const BodyState& b : bodies)
       if (b.fixed) pair.obstacles.push_back(b.now);
     return pair;
@@ -1016,7 +1023,7 @@ Plan plan_within(const Scene& scene, const PlannerOptions& options, Clock::time_
   const GraspProblem gp = GraspProblem::from_scene(scene, go);
   std::shared_ptr<const Ranker> ranker = options.ranker_instance;
   if (!ranker) ranker = make_ranker(options.ranker, options.seed);
-  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Planner p{scene, options, options.search, gp, start, {}, {}, Stage::none, false, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   for (const Body& b : scene.fixed) {
     BodyState s{b.id, true, Polygon::from_points(b.polygon, b.id), Transform(), {}, 0, {}, {}};
     s.now = s.base;
