@@ -192,7 +192,9 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   auto ramp_grip = [&](double f0, double f1, double seconds) {
     const long long n = std::max<long long>(1, std::llround(seconds / opt.step));
     for (long long s = 0; s < n; ++s) {
-      world.set_grip_force(f0 + (f1 - f0) * static_cast<double>(s + 1) / static_cast<double>(n));
+      // Clamped at 0: ((f1 - f0) * n) / n may round past -f0 on the last step of a
+      // ramp down (by ~1e-15 N, caught by the world's force >= 0 assertion).
+      world.set_grip_force(std::max(0.0, f0 + (f1 - f0) * static_cast<double>(s + 1) / static_cast<double>(n)));
       world.step();
     }
   };
