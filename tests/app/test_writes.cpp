@@ -248,9 +248,20 @@ TEST_P(Writes, KillLeavesOldOrCompleteNewFile) {
     EXPECT_TRUE(is_old || complete(now, reference))
         << cmd_.name << " killed after " << ro.kill_after_s << " s: partial file of " << now.size() << " bytes";
     replaced += !is_old;
-    EXPECT_EQ(entries(), std::vector<std::string>{"out"}) << cmd_.name << " killed after " << ro.kill_after_s << " s";
+    // Only "out" is left, or (a kill -9 in the microseconds between linkat and
+    // rename, file_io.cpp) also the killed writer's hidden temp, which the next
+    // write removes (checked after the loop).
+    const std::vector<std::string> e = entries();
+    const bool only_out = e == std::vector<std::string>{"out"};
+    const bool with_stale_temp = e.size() == 2 && e[1] == "out" && e[0].rfind(".out.jig-tmp-", 0) == 0;
+    EXPECT_TRUE(only_out || with_stale_temp) << cmd_.name << " killed after " << ro.kill_after_s << " s: " << e.size()
+                                             << " entries, first " << (e.empty() ? "" : e[0]);
     (void)r;
   }
+  // A complete write removes any temp a killed writer left.
+  const RunResult again = run_process(cmd_.argv(out.string()));
+  ASSERT_TRUE(again.exit_code == 0 || (cmd_.name == "plan" && again.exit_code == 1)) << describe(again);
+  EXPECT_EQ(entries(), std::vector<std::string>{"out"}) << cmd_.name << ": a stale temp survived a complete write";
   RecordProperty("kills", trials);
   RecordProperty("replaced", replaced);
 }
