@@ -250,13 +250,13 @@ struct Planner {
     return false;
   }
 
-  // Disk (finger) of radius r at c is clear of every body except `skip`.
   // Box of the points within r of segment c0-c1 [mm] (r a bit above the disk
   // tests' radius): a body whose box misses it is clear of the disk or capsule.
   CGAL::Bbox_2 disk_box(Vec2d c0, Vec2d c1) const {
     const double r = scene.gripper.finger_radius * (1 + 1e-9) + 1e-9;
     return {std::min(c0.x, c1.x) - r, std::min(c0.y, c1.y) - r, std::max(c0.x, c1.x) + r, std::max(c0.y, c1.y) + r};
   }
+  // Disk (finger) of radius r at c is clear of every body except `skip`.
   bool disk_clear(Vec2d c, int skip) const {
     const FT r = FT(scene.gripper.finger_radius) - kTolFT;
     const CGAL::Bbox_2 box = disk_box(c, c);
@@ -280,12 +280,13 @@ struct Planner {
   // p overlaps, or that p sweeps over when translated by v; -1 if none.
   // movable_only: the fixed bodies are known clear (the caller proved it).
   int polygon_blocker(const Polygon& p, const Vector& v, int skip, int exempt = -1, bool movable_only = false) const {
+    const bool still = v == CGAL::NULL_VECTOR;
     const CGAL::Bbox_2 pb = p.bbox();
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const int k = static_cast<int>(i);
       if (k == skip || k == exempt || (movable_only && bodies[i].fixed)) continue;
-      if (v == CGAL::NULL_VECTOR && !CGAL::do_overlap(pb, bodies[i].now_box)) continue;  // boxes apart: no overlap
-      if (v == CGAL::NULL_VECTOR ? interiors_overlap(p, bodies[i].now) : swept_polygon_overlaps(p, v, bodies[i].now))
+      if (still ? CGAL::do_overlap(pb, bodies[i].now_box) && interiors_overlap(p, bodies[i].now)  // boxes apart: no overlap
+                : swept_polygon_overlaps(p, v, bodies[i].now))
         return k;
     }
     return -1;
@@ -612,7 +613,7 @@ struct Planner {
     // The insertion directions (exact) once per placement, when first needed.
     if (!ig.built) {
       ig.goal = X_H.apply(hb.base);
-      const CGAL::Bbox_2 hb_box = ig.goal.bbox(), sb = bodies[s].now.bbox();
+      const CGAL::Bbox_2 hb_box = ig.goal.bbox(), sb = bodies[s].now_box;
       ig.far = FT(std::hypot(hb_box.xmax() - hb_box.xmin(), hb_box.ymax() - hb_box.ymin()) +
                   std::hypot(sb.xmax() - sb.xmin(), sb.ymax() - sb.ymin()) + scene.clearance + sp.insert_start_margin);
       std::optional<Vec2d> support_in;
@@ -697,14 +698,10 @@ struct Planner {
     const int h = index(gp.object_id(held_go));
     // insert()'s first test, the arm at H's pick, in doubles first: a support
     // phase that cleared H out of the way may have left it out of reach.
-    if (opt.arm && opt.arm_filters) {
-      const PickFrame& pf = pick_frame(moved_pick_frames[role_index(role)], role, h);
-      if (arm_filter_refuses(*pf.approx, g.p[0], g.p[1])) {
-        arm_cheap_ok(h, MoveRole::insert, "pick", (*pf.approx)(g.p[0]), (*pf.approx)(g.p[1]));
-        reach(Stage::blocked);  // as when insert() fails
-        bodies = initial;
-        return std::nullopt;
-      }
+    if (opt.arm && opt.arm_filters && pick_refused_in_doubles(pick_frame(moved_pick_frames[role_index(role)], role, h), g, h)) {
+      reach(Stage::blocked);  // as when insert() fails
+      bodies = initial;
+      return std::nullopt;
     }
     std::vector<Move> moves = it->second.moves;
     const Transform X_H = X.compose(asm_pose(held_go));
@@ -924,14 +921,18 @@ struct Planner {
     return pf;
   }
   std::array<PickFrame, 2> moved_pick_frames;  // per role_index: H where a support phase left it
+  // The arm's pick test of g's held fingers in doubles (pf current for H):
+  // refused by more than the rounding, with the refusal recorded.
+  bool pick_refused_in_doubles(const PickFrame& pf, const Grasp3& g, int h) {
+    if (!arm_filter_refuses(*pf.approx, g.p[0], g.p[1])) return false;
+    arm_cheap_ok(h, MoveRole::insert, "pick", (*pf.approx)(g.p[0]), (*pf.approx)(g.p[1]));
+    return true;
+  }
   bool held_fingers_reachable(Role role, const Grasp3& g, int h) {
     const PickFrame& pf = pick_frame(pick_frames[role_index(role)], role, h);
     const Transform& pick = pf.X;
     // The arm's test in doubles first, as at the goal.
-    if (opt.arm && opt.arm_filters && arm_filter_refuses(*pf.approx, g.p[0], g.p[1])) {
-      arm_cheap_ok(h, MoveRole::insert, "pick", (*pf.approx)(g.p[0]), (*pf.approx)(g.p[1]));
-      return false;
-    }
+    if (opt.arm && opt.arm_filters && pick_refused_in_doubles(pf, g, h)) return false;
     const Vec2d f0 = to_double(pick.apply(to_exact(g.p[0]))), f1 = to_double(pick.apply(to_exact(g.p[1])));
     if (!arm_cheap_ok(h, MoveRole::insert, "pick", f0, f1)) return false;
     if (!in_workspace((f0 + f1) * 0.5)) {

@@ -517,21 +517,19 @@ void dilate_runs(const RowRuns& rr, int r, RowRuns& out) {
   out.start[static_cast<std::size_t>(H)] = static_cast<int>(out.runs.size());
 }
 
-void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) {
-  thread_local RowRuns runs, grown;
+namespace {
+// src's row runs through `op` (dilate_runs or erode_runs) into dst.
+void disk_on_runs(const cv::Mat& src, cv::Mat& dst, int r, void (*op)(const RowRuns&, int, RowRuns&)) {
+  thread_local RowRuns runs, result;
   row_runs(src, runs);
   CV_Assert(dst.data != src.data);
-  dilate_runs(runs, r, grown);
-  fill_dilation(grown, dst, 0, false);
+  op(runs, r, result);
+  fill_dilation(result, dst, 0, false);
 }
+}  // namespace
 
-void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) {
-  thread_local RowRuns runs, shrunk;
-  row_runs(src, runs);
-  CV_Assert(dst.data != src.data);
-  erode_runs(runs, r, shrunk);
-  fill_dilation(shrunk, dst, 0, false);
-}
+void dilate_disk(const cv::Mat& src, cv::Mat& dst, int r) { disk_on_runs(src, dst, r, dilate_runs); }
+void erode_disk(const cv::Mat& src, cv::Mat& dst, int r) { disk_on_runs(src, dst, r, erode_runs); }
 
 void dilate_disk_reference(const cv::Mat& src, cv::Mat& dst, int r) {
   cv::dilate(src, dst, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
