@@ -24,7 +24,7 @@ namespace {
 struct Options {
   std::string scene, plan, png, svg;
   int trials = 1;
-  bool noise = false, json = false;
+  bool noise = false, json = false, strict = false, carried = false;
   std::uint64_t seed = 1;
   jig::physics::ReplayOptions replay;
   jig::physics::NoiseModel noise_model;
@@ -59,8 +59,18 @@ const bool registered = jig::app::add_command(
           ->capture_default_str()->check(jig::app::finite_in(0.1, 1000.0));
       sub.add_option("--finger-gap", o->replay.finger_gap, "Each finger's gap to the object before closing [mm]")
           ->capture_default_str()->check(jig::app::finite_in(0.0, 10.0));
-      sub.add_flag("--strict", o->replay.strict_final,
-                   "Final checks against the unperturbed goal: a start error the open-loop plan carries is a failure");
+      // The final checks accept the goal itself or the plan carried from the
+      // perturbed start (default); these keep one reference.
+      auto* strict = sub.add_flag("--strict", o->strict,
+                                  "Final checks against the unperturbed goal only: a start error the open-loop plan "
+                                  "carries is a failure");
+      sub.add_flag("--carried", o->carried,
+                   "Final checks against where the plan carries each object from its start only: a start error "
+                   "the physics takes out is a failure")
+          ->excludes(strict);
+      sub.add_flag("--move-checks", o->replay.move_checks,
+                   "A slip or turn within a move beyond 1 mm / 1 degree fails at once, even when the end "
+                   "state is within the tolerances (default: it names the failure when the end state fails)");
       sub.add_option("--png", o->png, "Write a strip of the replay's frames as PNG");
       sub.add_option("--svg", o->svg, "Write a strip of the replay's frames as SVG");
       return [o]() {
@@ -80,6 +90,8 @@ const bool registered = jig::app::add_command(
                                               jig::display_name(o->plan), i, plan.moves[i].object,
                                               jig::display_name(o->scene)));
         jig::physics::ReplayOptions options = o->replay;
+        using Ref = jig::physics::ReplayOptions::FinalReference;
+        options.final_reference = o->strict ? Ref::goal : o->carried ? Ref::carried : Ref::goal_or_carried;
         options.record_frames = !o->png.empty() || !o->svg.empty();
         const auto t0 = std::chrono::steady_clock::now();
         const jig::physics::ReplayResult r = jig::physics::replay(scene, plan, params, options);
@@ -96,6 +108,8 @@ const bool registered = jig::app::add_command(
           if (!r.success) t.failures[jig::physics::key(r.failure)] = 1;
         }
         fmt::print(stderr, "replay      {} ({} steps, {:.0f} ms)\n", r.reason, r.steps, replay_ms);
+        if (r.success)
+          for (const auto& e : r.events) fmt::print(stderr, "  event     {} (the end state is within the tolerances)\n", e);
         if (o->trials > 1 || o->noise) {
           std::string f;
           for (const auto& [k, n] : t.failures) f += fmt::format(" {}={}", k, n);
@@ -115,6 +129,7 @@ const bool registered = jig::app::add_command(
                            {"failure", jig::physics::key(r.failure)}, {"move", r.move},
                            {"failures", fails},        {"steps", r.steps},
                            {"time_ms", replay_ms}};
+          j["events"] = r.events;
           if (o->trials > 1 || o->noise) j["trial_reasons"] = t.reasons;
           fmt::print("{}\n", j.dump());
         }

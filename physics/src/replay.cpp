@@ -163,7 +163,7 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
   // The plan is open loop: the fingers go to the plan's table points, so an
   // object that starts at E (and that the grip does not move) ends, if the
   // physics adds nothing, at its planned pose composed with E. The final
-  // verdict measures against that (unless strict_final): a start (perception)
+  // verdict also accepts that (ReplayOptions::final_reference): a start (perception)
   // error that the plan carries rigidly to the end is not a physical failure;
   // what the contacts, frictions and forces add to it is.
   std::map<std::string, Pose2d> E;
@@ -199,6 +199,13 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     }
   };
   auto polygon_of = [&](const std::string& id) -> const std::vector<Vec2d>& { return scene.find(id)->polygon; };
+  // A move event (see below).
+  struct Event {
+    Failure failure;
+    int move;
+    std::string reason;
+  };
+  std::vector<Event> events;
   auto finish = [&](Failure f, int move, std::string reason) {
     r.success = f == Failure::none;
     r.failure = f;
@@ -206,8 +213,24 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     r.reason = std::move(reason);
     for (const auto& id : ids) r.final_poses[id] = world.pose(id);
     r.steps = world.steps();
+    for (const Event& e : events) r.events.push_back(e.reason);
     snapshot(r.success ? "assembled" : std::string(to_string(f)));
     return r;
+  };
+  // Events within a move (slipped in the fingers, moved on release, the
+  // supported object pushed or turned in an insert): the issue's
+  // verdict is the end state, so an event fails the replay only when the end
+  // state does, and then names the failure (the first event); with
+  // options.move_checks the first event fails it at once.
+  const auto event = [&](Failure f, int move, std::string reason) {
+    events.push_back({f, move, std::move(reason)});
+    return opt.move_checks;
+  };
+  // The end state failed (`end`: what failed; empty when a move check stops the replay).
+  const auto fail = [&](Failure f, int move, const std::string& end) {
+    if (events.empty()) return finish(f, move, end);
+    const Event first = events.front();
+    return finish(first.failure, first.move, end.empty() ? first.reason : fmt::format("{}; at the end: {}", first.reason, end));
   };
   snapshot("start");
 
@@ -268,6 +291,7 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     snapshot(fmt::format("{} to", k + 1));
     const Pose2d at_to = world.pose(O);
     const double progress = (at_to.apply(c_O) - at_pre).dot(dir);
+    // A jam fails at once: O did not get where the move sends it (the plan was not carried out).
     if (m.distance - progress > kPoseTolMm)
       return finish(Failure::jammed_short, k,
                     fmt::format("move {} ({}, {}): {} {:.2f} mm short ({:.2f} of {:.2f} mm)", k + 1, O,
@@ -275,10 +299,11 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
                                 m.distance - progress, progress, m.distance));
     const Pose2d slip = X_palm_O.inverse().compose(world.palm().inverse().compose(at_to));
     const double slip_mm = (slip.apply(c_O) - c_O).norm(), slip_rad = std::abs(wrap(slip.theta));
-    if (slip_mm > kPoseTolMm || slip_rad > kPoseTolRad)
-      return finish(Failure::slipped_in_fingers, k,
-                    fmt::format("move {} ({}): held object slipped in the fingers by {:.2f} mm, {:.2f} degrees", k + 1,
-                                O, slip_mm, slip_rad / kDeg));
+    if ((slip_mm > kPoseTolMm || slip_rad > kPoseTolRad) &&
+        event(Failure::slipped_in_fingers, k,
+              fmt::format("move {} ({}): held object slipped in the fingers by {:.2f} mm, {:.2f} degrees", k + 1, O,
+                          slip_mm, slip_rad / kDeg)))
+      return fail(Failure::slipped_in_fingers, k, "");
 
     // Release as a gripper does it slowly: the grip force ramps down to zero
     // over open_time, the fingers back off by release_gap at release_speed,
@@ -298,22 +323,26 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
 
     const Pose2d after = world.pose(O);
     const double rel_mm = (after.apply(c_O) - at_to.apply(c_O)).norm(), rel_rad = std::abs(wrap(after.theta - at_to.theta));
-    if (rel_mm > kPoseTolMm || rel_rad > kPoseTolRad)
-      return finish(Failure::moved_on_release, k,
-                    fmt::format("move {} ({}): moved on release by {:.2f} mm, {:.2f} degrees", k + 1, O, rel_mm,
-                                rel_rad / kDeg));
+    if ((rel_mm > kPoseTolMm || rel_rad > kPoseTolRad) &&
+        event(Failure::moved_on_release, k,
+              fmt::format("move {} ({}): moved on release by {:.2f} mm, {:.2f} degrees", k + 1, O, rel_mm,
+                          rel_rad / kDeg)))
+      return fail(Failure::moved_on_release, k, "");
     if (!supported.empty()) {
       const Pose2d p = world.pose(supported), q = before[supported];
       const Vec2d c = world.centroid(supported);
       const double d_mm = (p.apply(c) - q.apply(c)).norm(), d_rad = std::abs(wrap(p.theta - q.theta));
-      if (d_rad > kPoseTolRad)
-        return finish(Failure::supported_rotated_off, k,
-                      fmt::format("move {} ({} into {}): supported object rotated off the support by {:.2f} degrees",
-                                  k + 1, O, supported, d_rad / kDeg));
-      if (d_mm > kPoseTolMm)
-        return finish(Failure::supported_pushed_off, k,
-                      fmt::format("move {} ({} into {}): supported object pushed off the support by {:.2f} mm", k + 1,
-                                  O, supported, d_mm));
+      if (d_rad > kPoseTolRad) {
+        if (event(Failure::supported_rotated_off, k,
+                  fmt::format("move {} ({} into {}): supported object rotated off the support by {:.2f} degrees",
+                              k + 1, O, supported, d_rad / kDeg)))
+          return fail(Failure::supported_rotated_off, k, "");
+      } else if (d_mm > kPoseTolMm &&
+                 event(Failure::supported_pushed_off, k,
+                       fmt::format("move {} ({} into {}): supported object pushed off the support by {:.2f} mm", k + 1,
+                                   O, supported, d_mm))) {
+        return fail(Failure::supported_pushed_off, k, "");
+      }
     }
     for (const auto& id : ids) {
       if (id == O || id == supported) continue;
@@ -324,31 +353,57 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     }
   }
 
-  // Final: b relative to a, and the supported object where the plan leaves it
-  // (carried from the perturbed start unless strict_final).
-  const auto carried = [&](const std::string& id) { return opt.strict_final ? Pose2d{} : offset(id); };
+  // Final: b relative to a, and the supported object where the plan leaves it,
+  // each against the references options.final_reference names (the goal
+  // itself, and/or the plan carried from the perturbed start).
+  using Ref = ReplayOptions::FinalReference;
+  const bool use_goal = opt.final_reference != Ref::carried, use_carried = opt.final_reference != Ref::goal;
+  struct Error {
+    double mm = 0.0, rad = 0.0;
+    bool ok() const { return mm <= kPoseTolMm && rad <= kPoseTolRad; }
+  };
+  // Error of placement p against q for body `id` (its centroid's distance and the turn).
+  const auto error = [&](const std::string& id, const Pose2d& p, const Pose2d& q) {
+    const Vec2d c = world.centroid(id);
+    return Error{(p.apply(c) - q.apply(c)).norm(), std::abs(wrap(p.theta - q.theta))};
+  };
+  // The error against the accepted references: the smaller one passing, else the goal's (strict: the goal's).
+  const auto judged = [&](const Error& to_goal, const Error& to_carried) {
+    if (use_goal && to_goal.ok()) return to_goal;
+    if (use_carried && to_carried.ok()) return to_carried;
+    return use_goal ? to_goal : to_carried;
+  };
+  // With both references the failure's figures are the goal's; the carried one's follow.
+  const auto both = [&](const Error& to_carried) {
+    if (opt.final_reference != Ref::goal_or_carried) return std::string();
+    return fmt::format(" from the goal, {:.2f} mm, {:.2f} degrees from where the plan carries it", to_carried.mm,
+                       to_carried.rad / kDeg);
+  };
   const Pose2d Ta = world.pose(scene.goal.a), Tb = world.pose(scene.goal.b);
   const Pose2d rel = Ta.inverse().compose(Tb);
-  const Pose2d goal = carried(scene.goal.a).inverse().compose(goal_relative(scene)).compose(carried(scene.goal.b));
-  const Vec2d cb = world.centroid(scene.goal.b);
-  const double e_mm = (rel.apply(cb) - goal.apply(cb)).norm(), e_rad = std::abs(wrap(rel.theta - goal.theta));
-  if (e_mm > kPoseTolMm || e_rad > kPoseTolRad)
-    return finish(Failure::not_assembled, -1,
-                  fmt::format("not assembled: {} relative to {} off by {:.2f} mm, {:.2f} degrees", scene.goal.b,
-                              scene.goal.a, e_mm, e_rad / kDeg));
+  const Pose2d G = goal_relative(scene);
+  const Pose2d G_carried = offset(scene.goal.a).inverse().compose(G).compose(offset(scene.goal.b));
+  const Error rel_goal = error(scene.goal.b, rel, G), rel_carried = error(scene.goal.b, rel, G_carried);
+  const Error e = judged(rel_goal, rel_carried);
+  if (!e.ok())
+    return fail(Failure::not_assembled, -1,
+                  fmt::format("not assembled: {} relative to {} off by {:.2f} mm, {:.2f} degrees{}", scene.goal.b,
+                              scene.goal.a, e.mm, e.rad / kDeg, both(rel_carried)));
   std::string sup;
   for (const Move& m : plan.moves)
     if (m.role == MoveRole::insert) sup = m.object == scene.goal.a ? scene.goal.b : scene.goal.a;
   if (!sup.empty() && plan.final_poses.count(sup)) {
-    const Pose2d p = world.pose(sup), q = plan.final_poses.at(sup).compose(carried(sup));
-    const Vec2d c = world.centroid(sup);
-    const double d_mm = (p.apply(c) - q.apply(c)).norm(), d_rad = std::abs(wrap(p.theta - q.theta));
-    if (d_rad > kPoseTolRad)
-      return finish(Failure::supported_rotated_off, -1,
-                    fmt::format("supported object {} rotated off its planned pose by {:.2f} degrees", sup, d_rad / kDeg));
-    if (d_mm > kPoseTolMm)
-      return finish(Failure::supported_pushed_off, -1,
-                    fmt::format("supported object {} {:.2f} mm off its planned pose", sup, d_mm));
+    const Pose2d p = world.pose(sup), planned = plan.final_poses.at(sup);
+    const Error to_goal = error(sup, p, planned), to_carried = error(sup, p, planned.compose(offset(sup)));
+    const Error d = judged(to_goal, to_carried);
+    const std::string also = both(to_carried);
+    if (d.rad > kPoseTolRad)
+      return fail(Failure::supported_rotated_off, -1,
+                    fmt::format("supported object {} rotated off its planned pose by {:.2f} degrees{}", sup,
+                                d.rad / kDeg, also));
+    if (d.mm > kPoseTolMm)
+      return fail(Failure::supported_pushed_off, -1,
+                    fmt::format("supported object {} {:.2f} mm off its planned pose{}", sup, d.mm, also));
   }
   return finish(Failure::none, -1, "assembled");
 }

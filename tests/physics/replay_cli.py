@@ -47,6 +47,23 @@ j1, j2 = json.loads(r1.stdout), json.loads(r2.stdout)
 check(j1["trials"] == 3 and 0.0 <= j1["success_rate"] <= 1.0, f"trials json {j1}")
 check(j1 == {**j2, "time_ms": j1["time_ms"]}, f"same seed, different result: {j1} vs {j2}")
 
+# The verdict's references and move checks: a list of events in --json; a
+# verdict under --strict, --carried or --move-checks is never kinder than the
+# default's on the same trials (the default accepts either reference and
+# counts move events only when the end state fails); --strict with --carried
+# is refused in one line.
+check(isinstance(j1.get("events"), list), f"--json lacks events: {j1}")
+base = j1["trial_reasons"]
+for flags in (["--strict"], ["--carried"], ["--move-checks"], ["--carried", "--move-checks"]):
+    r = run("replay", scene, plan, "--json", "--trials", "3", "--noise", "--seed", "4", *flags)
+    check(r.returncode in (0, 1), f"replay {flags}: exit {r.returncode}: {r.stderr}")
+    reasons = json.loads(r.stdout)["trial_reasons"]
+    check(all(b == "assembled" or x != "assembled" for b, x in zip(base, reasons)),
+          f"{flags} accepts a trial the default fails: {base} vs {reasons}")
+r = run("replay", scene, plan, "--strict", "--carried")
+check(r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--carried" in r.stderr,
+      f"--strict --carried: exit {r.returncode}: {r.stderr}")
+
 # Corrupted: the support move slides 8 mm further, past its contact.
 with open(plan) as f:
     p = json.load(f)

@@ -353,7 +353,7 @@ TEST(Replay, StrictFinalCountsACarriedStartError) {
   const ReplayResult carried = replay(s, p, Params{}, {}, q);
   EXPECT_TRUE(carried.success) << carried.reason;
   ReplayOptions strict;
-  strict.strict_final = true;
+  strict.final_reference = ReplayOptions::FinalReference::goal;
   const ReplayResult r = replay(s, p, Params{}, strict, q);
   EXPECT_EQ(r.failure, Failure::not_assembled) << r.reason;
   std::smatch m;
@@ -361,6 +361,146 @@ TEST(Replay, StrictFinalCountsACarriedStartError) {
   EXPECT_NEAR(std::stod(m[1].str()), 2.0, 0.1) << r.reason;  // the carried 2 mm, less what the insertion slips
   // Without a start error both verdicts are the plain replay's.
   EXPECT_TRUE(replay(s, p, Params{}, strict).success);
+}
+
+// Two blocks stacked on a wall (overlap: false): a (30 x 20 mm) pushed flush
+// onto the wall, b (20 x 20 mm) pushed flush onto a's top face.
+Scene stacked_scene() {
+  Scene s = base_scene();
+  s.fixed.push_back({"wall", box(0, 0, 100, 10)});
+  s.objects.push_back({"a", box(135, 40, 165, 60)});
+  s.objects.push_back({"b", box(240, 40, 260, 60)});
+  s.goal.a = "a";
+  s.goal.b = "b";
+  s.goal.overlap = false;
+  // a ends at x 35-65, y 10-30; b at x 40-60, y 30-50, on a's top face.
+  s.goal.relative = Pose2d{-100.0, -30.0, 0.0}.inverse().compose(Pose2d{-200.0, -10.0, 0.0});
+  s.support = "wall";
+  return s;
+}
+
+Plan stacked_plan() {
+  Plan p = cap_pen_plan();
+  Move& ins = p.moves[1];
+  ins.fingers = {Vec2d{240, 50}, Vec2d{260, 50}};
+  ins.pre = {-200, 0, 0};
+  ins.to = {-200, -10, 0};
+  ins.distance = 10;
+  p.final_poses = {{"a", p.moves[0].to}, {"b", ins.to}};
+  return p;
+}
+
+// a starts turned +0.9 degrees, b -0.9 (about their centroids). Pushed flush,
+// the wall turns a back to its planned pose, and a's face turns b most of the
+// way back (its corner meets a 0.16 mm early; the slide ends at the planned
+// `to`): each a turn under 1 degree in the fingers. b relative to a ends
+// within a degree of the goal itself but more than a degree from where the
+// open-loop plan carries it (the carried start turns differ by 1.8 degrees).
+// The default verdict accepts the goal, as --strict does; --carried alone
+// counts the correction as a failure.
+TEST(Replay, StartTurnTakenOutByFlushContactsIsAssembled) {
+  const Scene s = stacked_scene();
+  const Plan p = stacked_plan();
+  ASSERT_TRUE(replay(s, p, Params{}).success) << replay(s, p, Params{}).reason;
+  Perturbation q;
+  q.start["a"] = Pose2d{0.0, 0.0, 0.9 * kDeg};
+  q.start["b"] = Pose2d{0.0, 0.0, -0.9 * kDeg};
+  const ReplayResult r = replay(s, p, Params{}, {}, q);
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_NEAR(r.final_poses.at("a").theta, 0.0, 0.2 * kDeg);  // flush on the wall
+  const double turn_b = r.final_poses.at("b").theta;
+  EXPECT_LT(turn_b, 0.0);
+  EXPECT_GT(turn_b, -0.45 * kDeg);  // less than half its start turn is left
+  ReplayOptions strict, carried;
+  strict.final_reference = ReplayOptions::FinalReference::goal;
+  carried.final_reference = ReplayOptions::FinalReference::carried;
+  EXPECT_TRUE(replay(s, p, Params{}, strict, q).success);
+  const ReplayResult c = replay(s, p, Params{}, carried, q);
+  EXPECT_EQ(c.failure, Failure::not_assembled) << c.reason;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(c.reason, m, std::regex(R"(off by [0-9.]+ mm, ([0-9.]+) degrees$)"))) << c.reason;
+  // The carried reference's turn is -1.8 degrees: the error is what the contacts took out.
+  EXPECT_NEAR(std::stod(m[1].str()), (turn_b - r.final_poses.at("a").theta) / kDeg + 1.8, 0.02) << c.reason;
+  EXPECT_GT(std::stod(m[1].str()), 1.0) << c.reason;
+}
+
+// a starts turned 3 degrees (beyond the noise's 1, so that each correction
+// exceeds the 1 degree bound). The support move presses it onto the wall,
+// which turns it back 1.5 degrees in the fingers (the slide ends at the
+// planned `to`); then b, pressed flat onto a's top face, turns a the other
+// 1.5 degrees flush onto the wall. The end state is the goal itself (a at its
+// planned pose, b on it): the issue's verdict (the end state) is success, and
+// the two corrections are events; with move_checks the first (the slip) fails
+// the replay at once, as every event did before 2026-12-24.
+TEST(Replay, CorrectionsBeyondTheBoundsAreEventsWhenTheEndStateIsRight) {
+  const Scene s = stacked_scene();
+  const Plan p = stacked_plan();
+  Perturbation q;
+  q.start["a"] = Pose2d{0.0, 0.0, 3.0 * kDeg};
+  const ReplayResult r = replay(s, p, Params{}, {}, q);
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.reason, "assembled");
+  EXPECT_NEAR(r.final_poses.at("a").theta, 0.0, 0.05 * kDeg);  // flush on the wall
+  EXPECT_NEAR(r.final_poses.at("a").ty, -30.0, 0.05);
+  ASSERT_EQ(r.events.size(), 2u);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.events[0], m,
+                                std::regex(R"(^move 1 \(a\): held object slipped in the fingers by [0-9.]+ mm, ([0-9.]+) degrees$)")))
+      << r.events[0];
+  const double slip = std::stod(m[1].str());
+  ASSERT_TRUE(std::regex_search(
+      r.events[1], m,
+      std::regex(R"(^move 2 \(b into a\): supported object rotated off the support by ([0-9.]+) degrees$)")))
+      << r.events[1];
+  EXPECT_GT(slip, 1.0);
+  EXPECT_GT(std::stod(m[1].str()), 1.0);
+  EXPECT_NEAR(slip + std::stod(m[1].str()), 3.0, 0.05);  // the two corrections take out the start turn
+  ReplayOptions checks;
+  checks.move_checks = true;
+  const ReplayResult c = replay(s, p, Params{}, checks, q);
+  EXPECT_EQ(c.failure, Failure::slipped_in_fingers) << c.reason;
+  EXPECT_EQ(c.move, 0);
+  EXPECT_EQ(c.reason, r.events[0]);
+}
+
+// An event followed by a failed end state names the failure: the first event,
+// then what failed at the end. a starts turned 3 degrees, the wall takes out
+// half of it (the slip), and b, its slide stopped 2 mm above a, never touches
+// a to take out the rest: b relative to a is turned 1.5 degrees at the end.
+TEST(Replay, FailedEndStateIsNamedByTheFirstEvent) {
+  const Scene s = stacked_scene();
+  Plan p = stacked_plan();
+  p.moves[1].to.ty += 2.0;
+  p.moves[1].distance -= 2.0;
+  Perturbation q;
+  q.start["a"] = Pose2d{0.0, 0.0, 3.0 * kDeg};
+  const ReplayResult r = replay(s, p, Params{}, {}, q);
+  EXPECT_EQ(r.failure, Failure::slipped_in_fingers) << r.reason;
+  EXPECT_EQ(r.move, 0);
+  EXPECT_TRUE(std::regex_search(
+      r.reason, std::regex(R"(^move 1 \(a\): held object slipped in the fingers by [0-9.]+ mm, 1\.[0-9]+ degrees; at the end: not assembled: b relative to a off by [0-9.]+ mm, 1\.[0-9]+ degrees from the goal)")))
+      << r.reason;
+}
+
+// Off both references: b pushed 3 mm past its goal along a's face by a plan
+// corrupted sideways (to moved 3 mm in x, the carry teleports it) ends 3 mm
+// from the goal and from where the plan carries it; the reason gives both.
+TEST(Replay, OffBothReferencesIsNotAssembledWithBothFigures) {
+  const Scene s = stacked_scene();
+  Plan p = stacked_plan();
+  p.moves[1].pre.tx += 3.0;
+  p.moves[1].to.tx += 3.0;
+  Perturbation q;
+  q.start["b"] = Pose2d{0.0, 0.0, 0.5 * kDeg};
+  const ReplayResult r = replay(s, p, Params{}, {}, q);
+  EXPECT_EQ(r.failure, Failure::not_assembled) << r.reason;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      r.reason, m,
+      std::regex(R"(b relative to a off by ([0-9.]+) mm, ([0-9.]+) degrees from the goal, ([0-9.]+) mm, ([0-9.]+) degrees from where the plan carries it)")))
+      << r.reason;
+  EXPECT_NEAR(std::stod(m[1].str()), 3.0, 0.3) << r.reason;
+  EXPECT_NEAR(std::stod(m[3].str()), 3.0, 0.3) << r.reason;
 }
 
 TEST(Replay, SameSeedSameResult) {

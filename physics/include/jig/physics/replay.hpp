@@ -49,14 +49,31 @@ struct ReplayOptions {
   double settle_time = 0.5;     // [s] after each release
   double finger_gap = 0.5;      // [mm] each finger's gap to the object before closing
   bool record_frames = false;   // keep snapshots for the picture
-  // The final checks (b relative to a, the supported object's pose) against
-  // the unperturbed goal and planned pose: a start (perception) error that the
-  // open-loop plan carries to the end then counts as a failure. Default: they
-  // are measured against where the plan carries each object from its start.
-  bool strict_final = false;
+  // Which end states the final checks (b relative to a, the supported object's
+  // pose) accept; see FinalReference. The tolerances are the same (1 mm, 1 degree).
+  enum class FinalReference {
+    // Default: within tolerance of the goal itself (the test: the
+    // physics may have taken out a start error, e.g. the support or the
+    // other object aligned a turned object flush), or of where the open-loop
+    // plan carries each object from its perturbed start (a start, i.e.
+    // perception, error carried rigidly is not a physical failure).
+    goal_or_carried,
+    goal,     // `--strict`: the unperturbed goal and planned pose only
+    carried,  // `--carried`: where the plan carries each object from its start only
+  };
+  FinalReference final_reference = FinalReference::goal_or_carried;
+  // The verdict is the end state (the issue's): a slip or turn within a move
+  // beyond 1 mm / 1 degree (see Failure) is an event that names the failure when the end
+  // state fails. true: the first such event fails the replay at once, even when
+  // the end state would be within the tolerances (`--move-checks`).
+  bool move_checks = false;
 };
 
-// Physical failures, in the order they are looked for in a move.
+// Physical failures, in the order they are looked for in a move. dropped_in_carry,
+// jammed_short and bystander_pushed fail the replay at once; the move events
+// (slipped_in_fingers .. supported_rotated_off) name the failure when the end
+// state fails (see ReplayOptions::move_checks); not_assembled and the supported
+// object's end pose name it when no event came first.
 enum class Failure {
   none,
   dropped_in_carry,       // 2 * gripper.friction * grip_force < m * g (spec section 6)
@@ -84,6 +101,7 @@ struct ReplayResult {
   std::string reason;    // "assembled", or the failure with its figures
   int move = -1;         // index of the failing move (-1: none or the final check)
   std::map<std::string, Pose2d> final_poses;
+  std::vector<std::string> events;  // the move events' reasons, in order (also when it succeeded)
   std::vector<Frame> frames;  // when options.record_frames
   long long steps = 0;        // physics steps run
 };
