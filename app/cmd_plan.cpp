@@ -17,7 +17,10 @@
 // (<= 1): a grasp closed with less friction is closed with more (the friction
 // cones only widen), so the plan is also checked, and must pass, against the
 // real scene (check_plan); it is meant to keep grasps away from the cones'
-// edges, where a real friction drop makes them slip.
+// edges, where a real friction drop makes them slip. `--margin-fallback`: when
+// the margin leaves no plan and the search ended before the time limit, the
+// scene's own frictions are planned with in the time left (the margin costs
+// the instances whose every grasp needs the scene's full friction).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -66,6 +69,7 @@ struct Options {
   std::uint64_t physics_seed = 1;
   bool physics_fallback = false;  // keep the first plan that passed its unperturbed replay when none passes the trials
   double friction_margin = 1.0;  // plan with the gripper's and support's frictions times this
+  bool margin_fallback = false;  // no plan with the margin (search ended in time): plan with the scene's frictions
   double insert_cone = 0;        // PlannerOptions::insert_cone_margin (0: off)
   // Search (defaults: PlannerOptions / SearchParams).
   int max_grasps = jig::grasp::PlannerOptions{}.max_grasps_per_role;
@@ -224,6 +228,9 @@ const bool registered = jig::app::add_command(
                      "Plan as if the gripper's and support's frictions were this fraction of the scene's (the plan is "
                      "checked against the real scene): grasps away from the friction cones' edges")
           ->capture_default_str()->check(jig::app::finite_in(0.05, 1.0));
+      sub.add_flag("--margin-fallback", o->margin_fallback,
+                   "--friction-margin: when no plan is found with the margin and the search ended before the time "
+                   "limit, plan again with the scene's own frictions in the time left (\"margin_fallback\" in --json)");
       sub.add_option("--insert-cone", o->insert_cone,
                      "Insert only along directions within atan(M * support_friction) of the support's inward normal at "
                      "the support contact, that normal first (0: off): the push presses the supported object into its support")
@@ -242,6 +249,8 @@ const bool registered = jig::app::add_command(
         po.search.clear_attempts = checked("--clear-attempts", o->clear_attempts, 1, kMax);
         if (o->physics_fallback && (!o->physics || o->physics_trials < 1))
           throw jig::InputError("--physics-fallback needs --physics with --physics-trials N >= 1");
+        if (o->margin_fallback && !(o->friction_margin < 1.0))
+          throw jig::InputError(fmt::format("--margin-fallback needs --friction-margin M < 1 (got {})", o->friction_margin));
         if (o->json && jig::is_stdio(o->out)) throw jig::InputError("-o - and --json both write stdout: give -o a file");
         jig::app::check_plan_outputs(o->out, o->svg, o->png, o->geojson);  // a typo costs nothing
         std::optional<jig::arm::ArmConfig> arm;
@@ -276,8 +285,9 @@ const bool registered = jig::app::add_command(
         // --physics-fallback: the first plan that passed its unperturbed replay (planner thread only).
         auto fallback = std::make_shared<std::optional<jig::Plan>>();
         auto fell_back = std::make_shared<bool>(false);  // the plan returned is the fallback
+        auto margin_fell_back = std::make_shared<bool>(false);  // planned with the scene's frictions (--margin-fallback)
         const auto plan_it = [po, t0, o, reserve, physics_params, physics_rejections, physics_replays, fallback,
-                              fell_back](const jig::Scene& scene) {
+                              fell_back, margin_fell_back](const jig::Scene& scene) {
           jig::grasp::PlannerOptions p = po;
           // --friction-margin: the planner sees lower frictions; every plan it
           // finishes is checked against the real scene as well.
@@ -313,6 +323,25 @@ const bool registered = jig::app::add_command(
           const double draw_s = o->svg.empty() && o->png.empty() ? 0.0 : kDrawSecondsPerVertex * static_cast<double>(vertices);
           p.time_limit_s = std::max(1e-3, o->time_limit - read_s - reserve - draw_s);
           jig::Plan result = jig::grasp::plan_assembly(planning, p);
+          // --margin-fallback: the margin left no plan and the search ended in
+          // time: the scene's own frictions, in the time left (the stats add up).
+          if (!result.solved && o->margin_fallback && result.reason != "time limit") {
+            const double used_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            jig::grasp::PlannerOptions q = p;
+            q.time_limit_s = o->time_limit - used_s - reserve - draw_s;
+            if (q.time_limit_s > 1e-3) {
+              jig::Plan second = jig::grasp::plan_assembly(scene, q);
+              second.stats.candidates += result.stats.candidates;
+              second.stats.ranked += result.stats.ranked;
+              second.stats.backtracks += result.stats.backtracks;
+              second.stats.checker_rejections += result.stats.checker_rejections;
+              second.stats.tried += result.stats.tried;
+              second.stats.arm_rejections += result.stats.arm_rejections;
+              second.stats.time_ms += result.stats.time_ms;
+              *margin_fell_back = second.solved;
+              result = std::move(second);
+            }
+          }
           if (!result.solved && *fallback) {
             // No plan passed the noisy trials (time limit or search exhausted):
             // the first that passed its unperturbed replay, with the search's stats.
@@ -339,6 +368,7 @@ const bool registered = jig::app::add_command(
         const bool abandoned = !result;
         // The planner thread is done (or abandoned: then it never read the fallback).
         const bool used_fallback = !abandoned && *fell_back;
+        const bool used_margin_fallback = !abandoned && *margin_fell_back && !used_fallback;
         if (abandoned) {
           jig::Plan timed_out;
           timed_out.solved = false;
@@ -382,6 +412,7 @@ const bool registered = jig::app::add_command(
                            {"backtracks", plan.stats.backtracks},
                            {"checker_rejections", plan.stats.checker_rejections},
                            {"arm_rejections", plan.stats.arm_rejections}};
+          if (o->margin_fallback) j["margin_fallback"] = used_margin_fallback;
           if (o->physics) {
             if (o->physics_fallback) j["physics_fallback"] = used_fallback;
             j["physics_rejections"] = physics_rejections->load();

@@ -10,7 +10,13 @@ median replay vs planning time) and the command.
 
     replay_set.py JIG OUT.json DIR_OR_SCENE... [--trials N] [--jobs J] [--plans DIR] [--ranker R]
                   [--physics] [--physics-trials N] [--physics-rate R] [--physics-fallback] [--seed S]
-                  [--friction-margin M] [--insert-cone M] [--first N]
+                  [--friction-margin M [--margin-fallback]] [--insert-cone M] [--first N]
+                  [--replay-flags=...] [--reuse]
+
+--replay-flags passes flags to every `jig replay` (e.g. --replay-flags="--carried
+--move-checks": the verdict before 2026-12-24; the = keeps a leading -- a value); --reuse with --plans DIR
+replays the plans an earlier run left there instead of planning (the same
+plans under another verdict).
 
 --insert-cone M plans with `jig plan --insert-cone M` (the insert slide
 inside the support's friction cone narrowed by M).
@@ -40,21 +46,30 @@ import tempfile
 import time
 
 
-def one(jig, scene, plans, trials, seed, ranker, plan_args):
+def one(jig, scene, plans, trials, seed, ranker, plan_args, replay_args, reuse):
     name = os.path.splitext(os.path.basename(scene))[0]
     plan = os.path.join(plans, name + ".plan.json")
     rec = {"instance": name, "scene": scene, "set": os.path.basename(os.path.dirname(os.path.abspath(scene)))}
-    t0 = time.monotonic()
-    r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker, "--json"] + plan_args,
-                       capture_output=True, text=True)
-    try:
-        rec["physics_rejections"] = json.loads(r.stdout).get("physics_rejections")
-        rec["physics_replays"] = json.loads(r.stdout).get("physics_replays")
-        rec["physics_fallback"] = json.loads(r.stdout).get("physics_fallback")
-    except ValueError:
-        pass
-    rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000
-    if r.returncode != 0 or not os.path.exists(plan):
+    if reuse:
+        # The plans of an earlier run (--plans DIR --reuse): replayed again, not planned.
+        rec["reused_plan"] = True
+        if not os.path.exists(plan):
+            rec["solved"] = False
+            rec["plan_error"] = "no plan in " + plans
+            return rec
+    else:
+        t0 = time.monotonic()
+        r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker, "--json"] + plan_args,
+                           capture_output=True, text=True)
+        try:
+            rec["physics_rejections"] = json.loads(r.stdout).get("physics_rejections")
+            rec["physics_replays"] = json.loads(r.stdout).get("physics_replays")
+            rec["physics_fallback"] = json.loads(r.stdout).get("physics_fallback")
+            rec["margin_fallback"] = json.loads(r.stdout).get("margin_fallback")
+        except ValueError:
+            pass
+        rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000
+    if (not reuse and r.returncode != 0) or not os.path.exists(plan):
         rec["solved"] = False
         rec["plan_error"] = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
         return rec
@@ -67,15 +82,15 @@ def one(jig, scene, plans, trials, seed, ranker, plan_args):
         return rec
     r = subprocess.run([jig, "check", scene, plan], capture_output=True, text=True)
     rec["check_ok"] = r.returncode == 0
-    r = subprocess.run([jig, "replay", scene, plan, "--json"], capture_output=True, text=True)
+    r = subprocess.run([jig, "replay", scene, plan, "--json"] + replay_args, capture_output=True, text=True)
     if r.returncode not in (0, 1):
         rec["replay_error"] = r.stderr.strip()
         return rec
     j = json.loads(r.stdout)
     rec.update(success=j["success"], reason=j["reason"], failure=j["failure"], replay_ms=j["time_ms"])
     if trials > 0:
-        r = subprocess.run([jig, "replay", scene, plan, "--json", "--trials", str(trials), "--noise", "--seed", str(seed)],
-                           capture_output=True, text=True)
+        r = subprocess.run([jig, "replay", scene, plan, "--json", "--trials", str(trials), "--noise", "--seed", str(seed)]
+                           + replay_args, capture_output=True, text=True)
         j = json.loads(r.stdout)
         rec.update(noise_trials=j["trials"], noise_success_rate=j["success_rate"], noise_failures=j["failures"])
     return rec
@@ -98,7 +113,10 @@ def main():
     ap.add_argument("--ranker", default="quality")
     ap.add_argument("--friction-margin", type=float, default=None, help="jig plan --friction-margin M")
     ap.add_argument("--insert-cone", type=float, default=None, help="jig plan --insert-cone M")
+    ap.add_argument("--margin-fallback", action="store_true", help="jig plan --margin-fallback")
     ap.add_argument("--first", type=int, default=None, help="only the first N scenes of each folder")
+    ap.add_argument("--replay-flags", default="", help="more flags for jig replay, e.g. \"--carried --move-checks\"")
+    ap.add_argument("--reuse", action="store_true", help="replay the plans already in --plans DIR, do not plan")
     a = ap.parse_args()
     scenes = []
     for i in a.inputs:
@@ -108,6 +126,8 @@ def main():
             scenes += found[:a.first] if a.first else found
         else:
             scenes.append(i)
+    if a.reuse and not a.plans:
+        ap.error("--reuse needs --plans DIR")
     plans = a.plans or tempfile.mkdtemp(prefix="replay_set_")
     os.makedirs(plans, exist_ok=True)
     plan_args = []
@@ -117,13 +137,16 @@ def main():
         plan_args += ["--friction-margin", str(a.friction_margin)]
     if a.insert_cone is not None:
         plan_args += ["--insert-cone", str(a.insert_cone)]
+    if a.margin_fallback:
+        plan_args += ["--margin-fallback"]
     if a.physics:
         plan_args += ["--physics", "--physics-trials", str(a.physics_trials), "--physics-rate", str(a.physics_rate)]
         if a.physics_fallback:
             plan_args += ["--physics-fallback"]
     records = []
     with cf.ThreadPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker, plan_args) for s in scenes]
+        futs = [ex.submit(one, a.jig, s, plans, a.trials, a.seed, a.ranker, plan_args, a.replay_flags.split(), a.reuse)
+                for s in scenes]
         for k, f in enumerate(cf.as_completed(futs)):
             records.append(f.result())
             if (k + 1) % 10 == 0 or k + 1 == len(scenes):
@@ -167,6 +190,7 @@ def summarise(records, a):
         "physics_rejections": sum(r.get("physics_rejections") or 0 for r in records) if a.physics else None,
         "physics_replays": sum(r.get("physics_replays") or 0 for r in records) if a.physics else None,
         "physics_fallbacks": sum(1 for r in solved if r.get("physics_fallback")) if a.physics else None,
+        "margin_fallbacks": sum(1 for r in solved if r.get("margin_fallback")) if a.margin_fallback else None,
         "check_failed": sum(1 for r in solved if not r.get("check_ok", True)),
         "noise_plans_at_least_95": sum(1 for r in noise if r["noise_success_rate"] >= 0.95),
     }

@@ -21,7 +21,9 @@ d = json.load(open(src))
 
 
 class Args:
-    physics = False
+    # The source run's options, as its summary shows them.
+    physics = d["summary"].get("physics_rejections") is not None
+    margin_fallback = d["summary"].get("margin_fallbacks") is not None
     trials = d["summary"]["noise_trials_per_plan"]
 
 

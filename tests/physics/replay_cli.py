@@ -139,6 +139,25 @@ check(r.returncode == 0, f"the fallback plan passes jig check: {r.stderr}")
 r = run("plan", scene15, "-o", phys, "--physics", "--physics-rate", "2")
 check(r.returncode == 2 and "--physics-rate" in r.stderr, f"bad --physics-rate: exit {r.returncode}: {r.stderr!r}")
 
+# --margin-fallback: regression 0006 has no closed grasp at 0.7 times its frictions
+# (infeasible in milliseconds); with the fallback the command plans with the
+# scene's own frictions, says so in --json, and the plan passes jig check.
+scene06 = os.path.join(regression, "0006-star4-stepped-corner.json")
+mf = os.path.join(work, "margin_fallback.json")
+r = run("plan", scene06, "-o", mf, "--json", "--friction-margin", "0.7")
+check(r.returncode == 1 and json.loads(r.stdout).get("reason") == "no closed grasp", f"0006 margin: {r.stdout} {r.stderr}")
+r = run("plan", scene06, "-o", mf, "--json", "--friction-margin", "0.7", "--margin-fallback")
+j = json.loads(r.stdout) if r.stdout.strip() else {}
+check(r.returncode == 0 and j.get("status") == "solved" and j.get("margin_fallback") is True,
+      f"0006 --margin-fallback: exit {r.returncode}: {r.stdout} {r.stderr}")
+check(run("check", scene06, mf).returncode == 0, "0006 --margin-fallback plan fails jig check")
+r = run("plan", scene15, "-o", mf, "--json", "--friction-margin", "0.7", "--margin-fallback")
+j = json.loads(r.stdout) if r.stdout.strip() else {}
+check(r.returncode == 0 and j.get("margin_fallback") is False, f"0015 solved with the margin: {r.stdout}")
+r = run("plan", scene06, "-o", mf, "--margin-fallback")
+check(r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--friction-margin" in r.stderr,
+      f"--margin-fallback without a margin: exit {r.returncode}: {r.stderr!r}")
+
 # jig bench --physics: the physical success beside solved/invalid, in the table and the JSON,
 # agreeing with jig replay on the same plan.
 bj = os.path.join(work, "bench.json")
