@@ -373,9 +373,10 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     if (use_carried && to_carried.ok()) return to_carried;
     return use_goal ? to_goal : to_carried;
   };
-  // With both references the failure's figures are the goal's; the carried one's follow.
+  // With both references the failure's figures are the goal's; the carried
+  // one's follow (when there is a start offset: else the two are the same).
   const auto both = [&](const Error& to_carried) {
-    if (opt.final_reference != Ref::goal_or_carried) return std::string();
+    if (opt.final_reference != Ref::goal_or_carried || E.empty()) return std::string();
     return fmt::format(" from the goal, {:.2f} mm, {:.2f} degrees from where the plan carries it", to_carried.mm,
                        to_carried.rad / kDeg);
   };
