@@ -367,7 +367,8 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     const Vec2d c = world.centroid(id);
     return Error{(p.apply(c) - q.apply(c)).norm(), std::abs(wrap(p.theta - q.theta))};
   };
-  // The error against the accepted references: the smaller one passing, else the goal's (strict: the goal's).
+  // The error against the accepted references: the goal's when it passes, else the carried one's when it
+  // passes, else the goal's (the carried one's when it is the only reference).
   const auto judged = [&](const Error& to_goal, const Error& to_carried) {
     if (use_goal && to_goal.ok()) return to_goal;
     if (use_carried && to_carried.ok()) return to_carried;
