@@ -62,10 +62,9 @@ def one(jig, scene, plans, trials, seed, ranker, plan_args, replay_args, reuse):
         r = subprocess.run([jig, "plan", scene, "-o", plan, "--ranker", ranker, "--json"] + plan_args,
                            capture_output=True, text=True)
         try:
-            rec["physics_rejections"] = json.loads(r.stdout).get("physics_rejections")
-            rec["physics_replays"] = json.loads(r.stdout).get("physics_replays")
-            rec["physics_fallback"] = json.loads(r.stdout).get("physics_fallback")
-            rec["margin_fallback"] = json.loads(r.stdout).get("margin_fallback")
+            out = json.loads(r.stdout)
+            for k in ("physics_rejections", "physics_replays", "physics_fallback", "margin_fallback"):
+                rec[k] = out.get(k)
         except ValueError:
             pass
         rec["plan_wall_ms"] = (time.monotonic() - t0) * 1000

@@ -226,11 +226,16 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
     events.push_back({f, move, std::move(reason)});
     return opt.move_checks;
   };
-  // The end state failed (`end`: what failed; empty when a move check stops the replay).
+  // The first event fails the replay at once (move_checks).
+  const auto fail_at_first_event = [&] {
+    const Event first = events.front();
+    return finish(first.failure, first.move, first.reason);
+  };
+  // The end state failed (`end`: what failed): named by the first event if there was one.
   const auto fail = [&](Failure f, int move, const std::string& end) {
     if (events.empty()) return finish(f, move, end);
     const Event first = events.front();
-    return finish(first.failure, first.move, end.empty() ? first.reason : fmt::format("{}; at the end: {}", first.reason, end));
+    return finish(first.failure, first.move, fmt::format("{}; at the end: {}", first.reason, end));
   };
   snapshot("start");
 
@@ -303,7 +308,7 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
         event(Failure::slipped_in_fingers, k,
               fmt::format("move {} ({}): held object slipped in the fingers by {:.2f} mm, {:.2f} degrees", k + 1, O,
                           slip_mm, slip_rad / kDeg)))
-      return fail(Failure::slipped_in_fingers, k, "");
+      return fail_at_first_event();
 
     // Release as a gripper does it slowly: the grip force ramps down to zero
     // over open_time, the fingers back off by release_gap at release_speed,
@@ -327,7 +332,7 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
         event(Failure::moved_on_release, k,
               fmt::format("move {} ({}): moved on release by {:.2f} mm, {:.2f} degrees", k + 1, O, rel_mm,
                           rel_rad / kDeg)))
-      return fail(Failure::moved_on_release, k, "");
+      return fail_at_first_event();
     if (!supported.empty()) {
       const Pose2d p = world.pose(supported), q = before[supported];
       const Vec2d c = world.centroid(supported);
@@ -336,12 +341,12 @@ ReplayResult replay(const Scene& scene, const Plan& plan, const Params& params, 
         if (event(Failure::supported_rotated_off, k,
                   fmt::format("move {} ({} into {}): supported object rotated off the support by {:.2f} degrees",
                               k + 1, O, supported, d_rad / kDeg)))
-          return fail(Failure::supported_rotated_off, k, "");
+          return fail_at_first_event();
       } else if (d_mm > kPoseTolMm &&
                  event(Failure::supported_pushed_off, k,
                        fmt::format("move {} ({} into {}): supported object pushed off the support by {:.2f} mm", k + 1,
                                    O, supported, d_mm))) {
-        return fail(Failure::supported_pushed_off, k, "");
+        return fail_at_first_event();
       }
     }
     for (const auto& id : ids) {

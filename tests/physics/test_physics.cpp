@@ -365,17 +365,13 @@ TEST(Replay, StrictFinalCountsACarriedStartError) {
 
 // Two blocks stacked on a wall (overlap: false): a (30 x 20 mm) pushed flush
 // onto the wall, b (20 x 20 mm) pushed flush onto a's top face.
+// The cap/pen scene's wall and a, without the bystander.
 Scene stacked_scene() {
-  Scene s = base_scene();
-  s.fixed.push_back({"wall", box(0, 0, 100, 10)});
-  s.objects.push_back({"a", box(135, 40, 165, 60)});
-  s.objects.push_back({"b", box(240, 40, 260, 60)});
-  s.goal.a = "a";
-  s.goal.b = "b";
+  Scene s = cap_pen_scene();
+  s.objects = {s.objects[0], {"b", box(240, 40, 260, 60)}};
   s.goal.overlap = false;
   // a ends at x 35-65, y 10-30; b at x 40-60, y 30-50, on a's top face.
   s.goal.relative = Pose2d{-100.0, -30.0, 0.0}.inverse().compose(Pose2d{-200.0, -10.0, 0.0});
-  s.support = "wall";
   return s;
 }
 
